@@ -1,0 +1,18 @@
+#include "command.h"
+
+namespace pushlab {
+
+std::function<int()> setup_info_command(CLI::App& sub);
+std::function<int()> setup_synth_command(CLI::App& sub);
+
+const std::vector<CommandSpec>& command_table() {
+  static const std::vector<CommandSpec> table{
+      {"info", "Validate a session and print what it holds",
+       setup_info_command},
+      {"synth", "Write a generated lab session with ground truth",
+       setup_synth_command},
+  };
+  return table;
+}
+
+}  // namespace pushlab

@@ -1,0 +1,86 @@
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <exception>
+#include <thread>
+
+#include "command.h"
+#include "io/input_error.h"
+#include "pushlab/version.h"
+
+namespace pushlab {
+namespace {
+std::vector<std::string> g_command_line;
+}
+
+void add_common_options(CLI::App& sub, CommonOptions& options) {
+  sub.add_option("-j,--jobs", options.jobs, "Worker threads (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  sub.add_flag("-q,--quiet", options.quiet, "Only errors on stderr");
+  sub.add_flag("-v,--verbose", options.verbose, "More detail on stderr");
+  sub.callback([&options] {
+    spdlog::set_level(options.quiet     ? spdlog::level::err
+                      : options.verbose ? spdlog::level::debug
+                                        : spdlog::level::info);
+  });
+}
+
+int resolved_jobs(const CommonOptions& options) {
+  if (options.jobs > 0) return options.jobs;
+  const unsigned n = std::thread::hardware_concurrency();
+  return n > 0 ? static_cast<int>(n) : 1;
+}
+
+const std::vector<std::string>& command_line() { return g_command_line; }
+
+void set_command_line(int argc, char** argv) {
+  g_command_line.assign(argv, argv + argc);
+}
+
+}  // namespace pushlab
+
+int main(int argc, char** argv) {
+  using namespace pushlab;
+  set_command_line(argc, argv);
+  spdlog::set_default_logger(spdlog::stderr_color_st("pushlab"));
+  spdlog::set_pattern("pushlab: %^%l%$: %v");
+
+  CLI::App app{"pushlab: analysis of push-and-support in-hand manipulation "
+               "sessions"};
+  app.set_version_flag("--version", std::string("pushlab ") + kVersion + " (" +
+                                        kGitRevision + ")");
+  app.require_subcommand(1);
+  std::function<int()> run;
+  std::vector<std::function<int()>> runners(command_table().size());
+  for (size_t i = 0; i < command_table().size(); ++i) {
+    const CommandSpec& spec = command_table()[i];
+    CLI::App* sub = app.add_subcommand(spec.name, spec.summary);
+    runners[i] = spec.setup(*sub);
+    sub->final_callback([&run, &runners, i] { run = runners[i]; });
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pushlab: error: %s\n", e.what());
+    return 2;
+  }
+  try {
+    return run ? run() : 2;
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "pushlab: error: %s\n", e.what());
+    return 2;
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "pushlab: error: %s\n", e.what());
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "pushlab: error: out of memory\n");
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pushlab: error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,22 @@
+add_library(pushlab_io
+  biotac_reader.cc
+  camera_reader.cc
+  camera_writer.cc
+  csv_reader.cc
+  csv_writer.cc
+  input_error.cc
+  output_dir.cc
+  provenance.cc
+  push_log_reader.cc
+  session.cc
+  session_manifest_reader.cc
+  session_manifest_writer.cc
+  sha256.cc
+  video_source.cc
+)
+target_include_directories(pushlab_io PUBLIC
+  ${PROJECT_SOURCE_DIR}/lib ${PROJECT_BINARY_DIR}/generated)
+target_link_libraries(pushlab_io
+  PUBLIC opencv_core opencv_imgcodecs opencv_videoio opencv_imgproc
+         nlohmann_json::nlohmann_json fmt::fmt
+  PRIVATE yaml-cpp OpenSSL::Crypto)

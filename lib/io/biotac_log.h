@@ -1,0 +1,34 @@
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace pushlab {
+
+// The tactile log on the BioTac clock (clock_offset_s not yet applied).
+struct BiotacLog {
+  std::string file;
+  std::vector<double> t;  // seconds, strictly increasing
+  // PDC per finger ("th", "ff", ...), same length as t.
+  std::map<std::string, std::vector<double>> pdc;
+  // Every other numeric column, carried (e.g. "ff_pac3", "th_e7").
+  std::map<std::string, std::vector<double>> extra;
+  bool ros_form = false;  // read from `rostopic echo -p` output
+
+  double median_interval() const;
+  // Gaps: intervals longer than `factor` x the median interval.
+  struct Gap {
+    double t_from;
+    double t_to;
+  };
+  std::vector<Gap> gaps(double min_gap_s = 0.1) const;
+};
+
+// Reads biotac.csv in the native or the ROS form. `ros_fingers` is the order
+// of tactiles[k] (session.yaml biotac.fingers). `push_finger` must be present.
+BiotacLog read_biotac_log(const std::string& path,
+                          const std::vector<std::string>& ros_fingers,
+                          const std::string& push_finger);
+
+}  // namespace pushlab

@@ -1,0 +1,46 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace pushlab {
+
+// A CSV file read strictly: every row has as many cells as the header, and
+// each row remembers its line number so that errors can name it.
+struct CsvTable {
+  std::string file;  // path as given, for messages
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::vector<long> line_numbers;  // 1-based line of each row
+
+  // Index of a column by name, or -1.
+  int column(const std::string& name) const;
+  // Index of a required column; throws InputError naming the file otherwise.
+  int require_column(const std::string& name) const;
+
+  // The cell as a finite number; throws InputError naming file, line and
+  // column for an empty cell, text, nan or inf.
+  double number(size_t row, int column) const;
+  // An empty cell is a missing value; anything else must be a finite number.
+  std::optional<double> optional_number(size_t row, int column) const;
+  // An integer-valued cell (e.g. push_id).
+  long long integer(size_t row, int column) const;
+};
+
+struct CsvReadOptions {
+  bool allow_comments = true;  // lines starting with '#' are skipped
+};
+
+// Reads and splits a CSV file (RFC 4180 quoting, LF or CRLF). Throws
+// InputError for a missing or empty file, a header-only file is allowed.
+CsvTable read_csv(const std::string& path, const CsvReadOptions& options = {});
+// The same from text already in memory; `file` names it in messages.
+CsvTable parse_csv(const std::string& text, const std::string& file,
+                   const CsvReadOptions& options = {});
+
+// Strict number parsing shared by the readers: the whole string must be a
+// finite decimal number.
+std::optional<double> parse_finite_double(const std::string& text);
+
+}  // namespace pushlab

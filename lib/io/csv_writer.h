@@ -1,0 +1,38 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace pushlab {
+
+// "%.9g": enough digits to round-trip the values pushlab writes; the same
+// value always gives the same bytes.
+std::string format_number(double value);
+// Empty for a missing value: missing data never becomes zero.
+std::string format_number(const std::optional<double>& value);
+// Quotes a cell when it holds a separator, a quote or a line break.
+std::string csv_escape(const std::string& cell);
+
+// Builds CSV text in memory; written to disk in one piece by the caller.
+class CsvWriter {
+ public:
+  explicit CsvWriter(const std::vector<std::string>& header);
+
+  CsvWriter& cell(const std::string& text);
+  CsvWriter& cell(double value);
+  CsvWriter& cell(const std::optional<double>& value);
+  CsvWriter& cell(long long value);
+  CsvWriter& cell(int value) { return cell(static_cast<long long>(value)); }
+  void end_row();
+
+  const std::string& text() const { return text_; }
+
+ private:
+  void separator();
+  std::string text_;
+  size_t columns_ = 0;
+  size_t in_row_ = 0;
+};
+
+}  // namespace pushlab

@@ -1,0 +1,33 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace pushlab {
+
+// One action pair of pushes.csv: forward push from t_start, then move back.
+struct PushCommand {
+  long long push_id = 0;
+  double t_start = 0;
+  double theta_deg = 0;
+  double alpha_deg = 0;
+  double distance_mm = 0;
+  long long sequence = 0;
+  std::optional<long long> repeat;
+  std::string label;
+  std::optional<double> spring_disp_mm;
+  std::vector<std::string> carried;  // values of PushLog::carried_columns
+  long line = 0;                     // line in pushes.csv, for messages
+};
+
+struct PushLog {
+  std::string file;
+  std::vector<std::string> carried_columns;  // every non-standard column
+  std::vector<PushCommand> pushes;           // in file order
+};
+
+// Reads pushes.csv strictly (unique push_id, finite numbers).
+PushLog read_push_log(const std::string& path);
+
+}  // namespace pushlab

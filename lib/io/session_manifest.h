@@ -1,0 +1,74 @@
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace pushlab {
+
+// session.yaml (session-format.md, version 1). Paths are as written in the
+// manifest, relative to the session directory.
+struct SessionManifest {
+  int format_version = 1;
+  std::string name;
+  std::string experiment;    // repeatability | multi-distance | ...
+  std::string manipulation;  // yaw | pitch
+  std::string support_model;  // single | hybrid | enhanced | virtual-frame
+  std::string push_finger;    // th ff mf rf lf
+  std::array<double, 3> expected_axis{0, 0, -1};
+  std::string camera = "camera.yaml";
+
+  struct Video {
+    std::string file = "video.mp4";
+    std::optional<std::string> timestamps;
+    double fps = 30;
+    double start_time = 0;
+  } video;
+
+  struct Tag {
+    std::string family = "tag36h11";
+    int id = 0;
+    double size_m = 0.04;
+    std::array<double, 3> object_offset_m{0, 0, 0};
+  } tag;
+
+  struct Biotac {
+    std::string file = "biotac.csv";
+    double clock_offset_s = 0;
+    std::vector<std::string> fingers{"ff", "mf", "rf", "lf", "th"};
+  } biotac;
+
+  std::string pushes = "pushes.csv";
+
+  struct Timing {
+    std::array<double, 2> baseline_s{-0.3, 0.0};
+    std::array<double, 4> samples_s{0.0, 1.7, 3.5, 7.0};
+    std::array<double, 2> window_s{0.0, 7.0};
+  } timing;
+
+  std::string notes_yaml;  // the free-form `notes:` node, re-emitted as YAML
+};
+
+inline const std::vector<std::string>& experiment_types() {
+  static const std::vector<std::string> types{
+      "repeatability",    "multi-distance",  "multi-direction",
+      "density",          "hybrid-direction", "hybrid-distance",
+      "robustness",       "enhanced",        "virtual-frame",
+      "other"};
+  return types;
+}
+
+inline const std::vector<std::string>& finger_names() {
+  static const std::vector<std::string> fingers{"th", "ff", "mf", "rf", "lf"};
+  return fingers;
+}
+
+// Reads SESSION_DIR/session.yaml strictly: unknown or misspelt keys, wrong
+// types and out-of-range values throw InputError naming file and key.
+SessionManifest read_session_manifest(const std::string& session_dir);
+// Writes the manifest (every key explicit) to `path`.
+void write_session_manifest(const std::string& path,
+                            const SessionManifest& manifest);
+
+}  // namespace pushlab

@@ -1,0 +1,13 @@
+add_library(pushlab_synth
+  biotac_model.cc
+  motion_model.cc
+  protocol.cc
+  session_generator.cc
+  table_only.cc
+  tag_pattern.cc
+  tag_renderer.cc
+  truth_features.cc
+)
+target_link_libraries(pushlab_synth
+  PUBLIC pushlab_io Eigen3::Eigen opencv_core opencv_imgproc
+  PRIVATE PkgConfig::APRILTAG opencv_calib3d opencv_videoio TBB::tbb)

@@ -1,0 +1,18 @@
+include(GoogleTest)
+
+# One test executable per area; each test names the contract it checks.
+function(pushlab_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main ${PUSHLAB_TEST_LIBS})
+  target_compile_definitions(${name} PRIVATE
+    PUSHLAB_BINARY="$<TARGET_FILE:pushlab>"
+    PUSHLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    PUSHLAB_TEST_TMP="${PROJECT_BINARY_DIR}/test-tmp")
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  add_dependencies(${name} pushlab)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 900)
+endfunction()
+
+set(PUSHLAB_TEST_LIBS pushlab_io pushlab_synth)
+pushlab_test(io_test csv_test.cc)
