@@ -14,5 +14,10 @@ function(pushlab_test name)
                        PROPERTIES TIMEOUT 900)
 endfunction()
 
-set(PUSHLAB_TEST_LIBS pushlab_io pushlab_synth)
-pushlab_test(io_test csv_test.cc)
+set(PUSHLAB_TEST_LIBS pushlab_io pushlab_synth PkgConfig::APRILTAG
+    opencv_calib3d opencv_videoio Eigen3::Eigen)
+
+# Each area keeps its list of tests in its own file.
+include(io_tests.cmake)
+include(synth_tests.cmake)
+include(render_tests.cmake)

@@ -1,0 +1,1 @@
+pushlab_test(csv_test csv_test.cc)

@@ -1,0 +1,1 @@
+# tests of the tag renderer (lib/synth/tag_renderer)

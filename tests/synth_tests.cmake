@@ -1,0 +1,1 @@
+# tests of lib/synth (protocol, laws, signals, truth, whole sessions)
