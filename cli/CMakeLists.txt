@@ -6,4 +6,4 @@ add_executable(pushlab
 )
 target_include_directories(pushlab PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pushlab PRIVATE pushlab_io pushlab_synth CLI11::CLI11
-                      spdlog::spdlog fmt::fmt)
+                      spdlog::spdlog fmt::fmt TBB::tbb)

@@ -15,7 +15,8 @@ std::vector<std::string> g_command_line;
 }
 
 void add_common_options(CLI::App& sub, CommonOptions& options) {
-  sub.add_option("-j,--jobs", options.jobs, "Worker threads (default: all cores)")
+  sub.add_option("-j,--jobs", options.jobs,
+                 "Worker threads (default: all cores)")
       ->check(CLI::NonNegativeNumber);
   sub.add_flag("-q,--quiet", options.quiet, "Only errors on stderr");
   sub.add_flag("-v,--verbose", options.verbose, "More detail on stderr");
@@ -46,8 +47,9 @@ int main(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_st("pushlab"));
   spdlog::set_pattern("pushlab: %^%l%$: %v");
 
-  CLI::App app{"pushlab: analysis of push-and-support in-hand manipulation "
-               "sessions"};
+  CLI::App app{
+      "pushlab: analysis of push-and-support in-hand manipulation "
+      "sessions"};
   app.set_version_flag("--version", std::string("pushlab ") + kVersion + " (" +
                                         kGitRevision + ")");
   app.require_subcommand(1);

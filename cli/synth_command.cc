@@ -1,8 +1,141 @@
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+#include <tbb/global_control.h>
+
+#include <memory>
+
 #include "command.h"
+#include "io/input_error.h"
+#include "io/output_dir.h"
+#include "io/provenance.h"
+#include "io/session_manifest.h"
+#include "synth/session_generator.h"
 
 namespace pushlab {
-// placeholder until implemented
-std::function<int()> setup_synth_command(CLI::App& sub) {
-  return [] { return 2; };
+namespace {
+
+struct SynthArgs {
+  SynthOptions synth;
+  std::string out;
+  std::string resolution = "640x480";
+  std::string timestamps = "regular";
+  bool table_only = false;
+  bool no_distractor = false;
+  CommonOptions common;
+};
+
+void parse_resolution(const std::string& text, SynthOptions& o) {
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 ||
+      (x != 'x' && x != 'X')) {
+    throw UsageError(fmt::format("--resolution: expected WxH, got '{}'", text));
+  }
+  o.width = w;
+  o.height = h;
 }
+
+int run_synth(SynthArgs& a) {
+  parse_resolution(a.resolution, a.synth);
+  a.synth.irregular_timestamps = a.timestamps == "irregular";
+  a.synth.distractor = !a.no_distractor;
+  a.synth.progress = !a.common.quiet;
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism,
+                              resolved_jobs(a.common));
+  Provenance provenance("synth", command_line());
+  const SynthOptions& o = a.synth;
+  provenance.set_option("experiment", o.experiment);
+  provenance.set_option("manipulation", o.manipulation);
+  provenance.set_option("seed", o.seed);
+  provenance.set_option("resolution", fmt::format("{}x{}", o.width, o.height));
+  provenance.set_option("fps", o.fps);
+  provenance.set_option("noise", o.noise);
+  provenance.set_option("occlusion", o.occlusion);
+  provenance.set_option("variation", o.variation);
+  provenance.set_option("duration_scale", o.duration_scale);
+  provenance.set_option("table_only", a.table_only);
+  provenance.set_option("video", o.video);
+  provenance.set_option("timestamps", a.timestamps);
+  provenance.set_option("distortion", o.distortion);
+  provenance.set_option("camera_form", o.camera_form);
+  provenance.set_option("biotac_form", o.biotac_form);
+  provenance.set_option("clock_offset_s", o.clock_offset_s);
+  provenance.set_option("tag_id", o.tag_id);
+  provenance.set_option("distractor", o.distractor);
+
+  OutputDir out(a.out);
+  if (a.table_only) {
+    generate_table(o, out);
+  } else {
+    generate_session(o, out);
+  }
+  out.write_text("provenance.json", provenance.dump());
+  out.commit();
+  if (!a.common.quiet) {
+    spdlog::info("wrote {} session to {}", o.experiment, a.out);
+  }
+  return 0;
+}
+
+}  // namespace
+
+std::function<int()> setup_synth_command(CLI::App& sub) {
+  auto a = std::make_shared<SynthArgs>();
+  sub.add_option("experiment", a->synth.experiment,
+                 "Experiment type of session-format.md")
+      ->required()
+      ->check(CLI::IsMember(experiment_types()));
+  sub.add_option("-o,--out", a->out, "Session directory to write")->required();
+  sub.add_option("--seed", a->synth.seed, "Random seed")->capture_default_str();
+  sub.add_option("--manipulation", a->synth.manipulation,
+                 "yaw or pitch (default: the experiment's, as in the thesis)")
+      ->check(CLI::IsMember({"yaw", "pitch"}));
+  sub.add_option("--resolution", a->resolution, "Camera frame size WxH")
+      ->capture_default_str();
+  sub.add_option("--fps", a->synth.fps, "Video frame rate")
+      ->capture_default_str();
+  sub.add_option("--noise", a->synth.noise,
+                 "Scale of sensor noise (PDC, image); 0 = noise-free")
+      ->capture_default_str();
+  sub.add_option("--occlusion", a->synth.occlusion,
+                 "How often fingers cover the tag (1 = about once per 40 s)")
+      ->capture_default_str();
+  sub.add_option("--variation", a->synth.variation,
+                 "Scale of push-to-push variation of the laws")
+      ->capture_default_str();
+  sub.add_option("--duration-scale", a->synth.duration_scale,
+                 "Scale of each action pair's timing (short test sessions)")
+      ->capture_default_str();
+  sub.add_flag("--table-only", a->table_only,
+               "Write only pushes.csv in the extract output format");
+  sub.add_option("--video", a->synth.video, "mp4 (H.264), avi (MJPG) or frames")
+      ->check(CLI::IsMember({"mp4", "avi", "frames"}))
+      ->capture_default_str();
+  sub.add_option("--timestamps", a->timestamps,
+                 "regular (from fps) or irregular (video_timestamps.csv)")
+      ->check(CLI::IsMember({"regular", "irregular"}))
+      ->capture_default_str();
+  sub.add_option("--distortion", a->synth.distortion,
+                 "Lens distortion: auto (by seed), on or off")
+      ->check(CLI::IsMember({"auto", "on", "off"}))
+      ->capture_default_str();
+  sub.add_option("--camera-form", a->synth.camera_form,
+                 "camera.yaml form: opencv or ros")
+      ->check(CLI::IsMember({"opencv", "ros"}))
+      ->capture_default_str();
+  sub.add_option("--biotac-form", a->synth.biotac_form,
+                 "biotac.csv form: native or ros (rostopic echo -p)")
+      ->check(CLI::IsMember({"native", "ros"}))
+      ->capture_default_str();
+  sub.add_option("--clock-offset", a->synth.clock_offset_s,
+                 "BioTac clock offset to the session clock, s")
+      ->capture_default_str();
+  sub.add_option("--tag-id", a->synth.tag_id, "The object's tag36h11 id")
+      ->capture_default_str();
+  sub.add_flag("--no-distractor", a->no_distractor,
+               "Leave out the second tag of another id");
+  add_common_options(sub, a->common);
+  return [a] { return run_synth(*a); };
+}
+
 }  // namespace pushlab

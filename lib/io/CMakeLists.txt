@@ -6,6 +6,7 @@ add_library(pushlab_io
   csv_writer.cc
   input_error.cc
   output_dir.cc
+  progress.cc
   provenance.cc
   push_log_reader.cc
   session.cc

@@ -6,8 +6,9 @@ add_library(pushlab_synth
   table_only.cc
   tag_pattern.cc
   tag_renderer.cc
+  timeline.cc
   truth_features.cc
 )
 target_link_libraries(pushlab_synth
   PUBLIC pushlab_io Eigen3::Eigen opencv_core opencv_imgproc
-  PRIVATE PkgConfig::APRILTAG opencv_calib3d opencv_videoio TBB::tbb)
+  PRIVATE PkgConfig::APRILTAG opencv_calib3d opencv_videoio TBB::tbb spdlog::spdlog)

@@ -1,1 +1,100 @@
-// placeholder until implemented
+#include <fmt/format.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <random>
+
+#include "io/csv_writer.h"
+#include "io/input_error.h"
+#include "io/push_table.h"
+#include "synth/protocol.h"
+#include "synth/session_generator.h"
+#include "synth/timeline.h"
+#include "synth/truth_features.h"
+
+namespace pushlab {
+
+void generate_table(const SynthOptions& o, OutputDir& out) {
+  if (!(o.noise >= 0 && o.noise <= 10) ||
+      !(o.variation >= 0 && o.variation <= 10)) {
+    throw UsageError("--noise and --variation: expected 0..10");
+  }
+  if (!(o.duration_scale >= 0.1 && o.duration_scale <= 2)) {
+    throw UsageError(fmt::format("--duration-scale: expected 0.1..2, got {}",
+                                 o.duration_scale));
+  }
+  Protocol protocol;
+  try {
+    protocol = make_protocol(o.experiment, o.manipulation);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  // The same draws as a full session of this seed: the same pushes and the
+  // same outcomes, only without signals and video.
+  std::mt19937_64 rng(o.seed);
+  const Timeline timeline(protocol, o.duration_scale, o.variation, rng);
+  std::mt19937_64 measurement_rng(o.seed ^ 0x5DEECE66DULL);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const Eigen::Vector3d axis(protocol.expected_axis[0],
+                             protocol.expected_axis[1],
+                             protocol.expected_axis[2]);
+  const std::string session =
+      fmt::format("{}-{}-s{}", o.experiment, protocol.manipulation, o.seed);
+  const bool has_spring = !protocol.spring_finger.empty();
+
+  std::vector<std::string> header = push_table_columns();
+  header.insert(header.end(), {"repeat", "label"});
+  if (has_spring) header.push_back("spring_disp_mm");
+  CsvWriter w(header);
+  constexpr double kDeg = 180.0 / M_PI;
+  for (const auto& p : timeline.pushes()) {
+    const PushOutcome& r = p.outcome;
+    // What extraction would measure: the features of the drawn push plus
+    // measurement noise of the size extraction reaches (issue 3 targets).
+    const double n = o.noise;
+    const double pk1 = r.pk1 + 0.2 * n * normal(measurement_rng);
+    const double pk2 = r.pk2 + 0.2 * n * normal(measurement_rng);
+    const double pk4 = r.pk4 + 0.3 * n * normal(measurement_rng);
+    const double b = 1.7 * r.pk1 + 1.8 * r.pk2;
+    const double pk3 = (r.pk4 - b) / 3.5 + 0.1 * n * normal(measurement_rng);
+    Eigen::Vector3d vr = r.rotation_vector;
+    vr += Eigen::Vector3d(0.004 * normal(measurement_rng),
+                          0.004 * normal(measurement_rng),
+                          0.0005 * normal(measurement_rng)) *
+          n;
+    const Eigen::Vector3d tb = tait_bryan_zyx(rotation_from_vector(vr)) * kDeg;
+    const double trans =
+        r.translation_mm.norm() + 0.05 * n * normal(measurement_rng);
+    w.cell(session)
+        .cell(p.push_id)
+        .cell(static_cast<long long>(p.plan.sequence))
+        .cell(p.plan.theta_deg)
+        .cell(p.plan.alpha_deg)
+        .cell(p.plan.distance_mm)
+        .cell(p.t_start)
+        .cell(pk1)
+        .cell(pk2)
+        .cell(pk3)
+        .cell(pk4)
+        .cell(vr.x())
+        .cell(vr.y())
+        .cell(vr.z())
+        .cell(vr.norm() * kDeg)
+        .cell(vr.dot(axis) * kDeg)
+        .cell(tb[0])
+        .cell(tb[1])
+        .cell(tb[2])
+        .cell(std::max(0.0, trans))
+        .cell(1.0)
+        .cell(1)
+        .cell(1)
+        .cell(static_cast<long long>(r.slip))
+        .cell(static_cast<long long>(p.plan.repeat))
+        .cell(p.plan.label);
+    if (has_spring) w.cell(std::round(r.spring_disp_mm * 1000) / 1000);
+    w.end_row();
+  }
+  out.write_text("pushes.csv", w.text());
+}
+
+}  // namespace pushlab

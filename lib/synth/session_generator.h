@@ -1,0 +1,43 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "io/output_dir.h"
+
+namespace pushlab {
+
+// Options of `pushlab synth` (cli.md) plus the forms a real lab may record
+// in, so that every reader path can be exercised by generated sessions.
+struct SynthOptions {
+  std::string experiment;
+  std::string manipulation;  // empty: the experiment's default
+  uint64_t seed = 1;
+  int width = 640;
+  int height = 480;
+  double fps = 30;
+  double noise = 1;                 // scales sensor noise (PDC and image)
+  double occlusion = 1;             // scales how often fingers cover the tag
+  double variation = 1;             // scales push-to-push variation of the laws
+  double duration_scale = 1;        // scales each action pair's timing
+  std::string distortion = "auto";  // auto (by seed) | on | off
+  std::string video = "mp4";        // mp4 (H.264) | avi (MJPG) | frames
+  bool irregular_timestamps = false;   // writes video_timestamps.csv
+  std::string camera_form = "opencv";  // opencv | ros
+  std::string biotac_form = "native";  // native | ros
+  double clock_offset_s = 0.0;
+  int tag_id = 7;
+  double tag_size_m = 0.040;
+  bool distractor = true;
+  bool progress = true;
+};
+
+// Writes a generated session (session.yaml, camera.yaml, video, biotac.csv,
+// pushes.csv, truth/) into `out`. Throws UsageError for bad options.
+void generate_session(const SynthOptions& options, OutputDir& out);
+
+// --table-only: a pushes.csv in the extract output format, features drawn
+// from the same laws and variation, without signals or video.
+void generate_table(const SynthOptions& options, OutputDir& out);
+
+}  // namespace pushlab
