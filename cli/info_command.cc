@@ -1,8 +1,171 @@
+// pushlab info SESSION: validates a session and prints what it holds.
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+
 #include "command.h"
+#include "io/session.h"
+
+namespace fs = std::filesystem;
 
 namespace pushlab {
-// placeholder until implemented
-std::function<int()> setup_info_command(CLI::App& sub) {
-  return [] { return 2; };
+namespace {
+
+std::string camera_form(const std::string& path) {
+  std::ifstream in(path);
+  std::string first;
+  std::getline(in, first);
+  return first.rfind("%YAML", 0) == 0 ? "OpenCV FileStorage"
+                                      : "ROS camera_info";
 }
+
+std::string join_numbers(const std::set<double>& values) {
+  std::string out;
+  for (double v : values)
+    out += (out.empty() ? "" : " ") + fmt::format("{:g}", v);
+  return out;
+}
+
+void print_session(const Session& s) {
+  const SessionManifest& m = s.manifest;
+  const VideoSummary& v = s.video;
+  fmt::print("session       {}  ({})\n", m.name, s.dir);
+  fmt::print("experiment    {}, manipulation {}, support {}, push finger {}\n",
+             m.experiment, m.manipulation, m.support_model, m.push_finger);
+  const double t0 =
+      std::min(v.t_first, s.biotac.t.front() + m.biotac.clock_offset_s);
+  const double t1 =
+      std::max(v.t_last, s.biotac.t.back() + m.biotac.clock_offset_s);
+  fmt::print(
+      "duration      {:.3f} s (session clock {:.3f} .. {:.3f} s; video "
+      "and BioTac both {:.3f} .. {:.3f} s)\n",
+      t1 - t0, t0, t1, s.t_begin, s.t_end);
+  fmt::print(
+      "video         {} ({}): {} frames{}, {}x{}, {:.3f} fps, {:.3f} "
+      ".. {:.3f} s\n",
+      m.video.file, v.image_dir ? "image directory" : "video file", v.frames,
+      v.broke_off
+          ? fmt::format(" of {} announced (broke off)", *v.frame_count_hint)
+          : "",
+      v.width, v.height, v.fps, v.t_first, v.t_last);
+  fmt::print("timestamps    {}\n",
+             v.timestamps.empty()
+                 ? fmt::format("from fps: t_i = {:g} + i / {:g}",
+                               m.video.start_time, m.video.fps)
+                 : fmt::format("from {}", *m.video.timestamps));
+  const std::string camera_path = (fs::path(s.dir) / m.camera).string();
+  fmt::print(
+      "camera        {} ({} form): {}x{}, fx {:.6g} fy {:.6g} cx "
+      "{:.6g} cy {:.6g}, {} distortion coefficients\n",
+      m.camera, camera_form(camera_path), s.camera.width, s.camera.height,
+      s.camera.fx(), s.camera.fy(), s.camera.cx(), s.camera.cy(),
+      s.camera.distortion.size());
+  fmt::print("tag           {} id {}, {:g} m\n", m.tag.family, m.tag.id,
+             m.tag.size_m);
+
+  const BiotacLog& b = s.biotac;
+  std::string fingers;
+  for (const auto& [finger, values] : b.pdc) {
+    fingers += (fingers.empty() ? "" : " ") + finger;
+  }
+  const double median = b.median_interval();
+  fmt::print(
+      "biotac        {} ({} form): {} samples, {:.3f} .. {:.3f} s on "
+      "the BioTac clock, offset {:g} s\n",
+      m.biotac.file, b.ros_form ? "rostopic -p" : "native", b.t.size(),
+      b.t.front(), b.t.back(), m.biotac.clock_offset_s);
+  fmt::print(
+      "              PDC of {}; {} other channels; {:.1f} Hz (median "
+      "interval {:.4f} s)\n",
+      fingers, b.extra.size(), median > 0 ? 1.0 / median : 0.0, median);
+  const auto gaps = b.gaps();
+  double largest = 0;
+  for (const auto& g : gaps) largest = std::max(largest, g.t_to - g.t_from);
+  if (gaps.empty()) {
+    fmt::print("              no gaps\n");
+  } else {
+    fmt::print("              {} gaps, largest {:.3f} s\n", gaps.size(),
+               largest);
+  }
+
+  const PushLog& p = s.pushes;
+  std::set<double> thetas, alphas;
+  std::map<double, int> per_distance;
+  std::set<long long> sequences;
+  std::set<std::pair<double, double>> directions;
+  for (const auto& push : p.pushes) {
+    thetas.insert(push.theta_deg);
+    alphas.insert(push.alpha_deg);
+    directions.insert({push.theta_deg, push.alpha_deg});
+    ++per_distance[push.distance_mm];
+    sequences.insert(push.sequence);
+  }
+  fmt::print(
+      "pushes        {}: {} pushes in {} sequences, {} directions "
+      "(theta, alpha)\n",
+      m.pushes, p.pushes.size(), sequences.size(), directions.size());
+  fmt::print("  theta_deg   {}\n", join_numbers(thetas));
+  fmt::print("  alpha_deg   {}\n", join_numbers(alphas));
+  std::string distances;
+  for (const auto& [d, n] : per_distance) {
+    distances +=
+        (distances.empty() ? "" : ", ") + fmt::format("{:g} mm x {}", d, n);
+  }
+  fmt::print("  distance    {}\n", distances);
+  if (!p.carried_columns.empty()) {
+    std::string carried;
+    for (const auto& c : p.carried_columns) {
+      carried += (carried.empty() ? "" : " ") + c;
+    }
+    fmt::print("  carried     {}\n", carried);
+  }
+
+  size_t partial = 0;
+  for (const auto& c : s.coverage) partial += c.fraction < 1.0;
+  fmt::print(
+      "coverage      push windows [{:g}, {:g}] s around t_start: {} of "
+      "{} fully covered\n",
+      std::min(m.timing.baseline_s[0], m.timing.window_s[0]),
+      std::max(m.timing.window_s[1], m.timing.samples_s[3]),
+      s.coverage.size() - partial, s.coverage.size());
+  for (const auto& c : s.coverage) {
+    if (c.fraction < 1.0) {
+      fmt::print(
+          "  push {} (line {}): window {:.3f} .. {:.3f} s only {:.0f}% "
+          "covered\n",
+          c.push_id, c.line, c.t_from, c.t_to, 100.0 * c.fraction);
+    }
+  }
+}
+
+}  // namespace
+
+std::function<int()> setup_info_command(CLI::App& sub) {
+  struct Options {
+    std::string session;
+    CommonOptions common;
+  };
+  auto options = std::make_shared<Options>();
+  sub.add_option("SESSION", options->session, "Session directory")->required();
+  add_common_options(sub, options->common);
+  return [options] {
+    const Session session = open_session(options->session);
+    for (const auto& warning : session.warnings) spdlog::warn("{}", warning);
+    for (const auto& c : session.coverage) {
+      if (c.fraction < 1.0) {
+        spdlog::warn("{}:{}: push {} window only {:.0f}% inside the recording",
+                     session.pushes.file, c.line, c.push_id,
+                     100.0 * c.fraction);
+      }
+    }
+    print_session(session);
+    return 0;
+  };
+}
+
 }  // namespace pushlab

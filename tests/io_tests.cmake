@@ -1,1 +1,5 @@
 pushlab_test(csv_test csv_test.cc)
+pushlab_test(io_manifest_test io_manifest_test.cc)
+pushlab_test(io_camera_test io_camera_test.cc)
+pushlab_test(io_biotac_test io_biotac_test.cc)
+pushlab_test(io_session_test io_session_test.cc)

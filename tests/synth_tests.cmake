@@ -1,1 +1,1 @@
-# tests of lib/synth (protocol, laws, signals, truth, whole sessions)
+pushlab_test(synth_protocol_test synth_protocol_test.cc)

@@ -1,1 +1,368 @@
-// placeholder until implemented
+// biotac.csv, native or `rostopic echo -p` form (session-format.md).
+//
+// Native: header `t,<finger>_pdc,...`; every column is numeric; `<finger>_pdc`
+// columns go to BiotacLog::pdc, all others to BiotacLog::extra.
+//
+// ROS: `rostopic echo -p /rh/tactile` of sr_robot_msgs/BiotacAll. The header
+// starts with `%time` (nanoseconds), then `field.header.seq`,
+// `field.header.stamp`, `field.header.frame_id` (ignored), then per tactile k
+// the Biotac fields as `field.tactiles<k>.<field>`. tactiles[k] is finger
+// ros_fingers[k]; tactiles beyond that list are ignored. rostopic -p flattens
+// every array of numbers into one column per element named `<field><i>`, i
+// from 0, using the lengths of the *first* message for the header. The three
+// historical layouts of the Biotac message therefore print as:
+//  (a) old message `int16 pac0, int16 pac1, ..., int16[19] electrodes`:
+//      columns `pac0`, `pac1` (scalars) and `electrodes0..electrodes18`;
+//  (b) fixed array `int16[22] pac`: columns `pac0..pac21`, electrodes as (a);
+//  (c) variable-length `int16[] pac` / `int16[] electrodes`: again one column
+//      per element, as many as the first message had. A later message with
+//      another length gives a row with another number of cells, which cannot
+//      be realigned; it is rejected naming the line. Other exporters (rosbag
+//      to CSV scripts writing Python's str(tuple)) print such an array as one
+//      cell `(1, 2, 3)` or `[1, 2, 3]`, quoted or not; a column
+//      `field.tactiles<k>.pac` / `.electrodes` holding such cells is accepted
+//      too, its length fixed by the first row.
+// All map to `<finger>_pac<i>` (i from 0) and `<finger>_e<i>` (i from 1, as
+// the native `<finger>_e1..e19`); `tdc`, `tac` become `<finger>_tdc` etc.
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "io/biotac_log.h"
+#include "io/csv_reader.h"
+#include "io/input_error.h"
+#include "io/session_manifest.h"
+
+namespace pushlab {
+namespace {
+
+bool is_finger(const std::string& name) {
+  const auto& f = finger_names();
+  return std::find(f.begin(), f.end(), name) != f.end();
+}
+
+std::string trim(const std::string& s) {
+  size_t b = 0, e = s.size();
+  while (b < e && (s[b] == ' ' || s[b] == '\t' || s[b] == '\r')) ++b;
+  while (e > b && (s[e - 1] == ' ' || s[e - 1] == '\t' || s[e - 1] == '\r')) {
+    --e;
+  }
+  return s.substr(b, e - b);
+}
+
+// Checks order and count; shared by both forms.
+void check_times(const std::string& file, const std::vector<double>& t,
+                 const std::vector<long>& lines) {
+  for (size_t i = 1; i < t.size(); ++i) {
+    if (!(t[i] > t[i - 1])) {
+      throw_at_line(
+          file, lines[i],
+          fmt::format("time {:.9g} s {} the previous sample's {:.9g} s (line "
+                      "{}); expected strictly increasing times",
+                      t[i], t[i] == t[i - 1] ? "repeats" : "goes back before",
+                      t[i - 1], lines[i - 1]));
+    }
+  }
+  if (t.size() < 2) {
+    throw_in_file(file,
+                  fmt::format("expected at least 2 samples, got {}", t.size()));
+  }
+}
+
+void check_push_finger(const BiotacLog& log, const std::string& push_finger,
+                       const std::string& column_hint) {
+  if (log.pdc.count(push_finger) == 0) {
+    std::string have;
+    for (const auto& [finger, values] : log.pdc) {
+      have += (have.empty() ? "" : ", ") + finger;
+    }
+    throw_in_file(
+        log.file,
+        fmt::format("missing column '{}' for push_finger {} "
+                    "(PDC columns present: {})",
+                    column_hint, push_finger, have.empty() ? "none" : have));
+  }
+}
+
+BiotacLog read_native(const CsvTable& table, const std::string& push_finger) {
+  BiotacLog log;
+  log.file = table.file;
+  const int t_col = table.require_column("t");
+  struct Target {
+    int column;
+    std::vector<double>* values;
+  };
+  std::vector<Target> targets;
+  for (size_t c = 0; c < table.header.size(); ++c) {
+    const std::string& name = table.header[c];
+    if (static_cast<int>(c) == t_col) continue;
+    const size_t us = name.find('_');
+    if (us != std::string::npos && name.substr(us) == "_pdc" &&
+        is_finger(name.substr(0, us))) {
+      targets.push_back({static_cast<int>(c), &log.pdc[name.substr(0, us)]});
+    } else {
+      targets.push_back({static_cast<int>(c), &log.extra[name]});
+    }
+  }
+  log.t.reserve(table.rows.size());
+  for (size_t r = 0; r < table.rows.size(); ++r) {
+    log.t.push_back(table.number(r, t_col));
+    for (const Target& target : targets) {
+      target.values->push_back(table.number(r, target.column));
+    }
+  }
+  check_times(log.file, log.t, table.line_numbers);
+  check_push_finger(log, push_finger, push_finger + "_pdc");
+  return log;
+}
+
+// Splits one ROS-export line: commas inside quotes or brackets do not split.
+std::vector<std::string> split_ros_line(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string cell;
+  bool quoted = false;
+  int depth = 0;
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        cell += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        cell += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == '(' || c == '[') {
+      ++depth;
+      cell += c;
+    } else if ((c == ')' || c == ']') && depth > 0) {
+      --depth;
+      cell += c;
+    } else if (c == ',' && depth == 0) {
+      cells.push_back(trim(cell));
+      cell.clear();
+    } else {
+      cell += c;
+    }
+  }
+  cells.push_back(trim(cell));
+  return cells;
+}
+
+// "%time" in nanoseconds to seconds, keeping the precision of the integer.
+std::optional<double> ns_to_seconds(const std::string& text) {
+  long long ns = 0;
+  const char* b = text.data();
+  const char* e = b + text.size();
+  auto [ptr, ec] = std::from_chars(b, e, ns);
+  if (ec == std::errc() && ptr == e) {
+    const long long sec = ns / 1000000000LL;
+    const long long rem = ns % 1000000000LL;
+    return static_cast<double>(sec) + static_cast<double>(rem) * 1e-9;
+  }
+  const auto value = parse_finite_double(text);
+  if (!value) return std::nullopt;
+  return *value * 1e-9;
+}
+
+BiotacLog read_ros(const std::string& text, const std::string& file,
+                   const std::vector<std::string>& ros_fingers,
+                   const std::string& push_finger) {
+  BiotacLog log;
+  log.file = file;
+  log.ros_form = true;
+
+  // One entry per used header column.
+  enum class Kind { kScalar, kList };
+  struct Column {
+    size_t index;
+    Kind kind;
+    std::string name;   // carried name, or list prefix ("ff_pac", "ff_e")
+    int list_base = 0;  // first element number for lists
+    bool pdc = false;
+    std::string finger;
+    long list_size = -1;
+  };
+  std::vector<Column> columns;
+  std::vector<std::string> header;
+  std::vector<long> lines;
+  std::string push_pdc_column;
+  const std::regex tactile_re(R"(field\.tactiles(\d+)\.(\w+))");
+  const std::regex indexed_re(R"((pac|electrodes)(\d+))");
+
+  std::istringstream in(text);
+  std::string line;
+  long line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line_no == 1 && line.compare(0, 3, "\xEF\xBB\xBF") == 0) {
+      line.erase(0, 3);
+    }
+    if (trim(line).empty() || line[0] == '#') continue;
+    std::vector<std::string> cells = split_ros_line(line);
+    if (header.empty()) {
+      header = cells;
+      header[0] = header[0].substr(1);  // "%time" -> "time"
+      for (size_t c = 1; c < header.size(); ++c) {
+        std::smatch m;
+        if (!std::regex_match(header[c], m, tactile_re)) continue;
+        const size_t k = std::stoul(m[1].str());
+        if (k >= ros_fingers.size()) continue;
+        const std::string& finger = ros_fingers[k];
+        const std::string field = m[2].str();
+        if (finger == push_finger && field == "pdc") {
+          push_pdc_column = header[c];
+        }
+        std::smatch im;
+        if (field == "pdc") {
+          columns.push_back({c, Kind::kScalar, finger, 0, true, finger});
+        } else if (field == "pac") {
+          columns.push_back(
+              {c, Kind::kList, finger + "_pac", 0, false, finger});
+        } else if (field == "electrodes") {
+          columns.push_back({c, Kind::kList, finger + "_e", 1, false, finger});
+        } else if (std::regex_match(field, im, indexed_re)) {
+          const int i = std::stoi(im[2].str());
+          const std::string name = im[1].str() == "pac"
+                                       ? fmt::format("{}_pac{}", finger, i)
+                                       : fmt::format("{}_e{}", finger, i + 1);
+          columns.push_back({c, Kind::kScalar, name, 0, false, finger});
+        } else {
+          columns.push_back(
+              {c, Kind::kScalar, finger + "_" + field, 0, false, finger});
+        }
+      }
+      continue;
+    }
+    if (cells.size() != header.size()) {
+      throw_at_line(
+          file, line_no,
+          fmt::format("expected {} cells as in the header, got {} (rostopic "
+                      "-p names array columns after the first message: a "
+                      "variable-length pac/electrodes array changed length?)",
+                      header.size(), cells.size()));
+    }
+    const auto t = ns_to_seconds(cells[0]);
+    if (!t) {
+      throw_at_line(file, line_no,
+                    fmt::format("column '%time': expected integer "
+                                "nanoseconds, got '{}'",
+                                cells[0]));
+    }
+    log.t.push_back(*t);
+    lines.push_back(line_no);
+    for (Column& col : columns) {
+      const std::string& cell = cells[col.index];
+      const auto bad = [&](const std::string& what) {
+        throw_at_line(file, line_no,
+                      fmt::format("column '{}': expected {}, got '{}'",
+                                  header[col.index], what, cell));
+      };
+      if (col.kind == Kind::kScalar) {
+        const auto v = parse_finite_double(cell);
+        if (!v) bad("a finite number");
+        (col.pdc ? log.pdc[col.name] : log.extra[col.name]).push_back(*v);
+        continue;
+      }
+      // A list cell: "(1, 2, 3)" or "[1, 2, 3]".
+      if (cell.size() < 2 || !((cell.front() == '(' && cell.back() == ')') ||
+                               (cell.front() == '[' && cell.back() == ']'))) {
+        bad("a list of numbers such as (1, 2, 3)");
+      }
+      std::vector<double> values;
+      const std::string inner = trim(cell.substr(1, cell.size() - 2));
+      if (!inner.empty()) {
+        std::stringstream items(inner);
+        std::string item;
+        while (std::getline(items, item, ',')) {
+          const auto v = parse_finite_double(item);
+          if (!v) bad("a list of finite numbers");
+          values.push_back(*v);
+        }
+      }
+      if (col.list_size < 0) col.list_size = static_cast<long>(values.size());
+      if (static_cast<long>(values.size()) != col.list_size) {
+        bad(fmt::format("{} values as in the first sample", col.list_size));
+      }
+      for (size_t i = 0; i < values.size(); ++i) {
+        log.extra[fmt::format("{}{}", col.name, col.list_base + i)].push_back(
+            values[i]);
+      }
+    }
+  }
+  if (header.empty()) {
+    throw_in_file(file, "empty file: expected a header line");
+  }
+  check_times(file, log.t, lines);
+  if (push_pdc_column.empty()) {
+    const auto it =
+        std::find(ros_fingers.begin(), ros_fingers.end(), push_finger);
+    push_pdc_column =
+        it == ros_fingers.end()
+            ? push_finger + "_pdc (not in biotac.fingers)"
+            : fmt::format("field.tactiles{}.pdc",
+                          static_cast<int>(it - ros_fingers.begin()));
+  }
+  check_push_finger(log, push_finger, push_pdc_column);
+  return log;
+}
+
+}  // namespace
+
+BiotacLog read_biotac_log(const std::string& path,
+                          const std::vector<std::string>& ros_fingers,
+                          const std::string& push_finger) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw_in_file(path, "cannot open file");
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  // The first line that is not a comment or blank tells the form.
+  size_t pos = text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
+  while (pos < text.size()) {
+    const size_t eol = text.find('\n', pos);
+    const std::string line =
+        trim(text.substr(pos, eol == std::string::npos ? eol : eol - pos));
+    if (!line.empty() && line[0] != '#') break;
+    pos = eol == std::string::npos ? text.size() : eol + 1;
+  }
+  if (text.compare(pos, 5, "%time") == 0) {
+    return read_ros(text, path, ros_fingers, push_finger);
+  }
+  return read_native(parse_csv(text, path), push_finger);
+}
+
+double BiotacLog::median_interval() const {
+  if (t.size() < 2) return 0;
+  std::vector<double> dt(t.size() - 1);
+  for (size_t i = 1; i < t.size(); ++i) dt[i - 1] = t[i] - t[i - 1];
+  const size_t mid = dt.size() / 2;
+  std::nth_element(dt.begin(), dt.begin() + mid, dt.end());
+  if (dt.size() % 2 == 1) return dt[mid];
+  const double upper = dt[mid];
+  const double lower = *std::max_element(dt.begin(), dt.begin() + mid);
+  return 0.5 * (lower + upper);
+}
+
+// A gap is an interval longer than min_gap_s and than twice the median
+// interval, so that a slow but regular log does not count every interval.
+std::vector<BiotacLog::Gap> BiotacLog::gaps(double min_gap_s) const {
+  std::vector<Gap> out;
+  const double threshold = std::max(min_gap_s, 2.0 * median_interval());
+  for (size_t i = 1; i < t.size(); ++i) {
+    if (t[i] - t[i - 1] > threshold) out.push_back({t[i - 1], t[i]});
+  }
+  return out;
+}
+
+}  // namespace pushlab

@@ -68,8 +68,8 @@ CsvWriter& CsvWriter::cell(long long value) {
 
 void CsvWriter::end_row() {
   if (in_row_ != columns_) {
-    throw std::logic_error(fmt::format("CSV row has {} cells, header has {}",
-                                       in_row_, columns_));
+    throw std::logic_error(
+        fmt::format("CSV row has {} cells, header has {}", in_row_, columns_));
   }
   text_ += '\n';
   in_row_ = 0;

@@ -14,9 +14,8 @@ Provenance::Provenance(std::string command, std::vector<std::string> argv)
 
 void Provenance::add_input(const std::string& path) {
   const FileDigest digest = digest_file(path);
-  inputs_.push_back({{"path", path},
-                     {"size", digest.size},
-                     {"sha256", digest.sha256}});
+  inputs_.push_back(
+      {{"path", path}, {"size", digest.size}, {"sha256", digest.sha256}});
 }
 
 void Provenance::set_option(const std::string& key, nlohmann::json value) {
@@ -37,9 +36,9 @@ std::string Provenance::input_key() const {
 }
 
 nlohmann::json Provenance::to_json() const {
-  const double wall_s = std::chrono::duration<double>(
-                            std::chrono::steady_clock::now() - start_)
-                            .count();
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_)
+          .count();
   nlohmann::json j;
   j["pushlab_version"] = kVersion;
   j["git_revision"] = kGitRevision;

@@ -1,1 +1,82 @@
-// placeholder until implemented
+// pushes.csv (session-format.md): required push_id, t_start, theta_deg,
+// alpha_deg, distance_mm; optional sequence (default 0), repeat (integer,
+// empty = none), label (text), spring_disp_mm (number, empty = none). Every
+// other column is carried as text, in file order.
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <map>
+
+#include "io/csv_reader.h"
+#include "io/input_error.h"
+#include "io/push_log.h"
+
+namespace pushlab {
+
+PushLog read_push_log(const std::string& path) {
+  const CsvTable table = read_csv(path);
+  PushLog log;
+  log.file = path;
+  const int id_col = table.require_column("push_id");
+  const int t_col = table.require_column("t_start");
+  const int theta_col = table.require_column("theta_deg");
+  const int alpha_col = table.require_column("alpha_deg");
+  const int distance_col = table.require_column("distance_mm");
+  const int sequence_col = table.column("sequence");
+  const int repeat_col = table.column("repeat");
+  const int label_col = table.column("label");
+  const int spring_col = table.column("spring_disp_mm");
+  const std::vector<int> standard{id_col,     t_col,        theta_col,
+                                  alpha_col,  distance_col, sequence_col,
+                                  repeat_col, label_col,    spring_col};
+  std::vector<int> carried;
+  for (size_t c = 0; c < table.header.size(); ++c) {
+    if (std::find(standard.begin(), standard.end(), static_cast<int>(c)) ==
+        standard.end()) {
+      carried.push_back(static_cast<int>(c));
+      log.carried_columns.push_back(table.header[c]);
+    }
+  }
+
+  std::map<long long, long> first_line;  // push_id -> line
+  for (size_t r = 0; r < table.rows.size(); ++r) {
+    PushCommand push;
+    push.line = table.line_numbers[r];
+    push.push_id = table.integer(r, id_col);
+    const auto [it, fresh] = first_line.emplace(push.push_id, push.line);
+    if (!fresh) {
+      throw_at_line(path, push.line,
+                    fmt::format("duplicate push_id {} (first on line {}); "
+                                "expected unique push ids",
+                                push.push_id, it->second));
+    }
+    push.t_start = table.number(r, t_col);
+    push.theta_deg = table.number(r, theta_col);
+    push.alpha_deg = table.number(r, alpha_col);
+    push.distance_mm = table.number(r, distance_col);
+    if (!(push.distance_mm > 0)) {
+      throw_at_line(path, push.line,
+                    fmt::format("column 'distance_mm': expected a positive "
+                                "push distance, got '{}'",
+                                table.rows[r][distance_col]));
+    }
+    if (sequence_col >= 0) push.sequence = table.integer(r, sequence_col);
+    if (repeat_col >= 0 && table.optional_number(r, repeat_col)) {
+      push.repeat = table.integer(r, repeat_col);
+    }
+    if (label_col >= 0) push.label = table.rows[r][label_col];
+    if (spring_col >= 0)
+      push.spring_disp_mm = table.optional_number(r, spring_col);
+    for (int c : carried) push.carried.push_back(table.rows[r][c]);
+    log.pushes.push_back(std::move(push));
+  }
+  if (log.pushes.empty()) {
+    throw_in_file(path,
+                  "no pushes: expected at least one row after the "
+                  "header");
+  }
+  return log;
+}
+
+}  // namespace pushlab

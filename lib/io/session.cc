@@ -1,1 +1,136 @@
-// placeholder until implemented
+#include "io/session.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <filesystem>
+
+#include "io/input_error.h"
+#include "io/video_source.h"
+
+namespace fs = std::filesystem;
+
+namespace pushlab {
+namespace {
+
+// A file the manifest names must exist; the message says which key named it.
+std::string session_file(const std::string& dir, const std::string& relative,
+                         const std::string& key) {
+  const std::string path = (fs::path(dir) / relative).string();
+  std::error_code ec;
+  if (!fs::exists(path, ec)) {
+    throw_in_file(path, fmt::format("not found (named by session.yaml key "
+                                    "'{}')",
+                                    key));
+  }
+  return path;
+}
+
+}  // namespace
+
+Session open_session(const std::string& dir,
+                     const SessionOpenOptions& options) {
+  Session s;
+  s.dir = dir;
+  s.manifest = read_session_manifest(dir);
+  const SessionManifest& m = s.manifest;
+
+  const std::string camera_path = session_file(dir, m.camera, "camera");
+  s.camera = read_camera_model(camera_path);
+  s.pushes = read_push_log(session_file(dir, m.pushes, "pushes"));
+  s.biotac = read_biotac_log(session_file(dir, m.biotac.file, "biotac.file"),
+                             m.biotac.fingers, m.push_finger);
+
+  // The constructor decodes the first frame, which gives the frame size.
+  VideoSourceOptions video_options;
+  video_options.decode = false;
+  VideoSource video(dir, m, video_options);
+  VideoSummary& v = s.video;
+  v.path = video.path();
+  v.image_dir = video.is_image_dir();
+  v.timestamps = video.timestamps_path();
+  v.width = video.width();
+  v.height = video.height();
+  v.frame_count_hint = video.frame_count_hint();
+  if (s.camera.width != v.width || s.camera.height != v.height) {
+    throw_at_key(
+        camera_path, s.camera.width != v.width ? "image_width" : "image_height",
+        fmt::format("calibrated image size {}x{} differs from the video frame "
+                    "size {}x{} ({}); expected the calibration of this camera "
+                    "mode",
+                    s.camera.width, s.camera.height, v.width, v.height,
+                    v.path));
+  }
+
+  if (options.scan_video) {
+    Frame frame;
+    while (video.read(frame)) {
+      if (frame.index == 0) v.t_first = frame.t;
+      v.t_last = frame.t;
+    }
+    v.frames = video.frames_read();
+    v.broke_off = video.broke_off();
+    if (v.broke_off) {
+      s.warnings.push_back(
+          fmt::format("{}: decoding stopped after {} of {} frames", v.path,
+                      v.frames, *v.frame_count_hint));
+      if (!v.timestamps.empty() && video.timestamp_rows() > v.frames) {
+        s.warnings.push_back(fmt::format(
+            "{}: {} rows for {} decoded frames; the rest are unused",
+            v.timestamps, video.timestamp_rows(), v.frames));
+      }
+    }
+  } else {
+    v.frames = !v.timestamps.empty() ? video.timestamp_rows()
+                                     : v.frame_count_hint.value_or(1);
+    v.t_first = video.time_of(0);
+    v.t_last = video.time_of(v.frames - 1);
+  }
+  v.fps = v.frames > 1 && v.t_last > v.t_first
+              ? static_cast<double>(v.frames - 1) / (v.t_last - v.t_first)
+              : m.video.fps;
+
+  // The span where both streams exist, on the session clock.
+  const double offset = m.biotac.clock_offset_s;
+  const double b_first = s.biotac.t.front() + offset;
+  const double b_last = s.biotac.t.back() + offset;
+  s.t_begin = std::max(v.t_first, b_first);
+  s.t_end = std::min(v.t_last, b_last);
+  if (!(s.t_end > s.t_begin)) {
+    const std::string manifest_file = (fs::path(dir) / "session.yaml").string();
+    throw_at_key(manifest_file, "biotac.clock_offset_s",
+                 fmt::format("the BioTac log [{:.6g}, {:.6g}] s and the video "
+                             "[{:.6g}, {:.6g}] s do not overlap on the session "
+                             "clock; expected a clock offset that aligns them",
+                             b_first, b_last, v.t_first, v.t_last));
+  }
+
+  const auto& timing = m.timing;
+  const double lead =
+      std::min({timing.baseline_s[0], timing.window_s[0], timing.samples_s[0]});
+  const double tail =
+      std::max({timing.baseline_s[1], timing.window_s[1], timing.samples_s[3]});
+  for (const PushCommand& push : s.pushes.pushes) {
+    PushCoverage c;
+    c.push_id = push.push_id;
+    c.line = push.line;
+    c.t_from = push.t_start + lead;
+    c.t_to = push.t_start + tail;
+    const double overlap =
+        std::min(c.t_to, s.t_end) - std::max(c.t_from, s.t_begin);
+    c.fraction =
+        overlap > 0 ? std::min(1.0, overlap / (c.t_to - c.t_from)) : 0.0;
+    if (!(c.fraction > 0)) {
+      throw_at_line(
+          s.pushes.file, push.line,
+          fmt::format("push {}: window [{:.6g}, {:.6g}] s lies outside the "
+                      "recording [{:.6g}, {:.6g}] s (video and BioTac on the "
+                      "session clock); expected t_start within the recording",
+                      push.push_id, c.t_from, c.t_to, s.t_begin, s.t_end));
+    }
+    s.coverage.push_back(c);
+  }
+  return s;
+}
+
+}  // namespace pushlab

@@ -1,1 +1,361 @@
-// placeholder until implemented
+// Strict reader of session.yaml (session-format.md, version 1).
+//
+// Required: pushlab_session (= 1), experiment, manipulation, push_finger,
+// tag.id, tag.size_m, video.file. Everything else has a default:
+//   name              the session directory's name
+//   support_model     single
+//   expected_axis     [0, 0, -1]
+//   camera            camera.yaml
+//   video.timestamps  none (t_i = start_time + i / fps)
+//   video.fps         30,  video.start_time 0
+//   tag.family        tag36h11,  tag.object_offset_m [0, 0, 0]
+//   biotac.file       biotac.csv, clock_offset_s 0,
+//   biotac.fingers    [ff, mf, rf, lf, th] (Shadow hand order)
+//   pushes            pushes.csv
+//   timing            baseline_s [-0.3, 0], samples_s [0, 1.7, 3.5, 7],
+//                     window_s [0, 7]
+// A key given with no value (YAML null) is an error, except `notes`.
+// expected_axis must be within 1% of unit length; it is normalised.
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+#include "io/csv_reader.h"
+#include "io/input_error.h"
+#include "io/session_manifest.h"
+
+namespace fs = std::filesystem;
+
+namespace pushlab {
+namespace {
+
+// Families libapriltag 3 ships.
+const std::vector<std::string>& tag_families() {
+  static const std::vector<std::string> families{
+      "tag36h11",         "tag25h9",        "tag16h5",
+      "tagCircle21h7",    "tagCircle49h12", "tagStandard41h12",
+      "tagStandard52h13", "tagCustom48h12"};
+  return families;
+}
+
+const std::vector<std::string>& support_models() {
+  static const std::vector<std::string> models{"single", "hybrid", "enhanced",
+                                               "virtual-frame"};
+  return models;
+}
+
+std::string join(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& item : items) {
+    if (!out.empty()) out += " | ";
+    out += item;
+  }
+  return out;
+}
+
+// Walks the YAML tree keeping the file name and dotted key path for messages.
+class ManifestParser {
+ public:
+  explicit ManifestParser(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const std::string& key, const YAML::Node& node,
+                         const std::string& message) const {
+    const YAML::Mark mark = node.Mark();
+    if (mark.is_null() || mark.line < 0) throw_at_key(file_, key, message);
+    throw_at_key(file_, key,
+                 fmt::format("{} (line {})", message, mark.line + 1));
+  }
+
+  // What a node holds, quoted for messages.
+  static std::string show(const YAML::Node& node) {
+    if (node.IsScalar()) return fmt::format("'{}'", node.Scalar());
+    if (node.IsSequence()) return "a list";
+    if (node.IsMap()) return "a mapping";
+    return "nothing";
+  }
+
+  // Checks that `map` is a mapping whose keys are all in `allowed`, without
+  // duplicates.
+  void check_keys(const YAML::Node& map, const std::string& prefix,
+                  const std::vector<std::string>& allowed) const {
+    if (!map.IsMap()) {
+      fail(prefix.empty() ? "(top level)" : prefix, map,
+           fmt::format("expected a mapping, got {}", show(map)));
+    }
+    std::set<std::string> seen;
+    for (const auto& entry : map) {
+      const YAML::Node& key_node = entry.first;
+      if (!key_node.IsScalar()) {
+        fail(prefix.empty() ? "(top level)" : prefix, key_node,
+             "expected plain keys");
+      }
+      const std::string key = key_node.Scalar();
+      const std::string path = prefix.empty() ? key : prefix + "." + key;
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+        fail(path, key_node,
+             fmt::format("unknown key (allowed here: {})",
+                         fmt::join(allowed, ", ")));
+      }
+      if (!seen.insert(key).second) fail(path, key_node, "duplicate key");
+    }
+  }
+
+  const YAML::Node& require_scalar(const YAML::Node& node,
+                                   const std::string& key,
+                                   const std::string& what) const {
+    if (!node.IsScalar()) {
+      fail(key, node, fmt::format("expected {}, got {}", what, show(node)));
+    }
+    return node;
+  }
+
+  std::string text(const YAML::Node& node, const std::string& key) const {
+    const std::string value =
+        require_scalar(node, key, "a non-empty string").Scalar();
+    if (value.empty()) fail(key, node, "expected a non-empty string, got ''");
+    return value;
+  }
+
+  std::string choice(const YAML::Node& node, const std::string& key,
+                     const std::vector<std::string>& allowed) const {
+    const std::string what = "one of " + join(allowed);
+    const std::string value = require_scalar(node, key, what).Scalar();
+    if (std::find(allowed.begin(), allowed.end(), value) == allowed.end()) {
+      fail(key, node, fmt::format("expected {}, got '{}'", what, value));
+    }
+    return value;
+  }
+
+  double number(const YAML::Node& node, const std::string& key,
+                const char* what = "a finite number") const {
+    const auto value =
+        parse_finite_double(require_scalar(node, key, what).Scalar());
+    if (!value)
+      fail(key, node, fmt::format("expected {}, got {}", what, show(node)));
+    return *value;
+  }
+
+  double positive(const YAML::Node& node, const std::string& key) const {
+    const double value = number(node, key, "a positive number");
+    if (!(value > 0)) {
+      fail(key, node,
+           fmt::format("expected a positive number, got {}", show(node)));
+    }
+    return value;
+  }
+
+  long long integer(const YAML::Node& node, const std::string& key) const {
+    const double value = number(node, key, "an integer");
+    if (value != std::floor(value) || std::fabs(value) > 2.0e9) {
+      fail(key, node, fmt::format("expected an integer, got {}", show(node)));
+    }
+    return static_cast<long long>(value);
+  }
+
+  template <size_t N>
+  std::array<double, N> numbers(const YAML::Node& node,
+                                const std::string& key) const {
+    if (!node.IsSequence() || node.size() != N) {
+      fail(key, node,
+           fmt::format("expected a list of {} numbers, got {}", N,
+                       node.IsSequence() ? fmt::format("{} items", node.size())
+                                         : show(node)));
+    }
+    std::array<double, N> out{};
+    for (size_t i = 0; i < N; ++i) {
+      out[i] = number(node[i], fmt::format("{}[{}]", key, i));
+    }
+    return out;
+  }
+
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+};
+
+SessionManifest parse_manifest(const YAML::Node& root, const ManifestParser& p,
+                               const std::string& dir_name) {
+  SessionManifest m;
+  p.check_keys(root, "",
+               {"pushlab_session", "name", "experiment", "manipulation",
+                "support_model", "push_finger", "expected_axis", "camera",
+                "video", "tag", "biotac", "pushes", "timing", "notes"});
+  const auto required = [&](const YAML::Node& map, const std::string& key,
+                            const std::string& path) {
+    if (!map[key]) {
+      p.fail(path, map, "required key is missing");
+    }
+    return map[key];
+  };
+
+  m.format_version = static_cast<int>(p.integer(
+      required(root, "pushlab_session", "pushlab_session"), "pushlab_session"));
+  if (m.format_version != 1) {
+    p.fail("pushlab_session", root["pushlab_session"],
+           fmt::format("expected format version 1, got {}", m.format_version));
+  }
+  m.name = root["name"] ? p.text(root["name"], "name") : dir_name;
+  m.experiment = p.choice(required(root, "experiment", "experiment"),
+                          "experiment", experiment_types());
+  m.manipulation = p.choice(required(root, "manipulation", "manipulation"),
+                            "manipulation", {"yaw", "pitch"});
+  m.support_model =
+      root["support_model"]
+          ? p.choice(root["support_model"], "support_model", support_models())
+          : "single";
+  m.push_finger = p.choice(required(root, "push_finger", "push_finger"),
+                           "push_finger", finger_names());
+  if (root["expected_axis"]) {
+    auto axis = p.numbers<3>(root["expected_axis"], "expected_axis");
+    const double norm =
+        std::sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
+    if (std::fabs(norm - 1.0) > 0.01) {
+      p.fail("expected_axis", root["expected_axis"],
+             fmt::format("expected a unit vector, got length {:.6g}", norm));
+    }
+    for (double& a : axis) a /= norm;
+    m.expected_axis = axis;
+  }
+  if (root["camera"]) m.camera = p.text(root["camera"], "camera");
+
+  const YAML::Node video = required(root, "video", "video");
+  p.check_keys(video, "video", {"file", "timestamps", "fps", "start_time"});
+  m.video.file = p.text(required(video, "file", "video.file"), "video.file");
+  if (video["timestamps"]) {
+    m.video.timestamps = p.text(video["timestamps"], "video.timestamps");
+  }
+  if (video["fps"]) m.video.fps = p.positive(video["fps"], "video.fps");
+  if (video["start_time"]) {
+    m.video.start_time = p.number(video["start_time"], "video.start_time");
+  }
+
+  const YAML::Node tag = required(root, "tag", "tag");
+  p.check_keys(tag, "tag", {"family", "id", "size_m", "object_offset_m"});
+  if (tag["family"]) {
+    m.tag.family = p.choice(tag["family"], "tag.family", tag_families());
+  }
+  const long long id = p.integer(required(tag, "id", "tag.id"), "tag.id");
+  if (id < 0) {
+    p.fail("tag.id", tag["id"],
+           fmt::format("expected a non-negative integer, got {}", id));
+  }
+  m.tag.id = static_cast<int>(id);
+  m.tag.size_m =
+      p.positive(required(tag, "size_m", "tag.size_m"), "tag.size_m");
+  if (tag["object_offset_m"]) {
+    m.tag.object_offset_m =
+        p.numbers<3>(tag["object_offset_m"], "tag.object_offset_m");
+  }
+
+  if (root["biotac"]) {
+    const YAML::Node biotac = root["biotac"];
+    p.check_keys(biotac, "biotac", {"file", "clock_offset_s", "fingers"});
+    if (biotac["file"]) m.biotac.file = p.text(biotac["file"], "biotac.file");
+    if (biotac["clock_offset_s"]) {
+      m.biotac.clock_offset_s =
+          p.number(biotac["clock_offset_s"], "biotac.clock_offset_s");
+    }
+    if (biotac["fingers"]) {
+      const YAML::Node fingers = biotac["fingers"];
+      if (!fingers.IsSequence() || fingers.size() == 0 || fingers.size() > 5) {
+        p.fail("biotac.fingers", fingers,
+               fmt::format("expected a list of 1 to 5 finger names, got {}",
+                           p.show(fingers)));
+      }
+      m.biotac.fingers.clear();
+      for (size_t i = 0; i < fingers.size(); ++i) {
+        const std::string key = fmt::format("biotac.fingers[{}]", i);
+        const std::string finger = p.choice(fingers[i], key, finger_names());
+        if (std::find(m.biotac.fingers.begin(), m.biotac.fingers.end(),
+                      finger) != m.biotac.fingers.end()) {
+          p.fail(key, fingers[i],
+                 fmt::format("finger '{}' listed twice", finger));
+        }
+        m.biotac.fingers.push_back(finger);
+      }
+    }
+  }
+  if (root["pushes"]) m.pushes = p.text(root["pushes"], "pushes");
+
+  if (root["timing"]) {
+    const YAML::Node timing = root["timing"];
+    p.check_keys(timing, "timing", {"baseline_s", "samples_s", "window_s"});
+    if (timing["baseline_s"]) {
+      m.timing.baseline_s =
+          p.numbers<2>(timing["baseline_s"], "timing.baseline_s");
+    }
+    if (timing["samples_s"]) {
+      m.timing.samples_s =
+          p.numbers<4>(timing["samples_s"], "timing.samples_s");
+    }
+    if (timing["window_s"]) {
+      m.timing.window_s = p.numbers<2>(timing["window_s"], "timing.window_s");
+    }
+    const auto increasing = [&](const auto& values, const char* key) {
+      for (size_t i = 1; i < values.size(); ++i) {
+        if (!(values[i] > values[i - 1])) {
+          p.fail(key, timing[std::string(key).substr(7)],
+                 "expected strictly increasing values");
+        }
+      }
+    };
+    increasing(m.timing.baseline_s, "timing.baseline_s");
+    increasing(m.timing.samples_s, "timing.samples_s");
+    increasing(m.timing.window_s, "timing.window_s");
+  }
+
+  if (root["notes"]) {
+    YAML::Emitter out;
+    out << root["notes"];
+    m.notes_yaml = out.c_str();
+  }
+  return m;
+}
+
+}  // namespace
+
+SessionManifest read_session_manifest(const std::string& session_dir) {
+  const fs::path dir(session_dir);
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    throw_in_file(session_dir, "session directory not found");
+  }
+  const std::string file = (dir / "session.yaml").string();
+  if (!fs::is_regular_file(file, ec)) {
+    throw_in_file(file, "missing: a session directory needs a session.yaml");
+  }
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file);
+  } catch (const YAML::ParserException& e) {
+    throw_at_line(file, e.mark.line + 1,
+                  fmt::format("YAML syntax error: {}", e.msg));
+  } catch (const YAML::BadFile&) {
+    throw_in_file(file, "cannot open file");
+  } catch (const YAML::Exception& e) {
+    throw_in_file(file, fmt::format("cannot read YAML: {}", e.msg));
+  }
+  if (!root || root.IsNull()) {
+    throw_in_file(file,
+                  "empty file: expected the session manifest "
+                  "(pushlab_session: 1, ...)");
+  }
+  ManifestParser parser(file);
+  // The directory name, also for "dir/" and "." spellings.
+  std::string dir_name =
+      fs::weakly_canonical(fs::absolute(dir), ec).filename().string();
+  if (dir_name.empty()) dir_name = dir.filename().string();
+  try {
+    return parse_manifest(root, parser, dir_name);
+  } catch (const YAML::Exception& e) {
+    throw_in_file(file, fmt::format("cannot read YAML: {}", e.msg));
+  }
+}
+
+}  // namespace pushlab

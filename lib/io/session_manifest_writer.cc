@@ -1,1 +1,98 @@
-// placeholder until implemented
+// Writes session.yaml with every key explicit, in the order of
+// session-format.md. Numbers use the shortest text that reads back to the
+// same double, so writing and reading again gives the same manifest.
+// video.timestamps is the only key left out when unset (no value means none).
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include "io/input_error.h"
+#include "io/output_dir.h"
+#include "io/session_manifest.h"
+
+namespace pushlab {
+namespace {
+
+std::string number_text(double value) {
+  if (value == 0.0) return "0";  // no "-0"
+  return fmt::format("{}", value);
+}
+
+template <size_t N>
+void emit_numbers(YAML::Emitter& out, const std::array<double, N>& values) {
+  out << YAML::Flow << YAML::BeginSeq;
+  for (double v : values) out << number_text(v);
+  out << YAML::EndSeq;
+}
+
+}  // namespace
+
+void write_session_manifest(const std::string& path, const SessionManifest& m) {
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  out << YAML::Key << "pushlab_session" << YAML::Value << m.format_version;
+  out << YAML::Key << "name" << YAML::Value << m.name;
+  out << YAML::Key << "experiment" << YAML::Value << m.experiment;
+  out << YAML::Key << "manipulation" << YAML::Value << m.manipulation;
+  out << YAML::Key << "support_model" << YAML::Value << m.support_model;
+  out << YAML::Key << "push_finger" << YAML::Value << m.push_finger;
+  out << YAML::Key << "expected_axis" << YAML::Value;
+  emit_numbers(out, m.expected_axis);
+  out << YAML::Key << "camera" << YAML::Value << m.camera;
+
+  out << YAML::Key << "video" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "file" << YAML::Value << m.video.file;
+  if (m.video.timestamps) {
+    out << YAML::Key << "timestamps" << YAML::Value << *m.video.timestamps;
+  }
+  out << YAML::Key << "fps" << YAML::Value << number_text(m.video.fps);
+  out << YAML::Key << "start_time" << YAML::Value
+      << number_text(m.video.start_time);
+  out << YAML::EndMap;
+
+  out << YAML::Key << "tag" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "family" << YAML::Value << m.tag.family;
+  out << YAML::Key << "id" << YAML::Value << m.tag.id;
+  out << YAML::Key << "size_m" << YAML::Value << number_text(m.tag.size_m);
+  out << YAML::Key << "object_offset_m" << YAML::Value;
+  emit_numbers(out, m.tag.object_offset_m);
+  out << YAML::EndMap;
+
+  out << YAML::Key << "biotac" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "file" << YAML::Value << m.biotac.file;
+  out << YAML::Key << "clock_offset_s" << YAML::Value
+      << number_text(m.biotac.clock_offset_s);
+  out << YAML::Key << "fingers" << YAML::Value << YAML::Flow
+      << m.biotac.fingers;
+  out << YAML::EndMap;
+
+  out << YAML::Key << "pushes" << YAML::Value << m.pushes;
+
+  out << YAML::Key << "timing" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "baseline_s" << YAML::Value;
+  emit_numbers(out, m.timing.baseline_s);
+  out << YAML::Key << "samples_s" << YAML::Value;
+  emit_numbers(out, m.timing.samples_s);
+  out << YAML::Key << "window_s" << YAML::Value;
+  emit_numbers(out, m.timing.window_s);
+  out << YAML::EndMap;
+
+  if (!m.notes_yaml.empty()) {
+    YAML::Node notes;
+    try {
+      notes = YAML::Load(m.notes_yaml);
+    } catch (const YAML::Exception& e) {
+      throw std::invalid_argument(
+          fmt::format("session manifest notes are not valid YAML: {}", e.msg));
+    }
+    out << YAML::Key << "notes" << YAML::Value << notes;
+  }
+  out << YAML::EndMap;
+  if (!out.good()) {
+    throw std::runtime_error(
+        fmt::format("{}: cannot emit YAML: {}", path, out.GetLastError()));
+  }
+  write_file_atomic(path, std::string(out.c_str()) + "\n");
+}
+
+}  // namespace pushlab

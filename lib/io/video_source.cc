@@ -1,1 +1,244 @@
-// placeholder until implemented
+#include "io/video_source.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <opencv2/core/utils/logger.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "io/csv_reader.h"
+#include "io/input_error.h"
+
+namespace fs = std::filesystem;
+
+namespace pushlab {
+
+struct VideoSource::Capture {
+  cv::VideoCapture cap;
+};
+
+namespace {
+
+// OpenCV's own warnings about a broken file would duplicate our message.
+class QuietOpenCv {
+ public:
+  QuietOpenCv()
+      : saved_(cv::utils::logging::setLogLevel(
+            cv::utils::logging::LOG_LEVEL_SILENT)) {}
+  ~QuietOpenCv() { cv::utils::logging::setLogLevel(saved_); }
+
+ private:
+  cv::utils::logging::LogLevel saved_;
+};
+
+// FFmpeg prints its own decoder errors to stderr; the InputError we raise
+// says what matters. OPENCV_FFMPEG_LOGLEVEL set by the user wins.
+void quiet_ffmpeg_once() {
+  static const bool done = [] {
+    ::setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);  // AV_LOG_QUIET
+    return true;
+  }();
+  (void)done;
+}
+
+bool is_image_name(const fs::path& p) {
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  return ext == ".png" || ext == ".jpg" || ext == ".jpeg";
+}
+
+// `frame,t`: frame 0, 1, 2, ... and strictly increasing t.
+std::vector<double> read_timestamps(const std::string& path) {
+  const CsvTable table = read_csv(path);
+  const int frame_col = table.require_column("frame");
+  const int t_col = table.require_column("t");
+  std::vector<double> times;
+  times.reserve(table.rows.size());
+  for (size_t r = 0; r < table.rows.size(); ++r) {
+    const long long frame = table.integer(r, frame_col);
+    if (frame != static_cast<long long>(r)) {
+      throw_at_line(path, table.line_numbers[r],
+                    fmt::format("column 'frame': expected frame {} (one row "
+                                "per frame, in order), got {}",
+                                r, frame));
+    }
+    const double t = table.number(r, t_col);
+    if (!times.empty() && !(t > times.back())) {
+      throw_at_line(path, table.line_numbers[r],
+                    fmt::format("column 't': time {:.9g} s is not after the "
+                                "previous frame's {:.9g} s; expected strictly "
+                                "increasing times",
+                                t, times.back()));
+    }
+    times.push_back(t);
+  }
+  if (times.empty()) {
+    throw_in_file(path, "no rows: expected one `frame,t` row per frame");
+  }
+  return times;
+}
+
+}  // namespace
+
+VideoSource::VideoSource(const std::string& session_dir,
+                         const SessionManifest& manifest,
+                         const VideoSourceOptions& options)
+    : options_(options),
+      fps_(manifest.video.fps),
+      start_time_(manifest.video.start_time) {
+  path_ = (fs::path(session_dir) / manifest.video.file).string();
+  if (manifest.video.timestamps) {
+    timestamps_path_ =
+        (fs::path(session_dir) / *manifest.video.timestamps).string();
+    times_ = read_timestamps(timestamps_path_);
+  }
+  std::error_code ec;
+  if (!fs::exists(path_, ec)) {
+    throw_in_file(path_, "video not found (session.yaml video.file)");
+  }
+  cv::Mat first;
+  if (fs::is_directory(path_, ec)) {
+    image_dir_ = true;
+    for (const auto& entry : fs::directory_iterator(path_, ec)) {
+      if (entry.is_regular_file() && is_image_name(entry.path())) {
+        images_.push_back(entry.path().string());
+      }
+    }
+    std::sort(images_.begin(), images_.end());
+    if (images_.empty()) {
+      throw_in_file(path_, "no PNG or JPEG images in the frame directory");
+    }
+    count_hint_ = static_cast<long>(images_.size());
+    if (!next_image(first)) {
+      throw_in_file(images_.front(), "cannot decode the image");
+    }
+  } else {
+    quiet_ffmpeg_once();
+    QuietOpenCv quiet;
+    capture_ = std::make_unique<Capture>();
+    bool ok = false;
+    try {
+      ok = capture_->cap.open(path_, cv::CAP_FFMPEG);
+    } catch (const cv::Exception&) {
+      ok = false;
+    }
+    if (!ok || !capture_->cap.isOpened()) {
+      throw_in_file(path_,
+                    "cannot open the video (OpenCV FFmpeg backend); expected "
+                    "a container/codec FFmpeg decodes (mp4, avi, mkv) or a "
+                    "directory of PNG/JPEG frames");
+    }
+    const double count = capture_->cap.get(cv::CAP_PROP_FRAME_COUNT);
+    if (count >= 1 && count < 1e9) count_hint_ = static_cast<long>(count);
+    try {
+      ok = capture_->cap.read(first) && !first.empty();
+    } catch (const cv::Exception&) {
+      ok = false;
+    }
+    if (!ok) {
+      throw_in_file(path_, "the video decodes no frame");
+    }
+  }
+  width_ = first.cols;
+  height_ = first.rows;
+  first_ = first;
+  have_first_ = true;
+}
+
+VideoSource::~VideoSource() = default;
+
+double VideoSource::time_of(long index) const {
+  if (!times_.empty()) return times_.at(static_cast<size_t>(index));
+  return start_time_ + static_cast<double>(index) / fps_;
+}
+
+bool VideoSource::next_image(cv::Mat& image) {
+  if (next_image_ >= static_cast<long>(images_.size())) return false;
+  const std::string& file = images_[static_cast<size_t>(next_image_++)];
+  try {
+    image = cv::imread(file,
+                       options_.gray ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
+  } catch (const cv::Exception&) {
+    image.release();
+  }
+  if (image.empty()) throw_in_file(file, "cannot decode the image");
+  if (width_ > 0 && (image.cols != width_ || image.rows != height_)) {
+    throw_in_file(file, fmt::format("frame size {}x{} differs from the first "
+                                    "frame's {}x{}",
+                                    image.cols, image.rows, width_, height_));
+  }
+  return true;
+}
+
+void VideoSource::finish() {
+  ended_ = true;
+  capture_.reset();
+  if (!image_dir_ && count_hint_ && frames_read_ < *count_hint_) {
+    broke_off_ = true;
+  }
+  if (!times_.empty() && static_cast<long>(times_.size()) > frames_read_ &&
+      !broke_off_) {
+    throw_in_file(timestamps_path_,
+                  fmt::format("has {} rows but {} has {} frames; expected one "
+                              "row per frame",
+                              times_.size(), path_, frames_read_));
+  }
+}
+
+bool VideoSource::read(Frame& frame) {
+  if (ended_) return false;
+  cv::Mat raw;
+  bool ok = true;
+  if (have_first_) {
+    raw = first_;
+    first_.release();
+    have_first_ = false;
+    if (!options_.decode) raw.release();
+  } else if (image_dir_) {
+    ok = next_image(raw);
+  } else {
+    QuietOpenCv quiet;
+    try {
+      ok = options_.decode ? capture_->cap.read(raw) && !raw.empty()
+                           : capture_->cap.grab();
+    } catch (const cv::Exception&) {
+      ok = false;
+    }
+    if (ok && options_.decode && (raw.cols != width_ || raw.rows != height_)) {
+      ok = false;  // a corrupt frame; treat as the end of what decodes
+    }
+  }
+  if (!ok) {
+    finish();
+    return false;
+  }
+  const long index = frames_read_;
+  if (!times_.empty() && index >= static_cast<long>(times_.size())) {
+    throw_in_file(timestamps_path_,
+                  fmt::format("has {} rows but {} has more frames (frame {} "
+                              "has no time); expected one row per frame",
+                              times_.size(), path_, index));
+  }
+  frame.index = index;
+  frame.t = time_of(index);
+  if (raw.empty()) {
+    frame.image.release();
+  } else if (options_.gray && raw.channels() == 3) {
+    cv::cvtColor(raw, frame.image, cv::COLOR_BGR2GRAY);
+  } else if (options_.gray && raw.channels() == 4) {
+    cv::cvtColor(raw, frame.image, cv::COLOR_BGRA2GRAY);
+  } else if (!options_.gray && raw.channels() == 1) {
+    cv::cvtColor(raw, frame.image, cv::COLOR_GRAY2BGR);
+  } else {
+    frame.image = raw;
+  }
+  ++frames_read_;
+  return true;
+}
+
+}  // namespace pushlab

@@ -1,0 +1,64 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/biotac_log.h"
+#include "io/camera_model.h"
+#include "io/push_log.h"
+#include "io/session_manifest.h"
+
+namespace pushlab {
+
+// What the video holds, from one pass over it.
+struct VideoSummary {
+  std::string path;  // video file or image directory
+  bool image_dir = false;
+  std::string timestamps;  // timestamps file, empty when from fps
+  int width = 0;
+  int height = 0;
+  long frames = 0;
+  std::optional<long> frame_count_hint;  // what the container announced
+  bool broke_off = false;  // decoding stopped before the announced end
+  double t_first = 0;      // session clock
+  double t_last = 0;
+  double fps = 0;  // estimate: (frames - 1) / (t_last - t_first)
+};
+
+// How much of a push's window [t_start + baseline_s[0], t_start +
+// window_s[1]] the recording covers (video and BioTac both present).
+struct PushCoverage {
+  long long push_id = 0;
+  long line = 0;
+  double t_from = 0;
+  double t_to = 0;
+  double fraction = 0;  // 0 < fraction <= 1 (0 is an error)
+};
+
+struct Session {
+  std::string dir;
+  SessionManifest manifest;
+  CameraModel camera;
+  BiotacLog biotac;
+  PushLog pushes;
+  VideoSummary video;
+  // The span both video and BioTac cover, on the session clock.
+  double t_begin = 0;
+  double t_end = 0;
+  std::vector<PushCoverage> coverage;  // one per push, in file order
+  std::vector<std::string> warnings;   // e.g. video broke off
+};
+
+struct SessionOpenOptions {
+  // Step through the whole video to count frames and check the timestamps;
+  // otherwise the count comes from the timestamps file or the container.
+  bool scan_video = true;
+};
+
+// Reads and cross-checks every file of a session; throws InputError with the
+// first problem (file, line or key, what was expected).
+Session open_session(const std::string& dir,
+                     const SessionOpenOptions& options = {});
+
+}  // namespace pushlab

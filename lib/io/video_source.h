@@ -1,0 +1,90 @@
+#pragma once
+
+#include <memory>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/session_manifest.h"
+
+namespace pushlab {
+
+// One decoded frame on the session clock.
+struct Frame {
+  long index = 0;
+  double t = 0;
+  cv::Mat image;  // CV_8UC1 when VideoSourceOptions::gray, else BGR
+};
+
+struct VideoSourceOptions {
+  bool gray = true;  // what the tag tracker wants
+  // Video files: only step through the frames (grab, no conversion), for
+  // counting frames and checking timestamps. Images are always decoded.
+  bool decode = true;
+};
+
+// Streams the session's frames from a video file (OpenCV FFmpeg backend) or
+// a directory of PNG/JPEG images sorted by name, one at a time; never holds
+// more than the current frame. Times come from video.timestamps
+// (`frame,t`) or t_i = start_time + i / fps.
+class VideoSource {
+ public:
+  // Opens and decodes the first frame (for its size); throws InputError
+  // naming the file when nothing can be decoded.
+  VideoSource(const std::string& session_dir, const SessionManifest& manifest,
+              const VideoSourceOptions& options = {});
+  ~VideoSource();
+  VideoSource(const VideoSource&) = delete;
+  VideoSource& operator=(const VideoSource&) = delete;
+
+  // The next frame; false at the end. Throws InputError when the timestamps
+  // file has fewer rows than the video has frames, or more rows although the
+  // video ended normally.
+  bool read(Frame& frame);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  // Frames the container announces (image count for a directory).
+  std::optional<long> frame_count_hint() const { return count_hint_; }
+  long frames_read() const { return frames_read_; }
+  // Decoding failed before the announced end: the caller warns
+  // "video.mp4: decoding stopped after N of M frames".
+  bool broke_off() const { return broke_off_; }
+
+  bool is_image_dir() const { return image_dir_; }
+  // The video file or image directory, as a path.
+  const std::string& path() const { return path_; }
+  // The timestamps file, or empty when times come from fps.
+  const std::string& timestamps_path() const { return timestamps_path_; }
+  long timestamp_rows() const { return static_cast<long>(times_.size()); }
+  double nominal_fps() const { return fps_; }
+  // Time of frame i (from the timestamps file or fps).
+  double time_of(long index) const;
+
+ private:
+  bool next_image(cv::Mat& image);
+  void finish();
+
+  std::string path_;
+  std::string timestamps_path_;
+  bool image_dir_ = false;
+  VideoSourceOptions options_;
+  std::vector<std::string> images_;
+  struct Capture;
+  std::unique_ptr<Capture> capture_;
+  std::vector<double> times_;
+  double fps_ = 30;
+  double start_time_ = 0;
+  int width_ = 0;
+  int height_ = 0;
+  std::optional<long> count_hint_;
+  long frames_read_ = 0;
+  long next_image_ = 0;
+  bool broke_off_ = false;
+  bool ended_ = false;
+  cv::Mat first_;  // decoded in the constructor, handed out first
+  bool have_first_ = false;
+};
+
+}  // namespace pushlab

@@ -1,0 +1,171 @@
+// session.yaml reader and writer (session-format.md, "session.yaml").
+
+#include <gtest/gtest.h>
+
+#include "io/input_error.h"
+#include "io/session_manifest.h"
+#include "io_test_session.h"
+
+namespace pushlab {
+namespace {
+
+using testing::test_dir;
+using testing::write_text;
+
+std::string manifest_error(const std::string& name, const std::string& yaml) {
+  const auto dir = test_dir(name);
+  write_text(dir / "session.yaml", yaml);
+  try {
+    read_session_manifest(dir.string());
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+const char* kMinimal =
+    "pushlab_session: 1\nexperiment: density\nmanipulation: pitch\n"
+    "push_finger: th\nvideo:\n  file: v.mp4\ntag:\n  id: 3\n  size_m: 0.02\n";
+
+TEST(IoManifest, MinimalManifestGetsDocumentedDefaults) {
+  const auto dir = test_dir("manifest-minimal");
+  write_text(dir / "session.yaml", kMinimal);
+  const SessionManifest m = read_session_manifest(dir.string());
+  EXPECT_EQ(m.name, "manifest-minimal");
+  EXPECT_EQ(m.experiment, "density");
+  EXPECT_EQ(m.manipulation, "pitch");
+  EXPECT_EQ(m.support_model, "single");
+  EXPECT_EQ(m.push_finger, "th");
+  EXPECT_EQ(m.video.file, "v.mp4");
+  EXPECT_FALSE(m.video.timestamps.has_value());
+  EXPECT_EQ(m.video.fps, 30);
+  EXPECT_EQ(m.tag.id, 3);
+  EXPECT_EQ(m.tag.size_m, 0.02);
+  EXPECT_EQ(m.tag.family, "tag36h11");
+  EXPECT_EQ(m.biotac.fingers,
+            (std::vector<std::string>{"ff", "mf", "rf", "lf", "th"}));
+  EXPECT_EQ(m.timing.samples_s[2], 3.5);
+  EXPECT_EQ(m.camera, "camera.yaml");
+  EXPECT_TRUE(m.notes_yaml.empty());
+}
+
+TEST(IoManifest, WriterRoundTripsEveryField) {
+  testing::SessionOptions o;
+  o.timestamps = true;
+  SessionManifest m = testing::test_manifest(o);
+  m.expected_axis = {0.6, 0.0, -0.8};
+  m.tag.family = "tagStandard41h12";
+  m.tag.size_m = 0.1 + 0.2;  // needs 17 digits
+  m.biotac.clock_offset_s = -1.0 / 3.0;
+  m.biotac.fingers = {"th", "ff"};
+  m.video.start_time = 1e-7;
+  m.notes_yaml = "operator: ana\nruns: [1, 2]";
+  const auto dir = test_dir("manifest-roundtrip");
+  write_session_manifest((dir / "session.yaml").string(), m);
+  const std::string first = testing::read_text(dir / "session.yaml");
+  const SessionManifest r = read_session_manifest(dir.string());
+  EXPECT_EQ(r.name, m.name);
+  EXPECT_EQ(r.experiment, m.experiment);
+  EXPECT_EQ(r.manipulation, m.manipulation);
+  EXPECT_EQ(r.support_model, m.support_model);
+  EXPECT_EQ(r.push_finger, m.push_finger);
+  EXPECT_EQ(r.expected_axis, m.expected_axis);
+  EXPECT_EQ(r.camera, m.camera);
+  EXPECT_EQ(r.video.file, m.video.file);
+  EXPECT_EQ(r.video.timestamps, m.video.timestamps);
+  EXPECT_EQ(r.video.fps, m.video.fps);
+  EXPECT_EQ(r.video.start_time, m.video.start_time);
+  EXPECT_EQ(r.tag.family, m.tag.family);
+  EXPECT_EQ(r.tag.id, m.tag.id);
+  EXPECT_EQ(r.tag.size_m, m.tag.size_m);
+  EXPECT_EQ(r.tag.object_offset_m, m.tag.object_offset_m);
+  EXPECT_EQ(r.biotac.file, m.biotac.file);
+  EXPECT_EQ(r.biotac.clock_offset_s, m.biotac.clock_offset_s);
+  EXPECT_EQ(r.biotac.fingers, m.biotac.fingers);
+  EXPECT_EQ(r.pushes, m.pushes);
+  EXPECT_EQ(r.timing.baseline_s, m.timing.baseline_s);
+  EXPECT_EQ(r.timing.samples_s, m.timing.samples_s);
+  EXPECT_EQ(r.timing.window_s, m.timing.window_s);
+  EXPECT_NE(r.notes_yaml.find("operator: ana"), std::string::npos);
+  // Writing what was read gives the same bytes.
+  write_session_manifest((dir / "session.yaml").string(), r);
+  EXPECT_EQ(testing::read_text(dir / "session.yaml"), first);
+}
+
+TEST(IoManifest, NotesAreFreeFormAndAxisIsNormalised) {
+  const auto dir = test_dir("manifest-notes");
+  write_text(dir / "session.yaml",
+             std::string(kMinimal) +
+                 "expected_axis: [0, 0.002, -1.004]\n"
+                 "notes:\n  anything: {goes: here}\n  typo_ok: 1\n");
+  const SessionManifest m = read_session_manifest(dir.string());
+  EXPECT_NEAR(m.expected_axis[2], -1.0, 1e-5);
+  EXPECT_NEAR(std::hypot(m.expected_axis[1], m.expected_axis[2]), 1.0, 1e-12);
+  EXPECT_NE(m.notes_yaml.find("typo_ok"), std::string::npos);
+}
+
+TEST(IoManifest, RejectsBadValuesNamingTheKey) {
+  const std::string base = kMinimal;
+  struct Case {
+    std::string yaml;
+    std::string expect;
+  } cases[] = {
+      {base + "tag_family: x\n", "key 'tag_family': unknown key"},
+      {"pushlab_session: 1\nexperiment: density\nmanipulation: pitch\n"
+       "push_finger: th\nvideo:\n  file: v.mp4\n  fsp: 30\ntag:\n  id: 3\n"
+       "  size_m: 0.02\n",
+       "key 'video.fsp': unknown key (allowed here: file, timestamps, fps, "
+       "start_time) (line 7)"},
+      {"pushlab_session: 2\nexperiment: density\nmanipulation: pitch\n"
+       "push_finger: th\nvideo:\n  file: v.mp4\ntag:\n  id: 3\n  size_m: "
+       "0.02\n",
+       "key 'pushlab_session': expected format version 1, got 2"},
+      {"pushlab_session: 1\nexperiment: density\nmanipulation: pitch\n"
+       "push_finger: th\nvideo:\n  file: v.mp4\ntag:\n  id: 3\n  size_m: -1\n",
+       "key 'tag.size_m': expected a positive number, got '-1' (line 9)"},
+      {"pushlab_session: 1\nexperiment: density\nmanipulation: roll\n"
+       "push_finger: th\nvideo:\n  file: v.mp4\ntag:\n  id: 3\n  size_m: 1\n",
+       "key 'manipulation': expected one of yaw | pitch, got 'roll'"},
+      {"pushlab_session: 1\nexperiment: density\nmanipulation: yaw\n"
+       "push_finger: xx\nvideo:\n  file: v.mp4\ntag:\n  id: 3\n  size_m: 1\n",
+       "key 'push_finger': expected one of th | ff | mf | rf | lf, got 'xx'"},
+      {"experiment: density\nmanipulation: yaw\npush_finger: ff\n"
+       "video:\n  file: v.mp4\ntag:\n  id: 3\n  size_m: 1\n",
+       "key 'pushlab_session': required key is missing"},
+      {base + "expected_axis: [0, 0, -2]\n",
+       "key 'expected_axis': expected a unit vector, got length 2"},
+      {base + "video_fps: .nan\n", "key 'video_fps': unknown key"},
+      {base + "biotac:\n  fingers: [ff, ff]\n",
+       "key 'biotac.fingers[1]': finger 'ff' listed twice"},
+      {base + "timing:\n  samples_s: [0, 2, 1, 3]\n",
+       "key 'timing.samples_s': expected strictly increasing values"},
+      {"pushlab_session: 1\nexperiment: density: x\n",
+       "session.yaml:2: YAML syntax error: illegal map value"},
+      {"pushlab_session: 1\nexperiment: [density\n",
+       "session.yaml:3: YAML syntax error: end of sequence flow not found"},
+  };
+  int i = 0;
+  for (const auto& c : cases) {
+    const std::string msg =
+        manifest_error("manifest-bad-" + std::to_string(i++), c.yaml);
+    EXPECT_NE(msg.find(c.expect), std::string::npos)
+        << "got: " << msg << "\nexpected: " << c.expect;
+    EXPECT_NE(msg.find("session.yaml"), std::string::npos) << msg;
+  }
+}
+
+TEST(IoManifest, MissingDirectoryAndFileAreClearErrors) {
+  EXPECT_THROW(read_session_manifest("/nonexistent/pushlab/dir"), InputError);
+  const auto dir = test_dir("manifest-none");
+  try {
+    read_session_manifest(dir.string());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("session.yaml: missing"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace pushlab
