@@ -62,6 +62,7 @@ int run_synth(SynthArgs& a) {
   provenance.set_option("clock_offset_s", o.clock_offset_s);
   provenance.set_option("tag_id", o.tag_id);
   provenance.set_option("distractor", o.distractor);
+  provenance.set_option("pushes", o.max_pushes);
 
   OutputDir out(a.out);
   if (a.table_only) {
@@ -132,6 +133,9 @@ std::function<int()> setup_synth_command(CLI::App& sub) {
       ->capture_default_str();
   sub.add_option("--tag-id", a->synth.tag_id, "The object's tag36h11 id")
       ->capture_default_str();
+  sub.add_option("--pushes", a->synth.max_pushes,
+                 "Only the protocol's first N pushes (0: all)")
+      ->check(CLI::NonNegativeNumber);
   sub.add_flag("--no-distractor", a->no_distractor,
                "Leave out the second tag of another id");
   add_common_options(sub, a->common);

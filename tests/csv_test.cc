@@ -28,8 +28,7 @@ TEST(Csv, RejectsNonFiniteAndTextNamingFileLineAndColumn) {
       FAIL() << "row " << row << " accepted";
     } catch (const InputError& e) {
       const std::string msg = e.what();
-      EXPECT_NE(msg.find("f.csv:" + std::to_string(row + 2)),
-                std::string::npos)
+      EXPECT_NE(msg.find("f.csv:" + std::to_string(row + 2)), std::string::npos)
           << msg;
       EXPECT_NE(msg.find("'v'"), std::string::npos) << msg;
     }

@@ -1,1 +1,7 @@
 # tests of the tag renderer (lib/synth/tag_renderer)
+pushlab_test(render_test render_test.cc)
+target_link_libraries(render_test PRIVATE TBB::tbb)
+
+# Not a test: frames per second of TagRenderer (scripts/bench-synth-render).
+add_executable(render_bench render_bench.cc)
+target_link_libraries(render_bench PRIVATE pushlab_synth TBB::tbb opencv_core)

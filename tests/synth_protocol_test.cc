@@ -98,11 +98,24 @@ TEST(Laws, CombinedRewardPeaksAtTheThesisBestDirections) {
     std::array<double, 3> ref, w;
     std::vector<double> thetas, alphas;
   };
-  const std::vector<Case> cases{
-      {"yaw", 8, 20, -30, 15, {20, 10, 0}, {20, 20, 10},
-       {-60, -45, -30, -15, 0, 15, 30, 45, 60}, {-60, -45, -30, -15, 0, 15, 30}},
-      {"pitch", 4, 0.5, 90, -30, {40, -20, 0}, {40, 20, 10},
-       {60, 75, 90, 105, 120}, {-60, -45, -30, -15, 0, 15}}};
+  const std::vector<Case> cases{{"yaw",
+                                 8,
+                                 20,
+                                 -30,
+                                 15,
+                                 {20, 10, 0},
+                                 {20, 20, 10},
+                                 {-60, -45, -30, -15, 0, 15, 30, 45, 60},
+                                 {-60, -45, -30, -15, 0, 15, 30}},
+                                {"pitch",
+                                 4,
+                                 0.5,
+                                 90,
+                                 -30,
+                                 {40, -20, 0},
+                                 {40, 20, 10},
+                                 {60, 75, 90, 105, 120},
+                                 {-60, -45, -30, -15, 0, 15}}};
   for (const Case& c : cases) {
     const Protocol p = make_protocol("multi-direction", c.manipulation);
     const Eigen::Vector3d axis(p.expected_axis[0], p.expected_axis[1],
@@ -155,9 +168,9 @@ TEST(Laws, SlipsHappenInTheDangerousCornersOnly) {
 
 TEST(Signals, MinimumJerkAndPchipShapes) {
   EXPECT_DOUBLE_EQ(minimum_jerk(0.5), 0.5);
-  EXPECT_DOUBLE_EQ(minimum_jerk(0.25),
-                   10 * std::pow(0.25, 3) - 15 * std::pow(0.25, 4) +
-                       6 * std::pow(0.25, 5));
+  EXPECT_DOUBLE_EQ(
+      minimum_jerk(0.25),
+      10 * std::pow(0.25, 3) - 15 * std::pow(0.25, 4) + 6 * std::pow(0.25, 5));
   const Pchip f({0, 1, 2, 3}, {0, 2, 2, 5});
   EXPECT_DOUBLE_EQ(f(1), 2);
   EXPECT_DOUBLE_EQ(f(3), 5);
@@ -204,9 +217,9 @@ TEST(Timeline, ForceBalanceAndRestPoses) {
   tl.object_pose(first.t_start + 3.0, r1, p1);
   const Eigen::Vector3d v = vector_from_rotation(r0.transpose() * r1);
   EXPECT_NEAR((v - first.outcome.rotation_vector).norm(), 0.0, 1e-9);
-  EXPECT_NEAR((r0.transpose() * (p1 - p0) * 1000 - first.outcome.translation_mm)
-                  .norm(),
-              0.0, 1e-9);
+  EXPECT_NEAR(
+      (r0.transpose() * (p1 - p0) * 1000 - first.outcome.translation_mm).norm(),
+      0.0, 1e-9);
 }
 
 }  // namespace

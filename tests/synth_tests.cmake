@@ -1,1 +1,2 @@
 pushlab_test(synth_protocol_test synth_protocol_test.cc)
+pushlab_test(synth_truth_test synth_truth_test.cc)

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 
@@ -56,15 +57,18 @@ inline std::filesystem::path fresh_dir(const std::string& name) {
 // test process that asks for the same name (built aside, then renamed).
 inline std::filesystem::path generated_session(const std::string& name,
                                                const std::string& args) {
-  const auto dir = test_tmp() / "sessions" / name;
+  // The arguments are part of the name: a changed recipe is a new session.
+  char key[32];
+  std::snprintf(key, sizeof key, "-%016zx", std::hash<std::string>{}(args));
+  const auto dir = test_tmp() / "sessions" / (name + key);
   const auto stamp = dir / "provenance.json";
   if (std::filesystem::exists(stamp)) return dir;
   std::filesystem::create_directories(dir.parent_path());
   const auto aside =
       dir.parent_path() / (name + ".tmp-" + std::to_string(::getpid()));
   std::filesystem::remove_all(aside);
-  const RunResult r = run(pushlab() + " synth " + args + " -q -o " +
-                          aside.string());
+  const RunResult r =
+      run(pushlab() + " synth " + args + " -q -o " + aside.string());
   if (r.exit_code != 0) {
     throw std::runtime_error("pushlab synth " + args + " failed: " + r.output);
   }

@@ -153,4 +153,11 @@ Protocol make_protocol(const std::string& experiment,
   return p;
 }
 
+void truncate_protocol(Protocol& protocol, int max_pushes) {
+  if (max_pushes > 0 &&
+      protocol.pushes.size() > static_cast<size_t>(max_pushes)) {
+    protocol.pushes.resize(static_cast<size_t>(max_pushes));
+  }
+}
+
 }  // namespace pushlab

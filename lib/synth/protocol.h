@@ -38,5 +38,7 @@ struct Protocol {
 // Throws std::invalid_argument for an unknown experiment.
 Protocol make_protocol(const std::string& experiment,
                        const std::string& manipulation);
+// Keeps only the first `max_pushes` pushes (0 keeps all): short test sessions.
+void truncate_protocol(Protocol& protocol, int max_pushes);
 
 }  // namespace pushlab

@@ -87,7 +87,7 @@ std::vector<double> frame_times(const SynthOptions& o, double duration,
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   double now = 0.0;
   while (now < duration) {
-    t.push_back(now);
+    t.push_back(std::round(now * 1e5) / 1e5);
     const double step = dt * (1.0 + 0.25 * (2 * uniform(rng) - 1));
     now += uniform(rng) < 0.02 ? step + dt : step;
   }
@@ -113,6 +113,9 @@ std::vector<double> biotac_times(double duration, double noise,
     bool dropped = false;
     for (const auto& [a, b] : dropouts) dropped |= (v >= a && v < b);
     if (dropped) continue;
+    // Times are written to 10 us (%.9g keeps that up to 10^4 s); truth uses
+    // the same rounded times.
+    v = std::round(v * 1e5) / 1e5;
     if (!t.empty() && v <= t.back() + 1e-4) v = t.back() + 1e-4;
     t.push_back(v);
   }
@@ -169,6 +172,7 @@ void generate_session(const SynthOptions& o, OutputDir& out) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
+  truncate_protocol(protocol, o.max_pushes);
   std::mt19937_64 rng(o.seed);
   const double k = o.duration_scale;
   const Timeline timeline(protocol, k, o.variation, rng);
@@ -289,10 +293,16 @@ void generate_session(const SynthOptions& o, OutputDir& out) {
     for (const auto& f : fingers) header.push_back(f + "_pdc");
     CsvWriter w(header);
     for (size_t j = 0; j < biotac_t.size(); ++j) {
-      w.cell(std::round((biotac_t[j] - o.clock_offset_s) * 1e6) / 1e6);
+      w.cell(biotac_t[j] - o.clock_offset_s);
       for (const auto& f : fingers) {
-        w.cell(
-            static_cast<long long>(std::lround(clean[f][j] + pdc_noise(rng))));
+        // PDC is an integer count; a noise-free log stays unquantised so
+        // that tests can recompute truth/ from the session's own files.
+        if (o.noise > 0) {
+          w.cell(static_cast<long long>(
+              std::lround(clean[f][j] + pdc_noise(rng))));
+        } else {
+          w.cell(clean[f][j]);
+        }
       }
       w.end_row();
     }
@@ -359,7 +369,7 @@ void generate_session(const SynthOptions& o, OutputDir& out) {
       cv::Point2d dir = a - centre;
       dir *= 1.0 / std::max(1e-9, std::hypot(dir.x, dir.y));
       CapsuleOccluder c;
-      c.radius_px = 17 * px;
+      c.radius_px = 24 * px;
       c.p0 = a + dir * (c.radius_px + 2 * px);
       c.p1 = c.p0 + dir * (150 * px);
       c.albedo = 0.5;
@@ -452,8 +462,7 @@ void generate_session(const SynthOptions& o, OutputDir& out) {
   if (o.irregular_timestamps) {
     CsvWriter w({"frame", "t"});
     for (size_t i = 0; i < frame_t.size(); ++i) {
-      w.cell(static_cast<long long>(i))
-          .cell(std::round(frame_t[i] * 1e6) / 1e6);
+      w.cell(static_cast<long long>(i)).cell(frame_t[i]);
       w.end_row();
     }
     out.write_text("video_timestamps.csv", w.text());

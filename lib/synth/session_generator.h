@@ -29,6 +29,7 @@ struct SynthOptions {
   int tag_id = 7;
   double tag_size_m = 0.040;
   bool distractor = true;
+  int max_pushes = 0;  // > 0: only the protocol's first N pushes
   bool progress = true;
 };
 

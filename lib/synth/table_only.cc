@@ -29,6 +29,7 @@ void generate_table(const SynthOptions& o, OutputDir& out) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
+  truncate_protocol(protocol, o.max_pushes);
   // The same draws as a full session of this seed: the same pushes and the
   // same outcomes, only without signals and video.
   std::mt19937_64 rng(o.seed);
