@@ -30,6 +30,7 @@ find_package(TBB REQUIRED)
 find_package(OpenSSL REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(APRILTAG REQUIRED IMPORTED_TARGET apriltag)
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil)
 
 # Version and source revision go into every provenance.json.
 execute_process(COMMAND git rev-parse --short=12 HEAD

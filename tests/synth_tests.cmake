@@ -1,2 +1,3 @@
 pushlab_test(synth_protocol_test synth_protocol_test.cc)
 pushlab_test(synth_truth_test synth_truth_test.cc)
+pushlab_test(synth_session_test synth_session_test.cc)

@@ -57,9 +57,13 @@ inline std::filesystem::path fresh_dir(const std::string& name) {
 // test process that asks for the same name (built aside, then renamed).
 inline std::filesystem::path generated_session(const std::string& name,
                                                const std::string& args) {
-  // The arguments are part of the name: a changed recipe is a new session.
+  // The arguments and the binary's build time are part of the name: a
+  // changed recipe or a rebuilt generator makes a new session.
+  const auto built =
+      std::filesystem::last_write_time(pushlab()).time_since_epoch().count();
   char key[32];
-  std::snprintf(key, sizeof key, "-%016zx", std::hash<std::string>{}(args));
+  std::snprintf(key, sizeof key, "-%016zx",
+                std::hash<std::string>{}(args + "@" + std::to_string(built)));
   const auto dir = test_tmp() / "sessions" / (name + key);
   const auto stamp = dir / "provenance.json";
   if (std::filesystem::exists(stamp)) return dir;

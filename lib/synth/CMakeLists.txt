@@ -1,5 +1,6 @@
 add_library(pushlab_synth
   biotac_model.cc
+  h264_writer.cc
   motion_model.cc
   protocol.cc
   session_generator.cc
@@ -11,4 +12,4 @@ add_library(pushlab_synth
 )
 target_link_libraries(pushlab_synth
   PUBLIC pushlab_io Eigen3::Eigen opencv_core opencv_imgproc
-  PRIVATE PkgConfig::APRILTAG opencv_calib3d opencv_videoio TBB::tbb spdlog::spdlog)
+  PRIVATE PkgConfig::APRILTAG PkgConfig::LIBAV opencv_calib3d opencv_videoio TBB::tbb spdlog::spdlog)

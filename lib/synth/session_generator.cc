@@ -19,6 +19,7 @@
 #include "io/input_error.h"
 #include "io/progress.h"
 #include "io/session_manifest.h"
+#include "synth/h264_writer.h"
 #include "synth/protocol.h"
 #include "synth/tag_renderer.h"
 #include "synth/timeline.h"
@@ -47,6 +48,11 @@ void check_options(const SynthOptions& o) {
       !(o.occlusion >= 0 && o.occlusion <= 10) ||
       !(o.variation >= 0 && o.variation <= 10)) {
     throw UsageError("--noise, --occlusion and --variation: expected 0..10");
+  }
+  if (o.width % 2 || o.height % 2) {
+    throw UsageError(fmt::format(
+        "--resolution: expected an even width and height (H.264), got {}x{}",
+        o.width, o.height));
   }
   if (o.tag_id < 0 || o.tag_id > 500) {
     throw UsageError(
@@ -395,17 +401,20 @@ void generate_session(const SynthOptions& o, OutputDir& out) {
     return job;
   };
 
-  cv::VideoWriter writer;
-  if (o.video != "frames") {
+  // MP4 through our own libx264 writer (deterministic), AVI as MJPG through
+  // OpenCV (every frame its own JPEG), or a directory of PNG frames.
+  std::unique_ptr<H264Writer> h264;
+  cv::VideoWriter mjpg;
+  if (o.video == "mp4") {
+    h264 = std::make_unique<H264Writer>(out.path(m.video.file).string(),
+                                        o.width, o.height, o.fps);
+  } else if (o.video == "avi") {
     const std::string path = out.path(m.video.file).string();
-    const int fourcc = o.video == "avi"
-                           ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G')
-                           : cv::VideoWriter::fourcc('a', 'v', 'c', '1');
-    writer.open(path, cv::CAP_FFMPEG, fourcc, o.fps,
-                cv::Size(o.width, o.height), false);
-    if (!writer.isOpened()) {
+    mjpg.open(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'),
+              o.fps, cv::Size(o.width, o.height), false);
+    if (!mjpg.isOpened()) {
       throw std::runtime_error(
-          fmt::format("{}: cannot open the video encoder", path));
+          fmt::format("{}: cannot open the MJPG encoder", path));
     }
   } else {
     out.path("frames/.keep");
@@ -449,14 +458,19 @@ void generate_session(const SynthOptions& o, OutputDir& out) {
                                   .string(),
                               job->frame.image);
                 } else {
-                  writer.write(job->frame.image);
+                  if (h264) {
+                    h264->write(job->frame.image);
+                  } else {
+                    mjpg.write(job->frame.image);
+                  }
                 }
                 occluded[job->index] = job->frame.occluded_fraction;
                 in_view[job->index] = job->frame.tag_in_view;
                 progress_bar.update(job->index + 1);
               }));
   progress_bar.finish();
-  if (writer.isOpened()) writer.release();
+  if (h264) h264->close();
+  if (mjpg.isOpened()) mjpg.release();
   std::filesystem::remove(out.path("frames/.keep"));
 
   if (o.irregular_timestamps) {

@@ -1,0 +1,31 @@
+#pragma once
+
+#include <memory>
+#include <opencv2/core.hpp>
+#include <string>
+
+namespace pushlab {
+
+// Encodes grey frames to an H.264 MP4 with libavcodec/libx264 directly:
+// OpenCV's writer lets x264 pick its thread count, and x264's frame threads
+// make the bytes depend on timing. One encoder thread and bit-exact muxing
+// keep `pushlab synth` deterministic; CRF 20 keeps the tag edges sharp (corner
+// error p95 ~0.1 px).
+class H264Writer {
+ public:
+  H264Writer(const std::string& path, int width, int height, double fps,
+             int crf = 20);
+  ~H264Writer();
+  H264Writer(const H264Writer&) = delete;
+  H264Writer& operator=(const H264Writer&) = delete;
+
+  void write(const cv::Mat1b& frame);
+  // Flushes the encoder and writes the trailer; throws on failure.
+  void close();
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace pushlab
