@@ -31,7 +31,9 @@ namespace {
 constexpr double kBiotacRate = 100.0;                       // Hz
 const std::array<double, 3> kObjectOffset{0.0, 0.0, 0.02};  // box centre
 
-void check_options(const SynthOptions& o) {
+}  // namespace
+
+void check_synth_options(const SynthOptions& o) {
   if (o.width < 160 || o.height < 120 || o.width > 4096 || o.height > 4096) {
     throw UsageError(fmt::format(
         "--resolution: expected WxH between 160x120 and 4096x4096, got {}x{}",
@@ -49,7 +51,7 @@ void check_options(const SynthOptions& o) {
       !(o.variation >= 0 && o.variation <= 10)) {
     throw UsageError("--noise, --occlusion and --variation: expected 0..10");
   }
-  if (o.width % 2 || o.height % 2) {
+  if (o.video == "mp4" && (o.width % 2 || o.height % 2)) {
     throw UsageError(fmt::format(
         "--resolution: expected an even width and height (H.264), got {}x{}",
         o.width, o.height));
@@ -59,6 +61,8 @@ void check_options(const SynthOptions& o) {
         fmt::format("--tag-id: expected 0..500, got {}", o.tag_id));
   }
 }
+
+namespace {
 
 // The thesis's webcam: 640x480 with a ~56 deg horizontal field of view; other
 // resolutions keep the same field of view along the width.
@@ -171,7 +175,7 @@ struct FrameJob {
 }  // namespace
 
 void generate_session(const SynthOptions& o, OutputDir& out) {
-  check_options(o);
+  check_synth_options(o);
   Protocol protocol;
   try {
     protocol = make_protocol(o.experiment, o.manipulation);

@@ -33,6 +33,9 @@ struct SynthOptions {
   bool progress = true;
 };
 
+// Throws UsageError naming the option for values out of range.
+void check_synth_options(const SynthOptions& options);
+
 // Writes a generated session (session.yaml, camera.yaml, video, biotac.csv,
 // pushes.csv, truth/) into `out`. Throws UsageError for bad options.
 void generate_session(const SynthOptions& options, OutputDir& out);
