@@ -64,7 +64,7 @@ int run_synth(SynthArgs& a) {
   provenance.set_option("distractor", o.distractor);
   provenance.set_option("pushes", o.max_pushes);
 
-  if (!a.table_only) check_synth_options(o);
+  check_synth_options(o);
   OutputDir out(a.out);
   if (a.table_only) {
     generate_table(o, out);

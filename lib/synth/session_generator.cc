@@ -174,7 +174,7 @@ struct FrameJob {
 
 }  // namespace
 
-void generate_session(const SynthOptions& o, OutputDir& out) {
+Protocol synth_protocol(const SynthOptions& o) {
   check_synth_options(o);
   Protocol protocol;
   try {
@@ -183,6 +183,11 @@ void generate_session(const SynthOptions& o, OutputDir& out) {
     throw UsageError(e.what());
   }
   truncate_protocol(protocol, o.max_pushes);
+  return protocol;
+}
+
+void generate_session(const SynthOptions& o, OutputDir& out) {
+  const Protocol protocol = synth_protocol(o);
   std::mt19937_64 rng(o.seed);
   const double k = o.duration_scale;
   const Timeline timeline(protocol, k, o.variation, rng);

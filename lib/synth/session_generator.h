@@ -4,6 +4,7 @@
 #include <string>
 
 #include "io/output_dir.h"
+#include "synth/protocol.h"
 
 namespace pushlab {
 
@@ -35,6 +36,9 @@ struct SynthOptions {
 
 // Throws UsageError naming the option for values out of range.
 void check_synth_options(const SynthOptions& options);
+
+// The experiment's protocol for these options (validated, cut to --pushes).
+Protocol synth_protocol(const SynthOptions& options);
 
 // Writes a generated session (session.yaml, camera.yaml, video, biotac.csv,
 // pushes.csv, truth/) into `out`. Throws UsageError for bad options.

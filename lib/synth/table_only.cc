@@ -15,21 +15,7 @@
 namespace pushlab {
 
 void generate_table(const SynthOptions& o, OutputDir& out) {
-  if (!(o.noise >= 0 && o.noise <= 10) ||
-      !(o.variation >= 0 && o.variation <= 10)) {
-    throw UsageError("--noise and --variation: expected 0..10");
-  }
-  if (!(o.duration_scale >= 0.1 && o.duration_scale <= 2)) {
-    throw UsageError(fmt::format("--duration-scale: expected 0.1..2, got {}",
-                                 o.duration_scale));
-  }
-  Protocol protocol;
-  try {
-    protocol = make_protocol(o.experiment, o.manipulation);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
-  }
-  truncate_protocol(protocol, o.max_pushes);
+  const Protocol protocol = synth_protocol(o);
   // The same draws as a full session of this seed: the same pushes and the
   // same outcomes, only without signals and video.
   std::mt19937_64 rng(o.seed);
