@@ -137,6 +137,11 @@ struct SessionCase {
   std::string extra;
 };
 
+// Test names show the experiment, not the struct's bytes.
+void PrintTo(const SessionCase& c, std::ostream* os) {
+  *os << c.experiment << " " << c.extra;
+}
+
 class EveryExperiment : public ::testing::TestWithParam<SessionCase> {};
 
 TEST_P(EveryExperiment, TagIsDetectedWhereTruthProjectsIt) {
