@@ -27,10 +27,13 @@ find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
+find_package(Ceres REQUIRED)
 find_package(OpenSSL REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(APRILTAG REQUIRED IMPORTED_TARGET apriltag)
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil)
+# PLplot's CMake package config is broken on Debian; pkg-config works.
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)
 
 # Version and source revision go into every provenance.json.
 execute_process(COMMAND git rev-parse --short=12 HEAD
@@ -43,7 +46,11 @@ endif()
 configure_file(lib/version.h.in ${CMAKE_BINARY_DIR}/generated/pushlab/version.h)
 
 add_subdirectory(lib/io)
+add_subdirectory(lib/track)
 add_subdirectory(lib/synth)
+add_subdirectory(lib/haptic)
+add_subdirectory(lib/features)
+add_subdirectory(lib/report)
 add_subdirectory(cli)
 
 if(PUSHLAB_TESTS)

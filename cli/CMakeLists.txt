@@ -1,9 +1,14 @@
 add_executable(pushlab
   main.cc
+  check_command.cc
   command_table.cc
+  extract_command.cc
+  extract_plots.cc
   info_command.cc
   synth_command.cc
 )
 target_include_directories(pushlab PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pushlab PRIVATE pushlab_io pushlab_synth CLI11::CLI11
+target_link_libraries(pushlab PRIVATE pushlab_io pushlab_synth pushlab_track
+                      pushlab_haptic pushlab_features pushlab_report
+                      CLI11::CLI11
                       spdlog::spdlog fmt::fmt TBB::tbb)

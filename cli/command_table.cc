@@ -2,6 +2,8 @@
 
 namespace pushlab {
 
+std::function<int()> setup_check_command(CLI::App& sub);
+std::function<int()> setup_extract_command(CLI::App& sub);
 std::function<int()> setup_info_command(CLI::App& sub);
 std::function<int()> setup_synth_command(CLI::App& sub);
 
@@ -11,6 +13,10 @@ const std::vector<CommandSpec>& command_table() {
        setup_info_command},
       {"synth", "Write a generated lab session with ground truth",
        setup_synth_command},
+      {"extract", "Re-track the tag and compute the per-push features",
+       setup_extract_command},
+      {"check", "Compare extracted features with a session's truth/",
+       setup_check_command},
   };
   return table;
 }

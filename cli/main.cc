@@ -59,7 +59,9 @@ int main(int argc, char** argv) {
     const CommandSpec& spec = command_table()[i];
     CLI::App* sub = app.add_subcommand(spec.name, spec.summary);
     runners[i] = spec.setup(*sub);
-    sub->final_callback([&run, &runners, i] { run = runners[i]; });
+    // parse_complete: final_callback is where add_common_options sets the log
+    // level.
+    sub->parse_complete_callback([&run, &runners, i] { run = runners[i]; });
   }
   try {
     app.parse(argc, argv);

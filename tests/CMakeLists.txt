@@ -14,10 +14,13 @@ function(pushlab_test name)
                        PROPERTIES TIMEOUT 900)
 endfunction()
 
-set(PUSHLAB_TEST_LIBS pushlab_io pushlab_synth PkgConfig::APRILTAG
+set(PUSHLAB_TEST_LIBS pushlab_io pushlab_synth pushlab_track pushlab_haptic pushlab_features
+    pushlab_report PkgConfig::APRILTAG
     opencv_calib3d opencv_videoio Eigen3::Eigen)
 
 # Each area keeps its list of tests in its own file.
 include(io_tests.cmake)
 include(synth_tests.cmake)
 include(render_tests.cmake)
+include(features_tests.cmake)
+include(track_tests.cmake)

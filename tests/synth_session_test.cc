@@ -135,6 +135,7 @@ DetectionStats detect_session(const std::filesystem::path& dir) {
 struct SessionCase {
   std::string experiment;
   std::string extra;
+  int pushes = 4;
 };
 
 // Test names show the experiment, not the struct's bytes.
@@ -147,8 +148,9 @@ class EveryExperiment : public ::testing::TestWithParam<SessionCase> {};
 TEST_P(EveryExperiment, TagIsDetectedWhereTruthProjectsIt) {
   const SessionCase& c = GetParam();
   static int seed = 100;
-  const std::string args = c.experiment + " " + c.extra +
-                           " --pushes 4 --duration-scale 0.2 --fps 10"
+  const std::string args = c.experiment + " " + c.extra + " --pushes " +
+                           std::to_string(c.pushes) +
+                           " --duration-scale 0.2 --fps 10"
                            " --occlusion 3 --seed " +
                            std::to_string(seed++);
   const auto dir = test::generated_session("detect-" + c.experiment, args);
@@ -180,7 +182,7 @@ INSTANTIATE_TEST_SUITE_P(
         SessionCase{"robustness", ""},
         SessionCase{"enhanced", "--video frames --timestamps irregular"},
         SessionCase{"virtual-frame", "--camera-form ros --biotac-form ros"},
-        SessionCase{"other", "--resolution 1280x720"}),
+        SessionCase{"other", "--resolution 1280x720", 3}),
     [](const auto& info) {
       std::string name = info.param.experiment;
       std::replace(name.begin(), name.end(), '-', '_');

@@ -45,7 +45,7 @@ double sample(const std::vector<double>& t, const std::vector<double>& y,
   double sum = 0;
   int n = 0;
   for (size_t i = 0; i < t.size(); ++i) {
-    if (std::fabs(t[i] - at) <= 0.025) {
+    if (t[i] >= at - 0.025 && t[i] <= at + 0.025) {
       sum += y[i];
       ++n;
     }

@@ -83,11 +83,13 @@ Timeline::Timeline(const Protocol& protocol, double duration_scale,
     push.t_end = t + pair;
     push.plan = plan;
     push.outcome = draw_push_outcome(protocol_, plan, variation, rng);
-    // The laws give pk in counts/s on the thesis's clock; a shortened pair
-    // keeps the features, so its PDC rises by the same rate over less time.
+    // A shortened pair is the same push played faster: the PDC curve keeps
+    // its shape and its rates (pk1..pk3 follow the laws at any scale), so
+    // its values (the residual pk4, slips, the valley) shrink with the scale.
     PushOutcome scaled = push.outcome;
     scaled.pk1 *= scale_;
     scaled.pk2 *= scale_;
+    scaled.pk4 *= scale_;
     scaled.valley *= scale_;
     push.push_curve = push_finger_curve(scaled);
     push.rotation_before = rotation;
@@ -98,7 +100,7 @@ Timeline::Timeline(const Protocol& protocol, double duration_scale,
     rotation = rotation * rotation_from_vector(push.outcome.residual_rotation);
     position +=
         push.rotation_before * (push.outcome.residual_translation_mm / 1000.0);
-    if (push.outcome.slip) slip_offset += push.outcome.pk4;
+    if (push.outcome.slip) slip_offset += scaled.pk4;
     push.rotation_after = rotation;
     push.position_after_m = position;
     push.slip_offset_after = slip_offset;

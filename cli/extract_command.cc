@@ -1,0 +1,154 @@
+// pushlab extract SESSION -o OUT: re-tracks the tag, computes the per-push
+// features of methods.md section 1 and writes track.csv, pushes.csv, the
+// figures and provenance.json (cli.md).
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <memory>
+
+#include "command.h"
+#include "extract.h"
+#include "extract_plots.h"
+#include "features/push_features.h"
+#include "io/input_error.h"
+#include "io/output_dir.h"
+#include "io/progress.h"
+#include "io/provenance.h"
+#include "io/session.h"
+
+namespace fs = std::filesystem;
+
+namespace pushlab {
+namespace {
+
+struct ExtractArgs {
+  std::string session;
+  std::string out;
+  bool plots = false;
+  double slip_pk4 = -1;  // < 0: 3 x the session's median |pk4|
+  CommonOptions common;
+};
+
+// Every file of the session that extract reads, for provenance.json.
+std::vector<std::string> session_inputs(const Session& s) {
+  const fs::path dir(s.dir);
+  const SessionManifest& m = s.manifest;
+  std::vector<std::string> files{(dir / "session.yaml").string(),
+                                 (dir / m.camera).string()};
+  if (s.video.image_dir) {
+    std::vector<std::string> images;
+    for (const auto& e : fs::directory_iterator(s.video.path)) {
+      if (e.is_regular_file()) images.push_back(e.path().string());
+    }
+    std::sort(images.begin(), images.end());
+    files.insert(files.end(), images.begin(), images.end());
+  } else {
+    files.push_back(s.video.path.empty() ? (dir / m.video.file).string()
+                                         : s.video.path);
+  }
+  if (m.video.timestamps) files.push_back((dir / *m.video.timestamps).string());
+  files.push_back(s.biotac.file);
+  files.push_back(s.pushes.file);
+  return files;
+}
+
+}  // namespace
+
+Extraction extract_session(const std::string& session_dir,
+                           const CommonOptions& common,
+                           const FeatureOptions& options,
+                           TrackOptions& track_options) {
+  Extraction e;
+  SessionOpenOptions open;
+  open.scan_video = false;  // the tracker reads every frame anyway
+  e.session = open_session(session_dir, open);
+  for (const std::string& w : e.session.warnings) spdlog::warn("{}", w);
+  track_options.jobs = resolved_jobs(common);
+  Progress progress("tracking", e.session.video.frames, !common.quiet);
+  e.track = track_video(e.session, track_options, [&progress](long done, long) {
+    progress.update(done);
+  });
+  progress.finish();
+  if (e.track.broke_off) {
+    spdlog::warn("{}: decoding stopped after {} of {} frames",
+                 e.session.video.path, e.track.frames_read,
+                 e.track.frames_expected);
+  }
+  e.features = compute_session_features(e.session, e.track, options);
+  return e;
+}
+
+namespace {
+
+int run_extract(const ExtractArgs& a) {
+  Provenance provenance("extract", command_line());
+  FeatureOptions options;
+  if (a.slip_pk4 >= 0) options.slip_pk4 = a.slip_pk4;
+  TrackOptions track_options;
+  const Extraction e =
+      extract_session(a.session, a.common, options, track_options);
+  const Session& session = e.session;
+  const Track& track = e.track;
+  const SessionFeatures& features = e.features;
+
+  for (const std::string& f : session_inputs(session)) provenance.add_input(f);
+  provenance.set_option("session",
+                        fs::absolute(a.session).lexically_normal().string());
+  provenance.set_option("plots", a.plots);
+  provenance.set_option("slip_pk4", features.slip_pk4
+                                        ? nlohmann::json(*features.slip_pk4)
+                                        : nlohmann::json(nullptr));
+  provenance.set_option("slip_pk4_rule",
+                        a.slip_pk4 >= 0 ? "given" : "3 x median |pk4|");
+  provenance.set_option("track_refine", track_options.refine);
+  provenance.set_option("track_smooth", track_options.smooth);
+  provenance.set_option("track_min_margin", track_options.min_margin);
+
+  OutputDir out(a.out);
+  out.write_text("track.csv", track_table_csv(track));
+  out.write_text("pushes.csv", push_table_csv(features));
+  plot_session_signals(out.path("signals.png").string(), session, track,
+                       features);
+  if (a.plots) {
+    for (const PushFeatures& p : features.pushes) {
+      plot_push(out.path(fmt::format("pushes/{}.png", p.push.push_id)).string(),
+                session, track, p);
+    }
+  }
+  provenance.set_extra("frames", track.frames_read);
+  out.write_text("provenance.json", provenance.dump());
+  out.commit();
+
+  long detected = 0, haptic = 0, visual = 0;
+  for (const TrackedFrame& f : track.frames) detected += f.detected;
+  for (const PushFeatures& p : features.pushes) {
+    haptic += p.haptic.haptic_ok;
+    visual += p.visual.visual_ok;
+  }
+  if (a.common.quiet) return 0;
+  spdlog::info(
+      "{}: {} frames ({} with the tag), {} pushes ({} haptic_ok, {} "
+      "visual_ok) -> {}",
+      session.manifest.name, track.frames.size(), detected,
+      features.pushes.size(), haptic, visual, a.out);
+  return 0;
+}
+
+}  // namespace
+
+std::function<int()> setup_extract_command(CLI::App& sub) {
+  auto a = std::make_shared<ExtractArgs>();
+  sub.add_option("session", a->session, "Session directory")->required();
+  sub.add_option("-o,--out", a->out, "Output directory")->required();
+  sub.add_flag("--plots", a->plots, "Also write pushes/<push_id>.png");
+  sub.add_option("--slip-pk4", a->slip_pk4,
+                 "pk4 above which a push is a slip, counts (default: 3 x "
+                 "the session's median |pk4|)")
+      ->check(CLI::NonNegativeNumber);
+  add_common_options(sub, a->common);
+  return [a] { return run_extract(*a); };
+}
+
+}  // namespace pushlab

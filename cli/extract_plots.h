@@ -1,0 +1,21 @@
+#pragma once
+
+#include <string>
+
+#include "features/push_features.h"
+#include "io/session.h"
+#include "track/track.h"
+
+namespace pushlab {
+
+// OUT/signals.png: raw and zeroed push-finger PDC and the object's
+// yaw/pitch/roll over the session, push windows shaded.
+void plot_session_signals(const std::string& png_path, const Session& session,
+                          const Track& track, const SessionFeatures& features);
+
+// OUT/pushes/<push_id>.png: zeroed PDC with the four samples and the pk
+// lines; rotation angles relative to R_ref with t* marked.
+void plot_push(const std::string& png_path, const Session& session,
+               const Track& track, const PushFeatures& push);
+
+}  // namespace pushlab

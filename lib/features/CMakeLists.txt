@@ -1,0 +1,8 @@
+# Depends on lib/track only through track.h (the Track data type); the
+# tracker itself (pushlab_track) is not linked.
+add_library(pushlab_features
+  push_features.cc
+  rotation.cc
+)
+target_link_libraries(pushlab_features
+  PUBLIC pushlab_io pushlab_haptic Eigen3::Eigen)

@@ -1,0 +1,4 @@
+add_library(pushlab_haptic
+  haptic_features.cc
+)
+target_link_libraries(pushlab_haptic PUBLIC pushlab_io)

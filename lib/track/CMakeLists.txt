@@ -1,0 +1,12 @@
+add_library(pushlab_track
+  photometric_refinement.cc
+  tag_detector.cc
+  tag_family.cc
+  tag_pose.cc
+  temporal_smoothing.cc
+  tracker.cc
+)
+target_link_libraries(pushlab_track
+  PUBLIC pushlab_io Eigen3::Eigen opencv_core
+  PRIVATE PkgConfig::APRILTAG opencv_imgproc opencv_calib3d Ceres::ceres
+          TBB::tbb)

@@ -1,0 +1,396 @@
+#include "track/photometric_refinement.h"
+
+#include <ceres/ceres.h>
+#include <ceres/rotation.h>
+
+#include <Eigen/Dense>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+namespace pushlab {
+namespace {
+
+// What every pixel residual of one frame shares.
+struct FrameContext {
+  double r0[9];  // initial rotation, row-major
+  double t0[3];
+  double cell_m;     // cell edge, metres
+  double half_n;     // total_width / 2
+  double half_size;  // tag size / 2 (normalises the gain gradient)
+  const TagTemplate* tag;
+};
+
+template <typename T>
+T normal_cdf(const T& z) {
+  using std::erf;
+  return T(0.5) * (T(1) + erf(z * T(M_SQRT1_2)));
+}
+
+// The pose R0 Exp(omega), t0 + dt (rotation row-major).
+template <typename T>
+void frame_pose(const FrameContext& c, const T* omega, const T* dt, T* r,
+                T* t) {
+  T w[9];
+  ceres::AngleAxisToRotationMatrix(omega, ceres::RowMajorAdapter3x3(w));
+  for (int a = 0; a < 3; ++a) {
+    for (int b = 0; b < 3; ++b) {
+      r[3 * a + b] = c.r0[3 * a] * w[b] + c.r0[3 * a + 1] * w[3 + b] +
+                     c.r0[3 * a + 2] * w[6 + b];
+    }
+    t[a] = c.t0[a] + dt[a];
+  }
+}
+
+// Tag-plane point (in cells, origin at the template's corner) seen by the
+// pixel whose normalised ray is (u, v): ray-plane intersection, the plane
+// having normal R e3 through t.
+template <typename T>
+void tag_plane_point(const FrameContext& c, const T* r, const T* t, double u,
+                     double v, T* xc, T* yc) {
+  const T nt = r[2] * t[0] + r[5] * t[1] + r[8] * t[2];
+  const T nr = r[2] * u + r[5] * v + r[8];
+  const T lambda = nt / nr;
+  const T p[3] = {lambda * u - t[0], lambda * v - t[1], lambda - t[2]};
+  const T x = r[0] * p[0] + r[3] * p[1] + r[6] * p[2];
+  const T y = r[1] * p[0] + r[4] * p[1] + r[7] * p[2];
+  *xc = x / c.cell_m + c.half_n;
+  *yc = y / c.cell_m + c.half_n;
+}
+
+int clamp_cell(int k, int n) { return std::clamp(k, 0, n - 1); }
+
+struct PixelData {
+  double u, v, observed;  // normalised ray, grey level
+  int ci, cj;             // template cell under the initial pose
+};
+
+// The blurred template at (xc, yc) in cells: value and its derivatives in
+// xc, yc and the blur sigma. The 3x3 cells around the pixel's initial cell
+// are enough because the blur is a small fraction of a cell.
+struct TemplateValue {
+  double value, d_x, d_y, d_sigma;
+};
+
+TemplateValue template_value(const TagTemplate& tag, int ci, int cj, double xc,
+                             double yc, double sigma) {
+  const double inv = 1 / sigma;
+  constexpr double kNorm = 0.3989422804014327;  // 1 / sqrt(2 pi)
+  double px[4], dpx[4], spx[4], py[4], dpy[4], spy[4];
+  for (int k = 0; k < 4; ++k) {
+    const double zx = (xc - (ci - 1 + k)) * inv;
+    const double zy = (yc - (cj - 1 + k)) * inv;
+    // Beyond 7 sigma the edge is a step (erf and exp are the hot spot).
+    if (std::abs(zx) < 7) {
+      const double gx = kNorm * std::exp(-0.5 * zx * zx);
+      px[k] = normal_cdf(zx), dpx[k] = gx * inv, spx[k] = -gx * zx * inv;
+    } else {
+      px[k] = zx > 0 ? 1 : 0, dpx[k] = 0, spx[k] = 0;
+    }
+    if (std::abs(zy) < 7) {
+      const double gy = kNorm * std::exp(-0.5 * zy * zy);
+      py[k] = normal_cdf(zy), dpy[k] = gy * inv, spy[k] = -gy * zy * inv;
+    } else {
+      py[k] = zy > 0 ? 1 : 0, dpy[k] = 0, spy[k] = 0;
+    }
+  }
+  const int n = tag.total_width;
+  TemplateValue t{0, 0, 0, 0};
+  for (int b = 0; b < 3; ++b) {
+    double g = 0, dg = 0, sg = 0;  // sum over the row of white cells
+    for (int a = 0; a < 3; ++a) {
+      if (tag.cells(clamp_cell(cj - 1 + b, n), clamp_cell(ci - 1 + a, n)) > 0) {
+        g += px[a] - px[a + 1];
+        dg += dpx[a] - dpx[a + 1];
+        sg += spx[a] - spx[a + 1];
+      }
+    }
+    const double fy = py[b] - py[b + 1];
+    t.value += fy * g;
+    t.d_x += fy * dg;
+    t.d_y += (dpy[b] - dpy[b + 1]) * g;
+    t.d_sigma += (spy[b] - spy[b + 1]) * g + fy * sg;
+  }
+  return t;
+}
+
+// Every pixel of one frame in one cost function with analytic Jacobians
+// (per-pixel residual blocks with autodiff cost ~30x more). Robustness by
+// iteratively reweighted least squares: fixed per-pixel weights.
+class PixelsCost : public ceres::CostFunction {
+ public:
+  PixelsCost(const FrameContext& c, const std::vector<PixelData>& pixels,
+             const std::vector<double>& weights)
+      : c_(c), pixels_(pixels), weights_(weights) {
+    set_num_residuals(static_cast<int>(pixels.size()));
+    *mutable_parameter_block_sizes() = {3, 3, 4, 1};
+  }
+
+  bool Evaluate(double const* const* p, double* residuals,
+                double** jacobians) const override {
+    using Jet = ceres::Jet<double, 6>;
+    const double* photo = p[2];
+    const double sigma = p[3][0];
+    Jet omega[3], dt[3];
+    for (int k = 0; k < 3; ++k) {
+      omega[k] = Jet(p[0][k], k);
+      dt[k] = Jet(p[1][k], 3 + k);
+    }
+    const double scale = c_.cell_m / c_.half_size;
+    Jet rj[9], tj[3];
+    double rd[9], td[3];
+    if (jacobians != nullptr) {
+      frame_pose(c_, omega, dt, rj, tj);
+    } else {
+      frame_pose(c_, p[0], p[1], rd, td);
+    }
+    for (size_t i = 0; i < pixels_.size(); ++i) {
+      const PixelData& px = pixels_[i];
+      const double sw = std::sqrt(weights_[i]);
+      double xc, yc;
+      Jet jx, jy;
+      if (jacobians != nullptr) {
+        tag_plane_point(c_, rj, tj, px.u, px.v, &jx, &jy);
+        xc = jx.a, yc = jy.a;
+      } else {
+        tag_plane_point(c_, rd, td, px.u, px.v, &xc, &yc);
+      }
+      const TemplateValue t =
+          template_value(*c_.tag, px.ci, px.cj, xc, yc, sigma);
+      const double xn = (xc - c_.half_n) * scale;
+      const double yn = (yc - c_.half_n) * scale;
+      const double gain = photo[1] + photo[2] * xn + photo[3] * yn;
+      residuals[i] = sw * (px.observed - photo[0] - gain * t.value);
+      if (jacobians == nullptr) continue;
+      const double dr_dx = -sw * (gain * t.d_x + photo[2] * scale * t.value);
+      const double dr_dy = -sw * (gain * t.d_y + photo[3] * scale * t.value);
+      for (int k = 0; k < 3; ++k) {
+        if (jacobians[0] != nullptr) {
+          jacobians[0][3 * i + k] = dr_dx * jx.v[k] + dr_dy * jy.v[k];
+        }
+        if (jacobians[1] != nullptr) {
+          jacobians[1][3 * i + k] = dr_dx * jx.v[3 + k] + dr_dy * jy.v[3 + k];
+        }
+      }
+      if (jacobians[2] != nullptr) {
+        double* j = jacobians[2] + 4 * i;
+        j[0] = -sw, j[1] = -sw * t.value, j[2] = -sw * xn * t.value;
+        j[3] = -sw * yn * t.value;
+      }
+      if (jacobians[3] != nullptr) jacobians[3][i] = -sw * gain * t.d_sigma;
+    }
+    return true;
+  }
+
+ private:
+  const FrameContext& c_;
+  const std::vector<PixelData>& pixels_;
+  const std::vector<double>& weights_;
+};
+
+// Unweighted residual of one pixel.
+double pixel_residual(const FrameContext& c, const PixelData& px,
+                      const double* r, const double* tv, const double* photo,
+                      double sigma) {
+  double xc, yc;
+  tag_plane_point(c, r, tv, px.u, px.v, &xc, &yc);
+  const TemplateValue t = template_value(*c.tag, px.ci, px.cj, xc, yc, sigma);
+  const double scale = c.cell_m / c.half_size;
+  const double xn = (xc - c.half_n) * scale, yn = (yc - c.half_n) * scale;
+  return px.observed - photo[0] -
+         (photo[1] + photo[2] * xn + photo[3] * yn) * t.value;
+}
+
+}  // namespace
+
+PhotometricRefiner::PhotometricRefiner(const CameraModel& camera,
+                                       TagTemplate tag, double size_m,
+                                       const PhotometricOptions& options)
+    : camera_(camera),
+      tag_(std::move(tag)),
+      size_m_(size_m),
+      options_(options) {
+  std::vector<cv::Point2d> pixels;
+  pixels.reserve(static_cast<size_t>(camera.width) * camera.height);
+  for (int y = 0; y < camera.height; ++y) {
+    for (int x = 0; x < camera.width; ++x) pixels.emplace_back(x, y);
+  }
+  const std::vector<cv::Point2d> normalised = undistort_points(camera, pixels);
+  rays_.resize(normalised.size());
+  for (size_t i = 0; i < normalised.size(); ++i) {
+    rays_[i] = cv::Vec2d(normalised[i].x, normalised[i].y);
+  }
+}
+
+PhotometricResult PhotometricRefiner::refine(const cv::Mat1b& image,
+                                             const TagPose& init) const {
+  PhotometricResult result;
+  if (image.cols != camera_.width || image.rows != camera_.height) {
+    return result;
+  }
+  FrameContext c;
+  for (int a = 0; a < 3; ++a) {
+    for (int b = 0; b < 3; ++b) c.r0[3 * a + b] = init.rotation(a, b);
+    c.t0[a] = init.translation(a);
+  }
+  c.cell_m = tag_.cell_size(size_m_);
+  c.half_n = 0.5 * tag_.total_width;
+  c.half_size = 0.5 * size_m_;
+  c.tag = &tag_;
+  const int n = tag_.total_width;
+  const double cell_px = camera_.fx() * c.cell_m / init.translation.z();
+  if (!(cell_px > 2)) return result;  // too small to say more than corners
+
+  // Image bounding box of the whole template under the initial pose.
+  const double hw = c.half_n * c.cell_m;
+  const std::vector<cv::Point2d> outline = project_tag_points(
+      camera_, init, {{-hw, -hw, 0}, {hw, -hw, 0}, {hw, hw, 0}, {-hw, hw, 0}});
+  double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
+  for (const cv::Point2d& p : outline) {
+    x0 = std::min(x0, p.x), x1 = std::max(x1, p.x);
+    y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+  }
+  const int ix0 = std::max(0, static_cast<int>(std::floor(x0)));
+  const int iy0 = std::max(0, static_cast<int>(std::floor(y0)));
+  const int ix1 = std::min(camera_.width - 1, static_cast<int>(std::ceil(x1)));
+  const int iy1 = std::min(camera_.height - 1, static_cast<int>(std::ceil(y1)));
+
+  // Pixels near an edge between cells of different value.
+  const double zero3[3] = {0, 0, 0};
+  double r_init[9], t_init[3];
+  frame_pose(c, zero3, zero3, r_init, t_init);
+  const double band = options_.band_px / cell_px;  // in cells
+  std::vector<PixelData> pixels;
+  std::vector<double> black, white;
+  for (int y = iy0; y <= iy1; ++y) {
+    for (int x = ix0; x <= ix1; ++x) {
+      const cv::Vec2d& ray = rays_[static_cast<size_t>(y) * camera_.width + x];
+      double xc, yc;
+      tag_plane_point(c, r_init, t_init, ray[0], ray[1], &xc, &yc);
+      if (!(xc > 0.3 && yc > 0.3 && xc < n - 0.3 && yc < n - 0.3)) continue;
+      const int ci = static_cast<int>(xc), cj = static_cast<int>(yc);
+      bool undefined = false, near_edge = false;
+      const short here = tag_.cells(cj, ci);
+      for (int b = -1; b <= 1; ++b) {
+        for (int a = -1; a <= 1; ++a) {
+          const short other =
+              tag_.cells(clamp_cell(cj + b, n), clamp_cell(ci + a, n));
+          if (other < 0) undefined = true;
+          if (other == here) continue;
+          // Distance from the pixel to the neighbour cell, in cells.
+          const double dx = a < 0 ? xc - ci : a > 0 ? ci + 1 - xc : 0;
+          const double dy = b < 0 ? yc - cj : b > 0 ? cj + 1 - yc : 0;
+          if (std::hypot(dx, dy) < band) near_edge = true;
+        }
+      }
+      if (undefined) continue;
+      const double g = image(y, x);
+      if (!near_edge) {
+        (here > 0 ? white : black).push_back(g);
+        continue;
+      }
+      pixels.push_back({ray[0], ray[1], g, ci, cj});
+    }
+  }
+  if (pixels.size() < 200 || black.size() < 20 || white.size() < 20) {
+    return result;
+  }
+  auto median = [](std::vector<double>& v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  const double black_level = median(black);
+  const double white_level = median(white);
+  if (white_level - black_level < 10) return result;  // no contrast
+
+  double omega[3] = {0, 0, 0}, dt[3] = {0, 0, 0};
+  double photo[4] = {black_level, white_level - black_level, 0, 0};
+  double sigma[1] = {options_.initial_blur_px / cell_px};
+
+  // Cauchy weights, re-estimated between solves (IRLS).
+  std::vector<double> weights(pixels.size(), 1.0);
+  std::vector<double> abs_residuals(pixels.size());
+  double robust_cost = 0;
+  auto update = [&] {
+    const double s2 = options_.loss_scale * options_.loss_scale;
+    robust_cost = 0;
+    double rm[9], tv[3];
+    frame_pose(c, omega, dt, rm, tv);
+    for (size_t i = 0; i < pixels.size(); ++i) {
+      const double r = pixel_residual(c, pixels[i], rm, tv, photo, sigma[0]);
+      abs_residuals[i] = std::abs(r);
+      weights[i] = 1 / (1 + r * r / s2);
+      robust_cost += 0.5 * s2 * std::log1p(r * r / s2);
+    }
+  };
+  update();
+  ceres::Problem::Options problem_options;
+  problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
+  PixelsCost cost(c, pixels, weights);
+  problem.AddResidualBlock(&cost, nullptr, omega, dt, photo, sigma);
+  problem.SetParameterLowerBound(sigma, 0, 0.05 / cell_px);
+  problem.SetParameterUpperBound(sigma, 0, 3.0 / cell_px);
+
+  ceres::Solver::Options solver_options;
+  solver_options.linear_solver_type = ceres::DENSE_QR;
+  solver_options.max_num_iterations = options_.max_iterations;
+  solver_options.num_threads = 1;
+  solver_options.logging_type = ceres::SILENT;
+  solver_options.function_tolerance = 1e-7;
+  solver_options.parameter_tolerance = 1e-8;
+  ceres::Solver::Summary summary;
+  for (int round = 0; round < options_.irls_rounds; ++round) {
+    ceres::Solve(solver_options, &problem, &summary);
+    if (!summary.IsSolutionUsable()) return result;
+    update();
+  }
+  const double sd = 1.4826 * median(abs_residuals);
+
+  // Covariance of all 11 parameters from the weighted Jacobian at the
+  // solution; the rotation block, scaled by the residual variance.
+  Eigen::Matrix<double, Eigen::Dynamic, 11, Eigen::RowMajor> jacobian(
+      pixels.size(), 11);
+  {
+    std::vector<double> r(pixels.size());
+    std::vector<double> j0(3 * pixels.size()), j1(3 * pixels.size()),
+        j2(4 * pixels.size()), j3(pixels.size());
+    const double* params[4] = {omega, dt, photo, sigma};
+    double* jac[4] = {j0.data(), j1.data(), j2.data(), j3.data()};
+    if (!cost.Evaluate(params, r.data(), jac)) return result;
+    for (size_t i = 0; i < pixels.size(); ++i) {
+      for (int k = 0; k < 3; ++k) {
+        jacobian(i, k) = j0[3 * i + k];
+        jacobian(i, 3 + k) = j1[3 * i + k];
+      }
+      for (int k = 0; k < 4; ++k) jacobian(i, 6 + k) = j2[4 * i + k];
+      jacobian(i, 10) = j3[i];
+    }
+  }
+  const Eigen::MatrixXd information = jacobian.transpose() * jacobian;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(information);
+  if (ldlt.info() != Eigen::Success || ldlt.rcond() < 1e-14) return result;
+  const Eigen::MatrixXd full = ldlt.solve(Eigen::MatrixXd::Identity(11, 11));
+  const Eigen::Matrix3d cov = full.topLeftCorner<3, 3>();
+
+  const Eigen::Vector3d w(omega[0], omega[1], omega[2]);
+  const Eigen::Matrix3d rw =
+      w.norm() > 0
+          ? Eigen::AngleAxisd(w.norm(), w / w.norm()).toRotationMatrix()
+          : Eigen::Matrix3d::Identity();
+  result.pose.rotation = init.rotation * rw;
+  result.pose.translation =
+      init.translation + Eigen::Vector3d(dt[0], dt[1], dt[2]);
+  result.rotation_covariance = cov * sd * sd;
+  result.residual_sd = sd;
+  result.blur_px = sigma[0] * cell_px;
+  result.cost = robust_cost / pixels.size();
+  result.iterations = static_cast<int>(summary.iterations.size());
+  result.pixels = static_cast<int>(pixels.size());
+  result.ok = result.pose.rotation.allFinite() &&
+              result.pose.translation.allFinite() &&
+              result.rotation_covariance.allFinite();
+  return result;
+}
+
+}  // namespace pushlab

@@ -1,0 +1,54 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "io/camera_model.h"
+#include "track/tag_family.h"
+#include "track/tag_pose.h"
+
+namespace pushlab {
+
+struct PhotometricOptions {
+  int max_iterations = 10;  // per IRLS round
+  int irls_rounds = 2;
+  double loss_scale = 15;        // grey levels; Cauchy: fingers over the tag
+  double initial_blur_px = 0.8;  // Gaussian edge spread, also estimated
+  double band_px = 2.5;          // pixels this close to a cell edge are used
+};
+
+struct PhotometricResult {
+  bool ok = false;
+  TagPose pose;  // reproj_px left to the caller (corners vs detection)
+  // Covariance of the rotation perturbation in the tag (object) frame,
+  // rad^2, scaled by the robust residual variance.
+  Eigen::Matrix3d rotation_covariance = Eigen::Matrix3d::Identity();
+  double residual_sd = 0;  // robust (MAD) residual scatter, grey levels
+  double blur_px = 0;
+  double cost = 0;  // final robust cost per pixel
+  int pixels = 0;
+  int iterations = 0;  // of the last IRLS round
+};
+
+// Direct photometric alignment of the known tag image: the 6-DoF pose, an
+// affine photometric model (offset, gain, linear gain gradient) and the edge
+// blur are fitted by Ceres to the pixels around every cell edge, each pixel's
+// distortion-corrected ray intersected with the tag plane. Thread-safe
+// (const); the per-pixel rays are computed once.
+class PhotometricRefiner {
+ public:
+  PhotometricRefiner(const CameraModel& camera, TagTemplate tag, double size_m,
+                     const PhotometricOptions& options = {});
+
+  PhotometricResult refine(const cv::Mat1b& image, const TagPose& init) const;
+
+ private:
+  CameraModel camera_;
+  TagTemplate tag_;
+  double size_m_;
+  PhotometricOptions options_;
+  std::vector<cv::Vec2d> rays_;  // undistorted normalised ray of each pixel
+};
+
+}  // namespace pushlab

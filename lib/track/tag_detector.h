@@ -1,0 +1,57 @@
+#pragma once
+
+#include <array>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "track/tag_family.h"
+
+struct apriltag_detector;
+
+namespace pushlab {
+
+struct TagDetection {
+  int id = 0;
+  int hamming = 0;
+  double margin = 0;  // libapriltag decision margin
+  // Corners in full-image pixels, OpenCV convention (integer = pixel
+  // centre, i.e. libapriltag's +0.5 already removed), det->p order: tag
+  // frame (-s/2,+s/2), (+s/2,+s/2), (+s/2,-s/2), (-s/2,-s/2).
+  std::array<cv::Point2d, 4> corners;
+};
+
+struct TagDetectorOptions {
+  double quad_decimate = 2.0;  // corners are refined at full resolution
+  int max_hamming = 1;         // fewer false ids than libapriltag's 2
+};
+
+// libapriltag detector for one family. Not thread-safe: one per thread.
+class TagDetector {
+ public:
+  TagDetector(const std::string& family,
+              const TagDetectorOptions& options = {});
+  ~TagDetector();
+  TagDetector(const TagDetector&) = delete;
+  TagDetector& operator=(const TagDetector&) = delete;
+
+  // Every tag of the family in `roi` of the grey image (full image if
+  // empty); corners are in full-image coordinates. The ROI origin is
+  // snapped down to a multiple of kRoiAlign so that libapriltag's
+  // threshold tiles fall where they fall in the full frame.
+  std::vector<TagDetection> detect(const cv::Mat1b& image,
+                                   cv::Rect roi = {}) const;
+
+  const TagFamily& family() const { return *family_; }
+
+  static constexpr int kRoiAlign = 16;
+  // The aligned, clipped rectangle detect() actually looks at.
+  static cv::Rect aligned_roi(cv::Rect roi, cv::Size image);
+
+ private:
+  std::unique_ptr<TagFamily> family_;
+  apriltag_detector* detector_ = nullptr;
+};
+
+}  // namespace pushlab

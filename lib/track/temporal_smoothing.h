@@ -1,0 +1,35 @@
+#pragma once
+
+#include <vector>
+
+#include "track/track.h"
+
+namespace pushlab {
+
+struct SmoothingOptions {
+  double half_window_s = 0.15;  // local polynomial support, each side
+  int degree = 2;               // the object moves smoothly within a push
+  // A segment (never smoothed across) ends at a gap longer than this or at a
+  // jump larger than max_jump_deg + max_rate_deg_s * dt (or the same in mm).
+  double max_gap_s = 0.25;
+  double max_jump_deg = 2.0;
+  double max_rate_deg_s = 30.0;
+  double max_jump_mm = 2.0;
+  double max_speed_mm_s = 30.0;
+  // Inflate rotation_sd_rad per axis when the scatter of the measurements
+  // about the smoothed track says it is optimistic (never deflate).
+  bool calibrate_sd = true;
+};
+
+// Local weighted polynomial regression over time, per segment of detected
+// frames: rotations as rotation vectors relative to each frame's own
+// measurement (weights per component from rotation_sd_rad), positions per
+// coordinate. rotation_sd_rad becomes the precision of the smoothed value.
+void smooth_track(std::vector<TrackedFrame>& frames,
+                  const SmoothingOptions& options = {});
+
+// Start/end (exclusive) indices of the segments smooth_track works on.
+std::vector<std::pair<size_t, size_t>> track_segments(
+    const std::vector<TrackedFrame>& frames, const SmoothingOptions& options);
+
+}  // namespace pushlab

@@ -1,0 +1,34 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace pushlab {
+
+// One video frame of the re-tracked object (track.csv row).
+struct TrackedFrame {
+  long frame = 0;
+  double t = 0;  // session clock
+  bool detected = false;
+  // Object frame in the camera frame (tag frame shifted by object_offset_m).
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
+  double reproj_px = 0;  // RMS reprojection error of the final pose
+  double margin = 0;     // libapriltag decision margin
+  // Measurement standard deviation of the rotation, per axis of the object
+  // frame (rad): the tilt axes are far noisier than the viewing axis.
+  Eigen::Vector3d rotation_sd_rad = Eigen::Vector3d::Constant(1e-3);
+};
+
+struct Track {
+  std::vector<TrackedFrame> frames;
+  long frames_read = 0;
+  long frames_expected = 0;         // from the container, 0 if unknown
+  bool broke_off = false;           // decoding stopped before the announced end
+  std::vector<int> other_ids_seen;  // tags seen that are not the object
+  long rejected = 0;  // object-id detections rejected (margin or jump)
+  std::vector<std::string> warnings;  // e.g. "video.mp4: decoding stopped..."
+};
+
+}  // namespace pushlab

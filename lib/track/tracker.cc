@@ -1,0 +1,413 @@
+#include "track/tracker.h"
+
+#include <fmt/format.h>
+#include <tbb/parallel_pipeline.h>
+#include <tbb/task_arena.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
+#include <opencv2/imgproc.hpp>
+#include <set>
+#include <thread>
+
+#include "io/input_error.h"
+#include "io/video_source.h"
+#include "track/photometric_refinement.h"
+#include "track/tag_detector.h"
+#include "track/tag_pose.h"
+
+namespace pushlab {
+namespace {
+
+// One solution of the planar ambiguity, possibly refined.
+struct Candidate {
+  TagPose pose;
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();  // rad^2
+  double cost = 0;  // photometric cost per pixel (refined only)
+  bool refined = false;
+};
+
+// A frame on its way through the pipeline.
+struct Token {
+  Frame frame;
+  bool detected = false;
+  TagDetection detection;
+  std::vector<Candidate> candidates;
+};
+
+// Corner-only precision: first-order propagation of sigma_px corner noise
+// through the projection, rotation block expressed in the tag frame.
+Eigen::Matrix3d corner_covariance(const CameraModel& camera,
+                                  const TagPose& pose, double size_m,
+                                  double sigma_px) {
+  const double s = size_m / 2;
+  const std::vector<cv::Point3d> object{
+      {-s, s, 0}, {s, s, 0}, {s, -s, 0}, {-s, -s, 0}};
+  const Eigen::AngleAxisd aa(pose.rotation);
+  const Eigen::Vector3d v = aa.axis() * aa.angle();
+  cv::Mat jacobian;
+  std::vector<cv::Point2d> projected;
+  cv::projectPoints(object, cv::Vec3d(v.x(), v.y(), v.z()),
+                    cv::Vec3d(pose.translation.x(), pose.translation.y(),
+                              pose.translation.z()),
+                    camera.camera_matrix, camera.distortion, projected,
+                    jacobian);
+  Eigen::MatrixXd j;
+  cv::cv2eigen(jacobian.colRange(0, 6), j);
+  const Eigen::Matrix<double, 6, 6> info = j.transpose() * j;
+  const Eigen::Matrix<double, 6, 6> cov =
+      info.completeOrthogonalDecomposition().pseudoInverse() * sigma_px *
+      sigma_px;
+  // For small rvec the perturbation is in the camera frame.
+  const Eigen::Matrix3d camera_block = cov.topLeftCorner<3, 3>();
+  return pose.rotation.transpose() * camera_block * pose.rotation;
+}
+
+double corner_rms(const CameraModel& camera, const TagPose& pose,
+                  const std::array<cv::Point2d, 4>& corners, double size_m) {
+  const double s = size_m / 2;
+  const std::vector<cv::Point2d> p = project_tag_points(
+      camera, pose, {{-s, s, 0}, {s, s, 0}, {s, -s, 0}, {-s, -s, 0}});
+  double sum = 0;
+  for (int c = 0; c < 4; ++c) {
+    const cv::Point2d d = p[c] - corners[c];
+    sum += d.dot(d);
+  }
+  return std::sqrt(sum / 4);
+}
+
+cv::Point2d centroid(const std::array<cv::Point2d, 4>& c) {
+  return 0.25 * (c[0] + c[1] + c[2] + c[3]);
+}
+
+double side_px(const std::array<cv::Point2d, 4>& c) {
+  double s = 0;
+  for (int i = 0; i < 4; ++i) s += cv::norm(c[i] - c[(i + 1) % 4]);
+  return s / 4;
+}
+
+// Serial detection state: window prediction and jump rejection.
+class DetectionStage {
+ public:
+  DetectionStage(const Session& session, const TrackOptions& options)
+      : detector_(session.manifest.tag.family),
+        id_(session.manifest.tag.id),
+        options_(options) {}
+
+  void operator()(Token& token) {
+    cv::Mat1b image;
+    if (token.frame.image.type() == CV_8UC1) {
+      image = token.frame.image;
+    } else {
+      cv::cvtColor(token.frame.image, image, cv::COLOR_BGR2GRAY);
+      token.frame.image = image;
+    }
+    const long index = token.frame.index;
+    const bool recent = have_last_ && index - last_frame_ == 1;
+    std::optional<TagDetection> found;
+    if (options_.use_roi && recent) {
+      const double side = side_px(last_corners_);
+      const double margin = std::max(24.0, 0.6 * side);
+      double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
+      for (const cv::Point2d& p : last_corners_) {
+        x0 = std::min(x0, p.x), y0 = std::min(y0, p.y);
+        x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
+      }
+      const cv::Rect roi(cv::Point(static_cast<int>(x0 - margin),
+                                   static_cast<int>(y0 - margin)),
+                         cv::Point(static_cast<int>(x1 + margin) + 1,
+                                   static_cast<int>(y1 + margin) + 1));
+      found = select(detector_.detect(image, roi), index);
+    }
+    if (!found) found = select(detector_.detect(image), index);
+    if (found) {
+      token.detected = true;
+      token.detection = *found;
+      have_last_ = true;
+      last_frame_ = index;
+      last_corners_ = found->corners;
+    }
+  }
+
+  std::vector<int> other_ids() const {
+    return std::vector<int>(other_ids_.begin(), other_ids_.end());
+  }
+  long rejected() const { return rejected_; }
+  const TagFamily& family() const { return detector_.family(); }
+
+ private:
+  std::optional<TagDetection> select(const std::vector<TagDetection>& all,
+                                     long index) {
+    std::optional<TagDetection> best;
+    for (const TagDetection& d : all) {
+      if (d.id != id_) {
+        other_ids_.insert(d.id);
+        continue;
+      }
+      bool plausible = d.margin >= options_.min_margin;
+      if (plausible && have_last_ &&
+          index - last_frame_ <= options_.jump_memory_frames) {
+        const double jump =
+            cv::norm(centroid(d.corners) - centroid(last_corners_));
+        const double limit = options_.max_jump_tag_sizes *
+                             side_px(last_corners_) *
+                             static_cast<double>(index - last_frame_);
+        plausible = jump <= limit;
+      }
+      if (!plausible) {
+        ++rejected_;
+        continue;
+      }
+      if (!best || d.margin > best->margin) best = d;
+    }
+    return best;
+  }
+
+  TagDetector detector_;
+  int id_;
+  TrackOptions options_;
+  bool have_last_ = false;
+  long last_frame_ = 0;
+  std::array<cv::Point2d, 4> last_corners_;
+  std::set<int> other_ids_;
+  long rejected_ = 0;
+};
+
+// Parallel: both planar solutions, each refined on the tag pattern.
+void solve_candidates(Token& token, const Session& session,
+                      const PhotometricRefiner* refiner) {
+  const double size = session.manifest.tag.size_m;
+  const CameraModel& camera = session.camera;
+  std::vector<TagPose> poses =
+      tag_pose_candidates(camera, token.detection.corners, size);
+  if (poses.empty()) {
+    token.detected = false;
+    return;
+  }
+  // The second solution only matters when the corners cannot rule it out.
+  if (poses.size() > 1 &&
+      poses[1].reproj_px > std::max(4 * poses[0].reproj_px, 1.0)) {
+    poses.resize(1);
+  }
+  for (const TagPose& pose : poses) {
+    Candidate c;
+    c.pose = pose;
+    c.covariance = corner_covariance(camera, pose, size, 0.15);
+    if (refiner != nullptr) {
+      const PhotometricResult r =
+          refiner->refine(cv::Mat1b(token.frame.image), pose);
+      // A refinement that wanders far from the corners has locked onto
+      // something else (an occluding finger); keep the corner pose then.
+      if (r.ok && rotation_angle(r.pose.rotation, pose.rotation) < 0.1 &&
+          (r.pose.translation - pose.translation).norm() < 0.2 * size) {
+        c.pose = r.pose;
+        c.covariance = r.rotation_covariance;
+        c.cost = r.cost;
+        c.refined = true;
+      }
+    }
+    c.pose.reproj_px =
+        corner_rms(camera, c.pose, token.detection.corners, size);
+    token.candidates.push_back(c);
+  }
+  token.frame.image.release();  // only poses travel further
+}
+
+// Index of the candidate to keep, given the previous kept rotation.
+size_t choose(const std::vector<Candidate>& c,
+              const Eigen::Matrix3d* previous) {
+  if (c.size() < 2) return 0;
+  const bool refined = c[0].refined && c[1].refined;
+  if (refined && rotation_angle(c[0].pose.rotation, c[1].pose.rotation) <
+                     1.0 * M_PI / 180) {
+    return c[1].cost < c[0].cost ? 1 : 0;  // both ended in one minimum
+  }
+  if (refined &&
+      std::abs(c[0].cost - c[1].cost) > 0.02 * std::min(c[0].cost, c[1].cost)) {
+    return c[1].cost < c[0].cost ? 1 : 0;  // the pattern decides
+  }
+  if (previous != nullptr) {
+    return rotation_angle(c[1].pose.rotation, *previous) <
+                   rotation_angle(c[0].pose.rotation, *previous)
+               ? 1
+               : 0;
+  }
+  return 0;  // best corner reprojection
+}
+
+TrackedFrame to_frame(const Frame& f, const Token& token, const Candidate& c,
+                      const Eigen::Vector3d& offset) {
+  TrackedFrame out;
+  out.frame = f.index;
+  out.t = f.t;
+  out.detected = true;
+  out.rotation = c.pose.rotation;
+  out.position_m = c.pose.translation + c.pose.rotation * offset;
+  out.reproj_px = c.pose.reproj_px;
+  out.margin = token.detection.margin;
+  out.rotation_sd_rad = c.covariance.diagonal().cwiseMax(0).cwiseSqrt();
+  return out;
+}
+
+}  // namespace
+
+Track track_video(const Session& session, const TrackOptions& options,
+                  const ProgressCallback& progress) {
+  const SessionManifest& m = session.manifest;
+  const Eigen::Vector3d offset(m.tag.object_offset_m[0],
+                               m.tag.object_offset_m[1],
+                               m.tag.object_offset_m[2]);
+  VideoSource source(session.dir, m);
+  const std::string video = source.path();
+  if (source.width() != session.camera.width ||
+      source.height() != session.camera.height) {
+    throw InputError(
+        fmt::format("{}: frames are {}x{} but {} is calibrated for {}x{}",
+                    video, source.width(), source.height(), m.camera,
+                    session.camera.width, session.camera.height));
+  }
+  std::unique_ptr<DetectionStage> detection;
+  std::unique_ptr<PhotometricRefiner> refiner;
+  try {
+    detection = std::make_unique<DetectionStage>(session, options);
+    if (options.refine) {
+      refiner = std::make_unique<PhotometricRefiner>(
+          session.camera, make_tag_template(detection->family(), m.tag.id),
+          m.tag.size_m);
+    }
+  } catch (const std::invalid_argument& e) {
+    throw InputError(
+        fmt::format("{}/session.yaml: key 'tag': {}", session.dir, e.what()));
+  }
+
+  Track track;
+  track.frames_expected = source.frame_count_hint().value_or(0);
+  // The alternative planar solution of each frame, for the second pass.
+  std::vector<std::optional<Candidate>> alternates;
+  const int jobs =
+      options.jobs > 0
+          ? options.jobs
+          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  bool at_end = false;
+  std::optional<Eigen::Matrix3d> previous;
+  double previous_t = 0;
+
+  auto run = [&] {
+    tbb::parallel_pipeline(
+        static_cast<size_t>(2 * jobs + 2),
+        tbb::make_filter<void, Token*>(tbb::filter_mode::serial_in_order,
+                                       [&](tbb::flow_control& fc) -> Token* {
+                                         auto token = std::make_unique<Token>();
+                                         if (at_end ||
+                                             !source.read(token->frame)) {
+                                           at_end = true;
+                                           fc.stop();
+                                           return nullptr;
+                                         }
+                                         return token.release();
+                                       }) &
+            tbb::make_filter<Token*, Token*>(tbb::filter_mode::serial_in_order,
+                                             [&](Token* token) {
+                                               (*detection)(*token);
+                                               return token;
+                                             }) &
+            tbb::make_filter<Token*, Token*>(
+                tbb::filter_mode::parallel,
+                [&](Token* token) {
+                  if (token->detected) {
+                    solve_candidates(*token, session, refiner.get());
+                  }
+                  token->frame.image.release();
+                  return token;
+                }) &
+            tbb::make_filter<Token*, void>(
+                tbb::filter_mode::serial_in_order, [&](Token* raw) {
+                  std::unique_ptr<Token> token(raw);
+                  TrackedFrame f;
+                  f.frame = token->frame.index;
+                  f.t = token->frame.t;
+                  std::optional<Candidate> alternate;
+                  if (token->detected && !token->candidates.empty()) {
+                    const bool recent = previous && f.t - previous_t < 0.5;
+                    const size_t k = choose(token->candidates,
+                                            recent ? &*previous : nullptr);
+                    f = to_frame(token->frame, *token, token->candidates[k],
+                                 offset);
+                    if (token->candidates.size() > 1) {
+                      alternate = token->candidates[1 - k];
+                    }
+                    previous = f.rotation;
+                    previous_t = f.t;
+                  }
+                  track.frames.push_back(f);
+                  alternates.push_back(alternate);
+                  if (progress) {
+                    progress(static_cast<long>(track.frames.size()),
+                             track.frames_expected);
+                  }
+                }));
+  };
+  try {
+    tbb::task_arena arena(jobs);
+    arena.execute(run);
+  } catch (const cv::Exception& e) {
+    throw InputError(fmt::format("{}: {}", video, e.what()));
+  }
+
+  track.frames_read = source.frames_read();
+  track.broke_off = source.broke_off();
+  track.other_ids_seen = detection->other_ids();
+  track.rejected = detection->rejected();
+  if (track.broke_off) {
+    track.warnings.push_back(
+        fmt::format("{}: decoding stopped after {} of {} frames", video,
+                    track.frames_read, track.frames_expected));
+  }
+  const long detected =
+      std::count_if(track.frames.begin(), track.frames.end(),
+                    [](const TrackedFrame& f) { return f.detected; });
+  if (detected == 0) {
+    std::string seen;
+    for (int id : track.other_ids_seen) {
+      seen += (seen.empty() ? "" : ", ") + std::to_string(id);
+    }
+    throw InputError(fmt::format(
+        "{}: tag {} id {} (tag.id in session.yaml) not found in any of {} "
+        "frames; ids seen: {}",
+        video, m.tag.family, m.tag.id, track.frames_read,
+        seen.empty() ? "none" : seen));
+  }
+
+  if (options.smooth) {
+    std::vector<TrackedFrame> measured = track.frames;
+    smooth_track(track.frames, options.smoothing);
+    // The planar solution consistent with the smoothed track, then smooth
+    // again: a single flipped frame cannot survive its neighbours.
+    bool swapped = false;
+    for (size_t i = 0; i < measured.size(); ++i) {
+      if (!alternates[i] || !measured[i].detected) continue;
+      const Candidate& alt = *alternates[i];
+      if (rotation_angle(alt.pose.rotation, track.frames[i].rotation) <
+          rotation_angle(measured[i].rotation, track.frames[i].rotation)) {
+        TrackedFrame f = measured[i];
+        f.rotation = alt.pose.rotation;
+        f.position_m = alt.pose.translation + alt.pose.rotation * offset;
+        f.reproj_px = alt.pose.reproj_px;
+        f.rotation_sd_rad = alt.covariance.diagonal().cwiseMax(0).cwiseSqrt();
+        measured[i] = f;
+        swapped = true;
+      }
+    }
+    if (swapped) {
+      track.frames = measured;
+      smooth_track(track.frames, options.smoothing);
+    }
+  }
+  return track;
+}
+
+}  // namespace pushlab

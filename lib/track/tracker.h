@@ -1,0 +1,37 @@
+#pragma once
+
+#include <functional>
+
+#include "io/session.h"
+#include "track/temporal_smoothing.h"
+#include "track/track.h"
+
+namespace pushlab {
+
+struct TrackOptions {
+  int jobs = 0;         // threads for decode + detection + refinement; 0: all
+  bool use_roi = true;  // search a window around the expected tag first
+  bool refine = true;   // photometric refinement on the whole tag pattern
+  bool smooth = true;   // local polynomial smoothing over time
+  // A detection of the object's id below this decision margin, or further
+  // than max_jump_tag_sizes tag edges per frame from the last accepted one
+  // (within jump_memory_frames), is rejected.
+  double min_margin = 25;
+  double max_jump_tag_sizes = 0.5;
+  int jump_memory_frames = 5;
+  SmoothingOptions smoothing;
+};
+
+// frames done, frames expected (0 if unknown)
+using ProgressCallback = std::function<void(long, long)>;
+
+// Re-tracks the object's tag through the session's video, streaming (a
+// bounded number of frames in flight). Poses do not depend on jobs or
+// use_roi beyond numerical noise. Throws InputError when the tag is never
+// detected (naming the id sought and the ids seen) or the video cannot be
+// read; a video that breaks off part-way gives the frames up to the break,
+// broke_off and a warning.
+Track track_video(const Session& session, const TrackOptions& options = {},
+                  const ProgressCallback& progress = {});
+
+}  // namespace pushlab

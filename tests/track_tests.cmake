@@ -1,0 +1,1 @@
+pushlab_test(track_test track_test.cc)
