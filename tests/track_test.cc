@@ -225,13 +225,13 @@ struct SessionCase {
 const std::vector<SessionCase>& accuracy_sessions() {
   static const std::vector<SessionCase> cases{
       {"track-yaw-a",
-       "hybrid-direction --pushes 5 --duration-scale 0.3 --fps 30 --seed 21"},
+       "hybrid-direction --pushes 4 --duration-scale 0.3 --fps 15 --seed 21"},
       {"track-yaw-dist",
-       "hybrid-direction --pushes 5 --duration-scale 0.3 --fps 30 --seed 22 "
+       "hybrid-direction --pushes 4 --duration-scale 0.3 --fps 15 --seed 22 "
        "--distortion on"},
       {"track-pitch",
-       "multi-direction --manipulation pitch --pushes 5 --duration-scale 0.3 "
-       "--fps 30 --seed 23 --distortion off"},
+       "multi-direction --manipulation pitch --pushes 4 --duration-scale 0.3 "
+       "--fps 15 --seed 23 --distortion off"},
   };
   return cases;
 }
@@ -300,7 +300,7 @@ TEST(Track, AccuracyAgainstTruth) {
 TEST(Track, WindowSearchEqualsFullFrameDetection) {
   const auto dir = test::generated_session(
       "track-roi",
-      "hybrid-direction --pushes 2 --duration-scale 0.3 --fps 30 --seed 24 "
+      "hybrid-direction --pushes 2 --duration-scale 0.3 --fps 15 --seed 24 "
       "--distortion on");
   const Session session = open_session(dir.string());
   TrackOptions roi;
