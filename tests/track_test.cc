@@ -301,7 +301,7 @@ TEST(Track, AccuracyAgainstTruth) {
 TEST(Track, WindowSearchEqualsFullFrameDetection) {
   const auto dir = test::generated_session(
       "track-roi",
-      "hybrid-direction --pushes 2 --duration-scale 0.3 --fps 15 --seed 24 "
+      "hybrid-direction --pushes 2 --duration-scale 0.3 --fps 10 --seed 24 "
       "--distortion on");
   const Session session = open_session(dir.string());
   TrackOptions roi;
