@@ -19,6 +19,7 @@
 #include "io/camera_model.h"
 #include "io/csv_reader.h"
 #include "io/input_error.h"
+#include "io/yaml_error.h"
 
 namespace pushlab {
 namespace {
@@ -138,10 +139,7 @@ class RosCameraParser {
 
   [[noreturn]] void fail(const std::string& key, const YAML::Node& node,
                          const std::string& message) const {
-    const YAML::Mark mark = node.Mark();
-    if (mark.is_null() || mark.line < 0) throw_at_key(file_, key, message);
-    throw_at_key(file_, key,
-                 fmt::format("{} (line {})", message, mark.line + 1));
+    throw_at_yaml_key(file_, key, node, message);
   }
 
   YAML::Node required(const YAML::Node& map, const std::string& key,

@@ -28,6 +28,7 @@
 #include "io/csv_reader.h"
 #include "io/input_error.h"
 #include "io/session_manifest.h"
+#include "io/yaml_error.h"
 
 namespace fs = std::filesystem;
 
@@ -65,10 +66,7 @@ class ManifestParser {
 
   [[noreturn]] void fail(const std::string& key, const YAML::Node& node,
                          const std::string& message) const {
-    const YAML::Mark mark = node.Mark();
-    if (mark.is_null() || mark.line < 0) throw_at_key(file_, key, message);
-    throw_at_key(file_, key,
-                 fmt::format("{} (line {})", message, mark.line + 1));
+    throw_at_yaml_key(file_, key, node, message);
   }
 
   // What a node holds, quoted for messages.
