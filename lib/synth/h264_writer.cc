@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <stdexcept>
+#include <utility>
 
 extern "C" {
 #include <libavcodec/avcodec.h>
@@ -63,10 +64,10 @@ struct H264Writer::State {
   }
 };
 
-H264Writer::H264Writer(const std::string& path, int width, int height,
-                       double fps, int crf)
-    : state_(std::make_unique<State>()) {
-  State& s = *state_;
+namespace {
+
+void open_encoder(H264Writer::State& s, const std::string& path, int width,
+                  int height, double fps, int crf) {
   s.path = path;
   av_log_set_level(AV_LOG_ERROR);  // x264's statistics are not for users
   if (width % 2 || height % 2) {
@@ -117,16 +118,7 @@ H264Writer::H264Writer(const std::string& path, int width, int height,
   s.check(av_frame_get_buffer(s.frame, 0), "allocating a frame");
 }
 
-H264Writer::~H264Writer() {
-  try {
-    close();
-  } catch (...) {
-    // Destruction after an error elsewhere: the staged file is discarded.
-  }
-}
-
-void H264Writer::write(const cv::Mat1b& image) {
-  State& s = *state_;
+void encode_image(H264Writer::State& s, const cv::Mat1b& image) {
   if (image.cols != s.codec->width || image.rows != s.codec->height) {
     throw std::invalid_argument(s.path + ": frame size differs from the video");
   }
@@ -146,12 +138,108 @@ void H264Writer::write(const cv::Mat1b& image) {
   s.encode(s.frame);
 }
 
-void H264Writer::close() {
-  State& s = *state_;
+void finish_encoder(H264Writer::State& s) {
   if (s.closed || !s.header_written) return;
   s.closed = true;
   s.encode(nullptr);
   s.check(av_write_trailer(s.format), "writing the trailer");
+}
+
+}  // namespace
+
+// Every libavcodec/libx264 call runs on this one thread: x264 encoding the
+// same frames from whichever pool thread delivered them gave different bytes
+// about once in 300 sessions (measured; the rendered frames were equal).
+H264Writer::H264Writer(const std::string& path, int width, int height,
+                       double fps, int crf)
+    : state_(std::make_unique<State>()) {
+  bool ready = false;
+  worker_ = std::thread([this, path, width, height, fps, crf, &ready] {
+    bool opened = true;
+    try {
+      open_encoder(*state_, path, width, height, fps, crf);
+    } catch (...) {
+      std::lock_guard lock(mutex_);
+      error_ = std::current_exception();
+      opened = false;
+    }
+    {
+      std::lock_guard lock(mutex_);
+      ready = true;
+    }
+    changed_.notify_all();
+    if (opened) run();
+  });
+  std::unique_lock lock(mutex_);
+  changed_.wait(lock, [&] { return ready; });
+  if (error_) {
+    lock.unlock();
+    join();
+    std::rethrow_exception(error_);
+  }
+}
+
+H264Writer::~H264Writer() {
+  try {
+    close();
+  } catch (...) {
+    // Destruction after an error elsewhere: the staged file is discarded.
+  }
+}
+
+void H264Writer::run() {
+  while (true) {
+    cv::Mat1b image;
+    {
+      std::unique_lock lock(mutex_);
+      changed_.wait(lock, [&] { return !queue_.empty() || closing_; });
+      if (error_) return;
+      if (queue_.empty()) break;  // closing, all written
+      image = std::move(queue_.front());
+      queue_.pop_front();
+    }
+    changed_.notify_all();
+    try {
+      encode_image(*state_, image);
+    } catch (...) {
+      std::lock_guard lock(mutex_);
+      error_ = std::current_exception();
+      queue_.clear();
+      changed_.notify_all();
+      return;
+    }
+  }
+  try {
+    finish_encoder(*state_);
+  } catch (...) {
+    std::lock_guard lock(mutex_);
+    error_ = std::current_exception();
+  }
+}
+
+void H264Writer::write(const cv::Mat1b& image) {
+  std::unique_lock lock(mutex_);
+  // A few frames in flight: rendering and encoding overlap, memory stays
+  // bounded.
+  changed_.wait(lock, [&] { return queue_.size() < 4 || error_; });
+  if (error_) std::rethrow_exception(error_);
+  queue_.push_back(image.clone());
+  lock.unlock();
+  changed_.notify_all();
+}
+
+void H264Writer::join() {
+  if (worker_.joinable()) worker_.join();
+}
+
+void H264Writer::close() {
+  {
+    std::lock_guard lock(mutex_);
+    closing_ = true;
+  }
+  changed_.notify_all();
+  join();
+  if (error_) std::rethrow_exception(error_);
 }
 
 }  // namespace pushlab
