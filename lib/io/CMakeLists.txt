@@ -5,6 +5,7 @@ add_library(pushlab_io
   csv_reader.cc
   csv_writer.cc
   input_error.cc
+  luma_decoder.cc
   output_dir.cc
   progress.cc
   provenance.cc
@@ -20,4 +21,4 @@ target_include_directories(pushlab_io PUBLIC
 target_link_libraries(pushlab_io
   PUBLIC opencv_core opencv_imgcodecs opencv_videoio opencv_imgproc
          nlohmann_json::nlohmann_json fmt::fmt
-  PRIVATE yaml-cpp OpenSSL::Crypto)
+  PRIVATE yaml-cpp OpenSSL::Crypto PkgConfig::LIBAV)

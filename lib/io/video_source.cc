@@ -12,13 +12,15 @@
 
 #include "io/csv_reader.h"
 #include "io/input_error.h"
+#include "io/luma_decoder.h"
 
 namespace fs = std::filesystem;
 
 namespace pushlab {
 
 struct VideoSource::Capture {
-  cv::VideoCapture cap;
+  std::unique_ptr<LumaDecoder> luma;  // grey frames of the usual formats
+  cv::VideoCapture cap;               // everything else
 };
 
 namespace {
@@ -122,23 +124,37 @@ VideoSource::VideoSource(const std::string& session_dir,
     QuietOpenCv quiet;
     capture_ = std::make_unique<Capture>();
     bool ok = false;
-    try {
-      ok = capture_->cap.open(path_, cv::CAP_FFMPEG);
-    } catch (const cv::Exception&) {
-      ok = false;
+    if (options_.gray) {
+      capture_->luma = LumaDecoder::open(path_, options_.decoder_threads);
     }
-    if (!ok || !capture_->cap.isOpened()) {
+    if (capture_->luma) {
+      ok = true;
+    } else {
+      try {
+        ok = capture_->cap.open(path_, cv::CAP_FFMPEG);
+      } catch (const cv::Exception&) {
+        ok = false;
+      }
+    }
+    if (!ok || !(capture_->luma || capture_->cap.isOpened())) {
       throw_in_file(path_,
                     "cannot open the video (OpenCV FFmpeg backend); expected "
                     "a container/codec FFmpeg decodes (mp4, avi, mkv) or a "
                     "directory of PNG/JPEG frames");
     }
-    const double count = capture_->cap.get(cv::CAP_PROP_FRAME_COUNT);
-    if (count >= 1 && count < 1e9) count_hint_ = static_cast<long>(count);
-    try {
-      ok = capture_->cap.read(first) && !first.empty();
-    } catch (const cv::Exception&) {
-      ok = false;
+    if (capture_->luma) {
+      count_hint_ = capture_->luma->frame_count_hint();
+      cv::Mat1b luma;
+      ok = capture_->luma->next(&luma);
+      first = luma;
+    } else {
+      const double count = capture_->cap.get(cv::CAP_PROP_FRAME_COUNT);
+      if (count >= 1 && count < 1e9) count_hint_ = static_cast<long>(count);
+      try {
+        ok = capture_->cap.read(first) && !first.empty();
+      } catch (const cv::Exception&) {
+        ok = false;
+      }
     }
     if (!ok) {
       throw_in_file(path_, "the video decodes no frame");
@@ -202,12 +218,18 @@ bool VideoSource::read(Frame& frame) {
   } else if (image_dir_) {
     ok = next_image(raw);
   } else {
-    QuietOpenCv quiet;
-    try {
-      ok = options_.decode ? capture_->cap.read(raw) && !raw.empty()
-                           : capture_->cap.grab();
-    } catch (const cv::Exception&) {
-      ok = false;
+    if (capture_->luma) {
+      cv::Mat1b luma;
+      ok = capture_->luma->next(&luma, options_.decode);
+      raw = luma;
+    } else {
+      QuietOpenCv quiet;
+      try {
+        ok = options_.decode ? capture_->cap.read(raw) && !raw.empty()
+                             : capture_->cap.grab();
+      } catch (const cv::Exception&) {
+        ok = false;
+      }
     }
     if (ok && options_.decode && (raw.cols != width_ || raw.rows != height_)) {
       ok = false;  // a corrupt frame; treat as the end of what decodes

@@ -22,9 +22,12 @@ struct VideoSourceOptions {
   // Video files: only step through the frames (grab, no conversion), for
   // counting frames and checking timestamps. Images are always decoded.
   bool decode = true;
+  // libav decoder threads for video files (frame threading).
+  int decoder_threads = 1;
 };
 
-// Streams the session's frames from a video file (OpenCV FFmpeg backend) or
+// Streams the session's frames from a video file (libav straight to luma,
+// else the OpenCV FFmpeg backend) or
 // a directory of PNG/JPEG images sorted by name, one at a time; never holds
 // more than the current frame. Times come from video.timestamps
 // (`frame,t`) or t_i = start_time + i / fps.

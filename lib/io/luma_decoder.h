@@ -1,0 +1,43 @@
+#pragma once
+
+#include <memory>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <string>
+
+namespace pushlab {
+
+// Decodes a video file's frames straight to their luma plane with libav:
+// the tag tracker needs grey levels, and the YUV -> BGR -> grey round trip
+// of cv::VideoCapture costs as much as the decoding. Limited-range luma
+// (16..235) is expanded to 0..255 as a colour conversion would.
+class LumaDecoder {
+ public:
+  // Nullptr when the file cannot be opened, has no video stream, or its
+  // pixel format has no 8-bit luma plane (the caller falls back to OpenCV).
+  // threads: decoder threads (frame and slice threading), >= 1.
+  static std::unique_ptr<LumaDecoder> open(const std::string& path,
+                                           int threads);
+  ~LumaDecoder();
+  LumaDecoder(const LumaDecoder&) = delete;
+  LumaDecoder& operator=(const LumaDecoder&) = delete;
+
+  // The next frame's luma; false at the end of what decodes. decode false:
+  // the frame is decoded (to find corrupt data) but not copied out.
+  bool next(cv::Mat1b* luma, bool decode = true);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  // Frames the container announces (stream count, else duration x rate).
+  std::optional<long> frame_count_hint() const { return count_hint_; }
+
+ private:
+  LumaDecoder() = default;
+  struct State;
+  std::unique_ptr<State> state_;
+  int width_ = 0;
+  int height_ = 0;
+  std::optional<long> count_hint_;
+};
+
+}  // namespace pushlab
