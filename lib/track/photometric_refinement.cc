@@ -7,6 +7,9 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+
+#include "track/normal_cdf.h"
 
 namespace pushlab {
 namespace {
@@ -20,12 +23,6 @@ struct FrameContext {
   double half_size;  // tag size / 2 (normalises the gain gradient)
   const TagTemplate* tag;
 };
-
-template <typename T>
-T normal_cdf(const T& z) {
-  using std::erf;
-  return T(0.5) * (T(1) + erf(z * T(M_SQRT1_2)));
-}
 
 // The pose R0 Exp(omega), t0 + dt (rotation row-major).
 template <typename T>
@@ -63,7 +60,22 @@ int clamp_cell(int k, int n) { return std::clamp(k, 0, n - 1); }
 struct PixelData {
   double u, v, observed;  // normalised ray, grey level
   int ci, cj;             // template cell under the initial pose
+  uint32_t key;           // hash of the pixel position, for subsampling
 };
+
+// Subsamples must depend on which pixels they are, not on how many came
+// before: an index-based subsample of a set that gained one pixel is a
+// different subsample, and the pose moved by its sampling noise (~0.05 deg)
+// between two corner estimates 2e-5 px apart.
+uint32_t pixel_key(int x, int y) {
+  uint64_t h = (static_cast<uint64_t>(y) << 32) ^ static_cast<uint32_t>(x);
+  h ^= h >> 33;
+  h *= 0xff51afd7ed558ccdULL;
+  h ^= h >> 33;
+  h *= 0xc4ceb9fe1a85ec53ULL;
+  h ^= h >> 33;
+  return static_cast<uint32_t>(h);
+}
 
 // The blurred template at (xc, yc) in cells: value and its derivatives in
 // xc, yc and the blur sigma. The 3x3 cells around the pixel's initial cell
@@ -75,24 +87,13 @@ struct TemplateValue {
 TemplateValue template_value(const TagTemplate& tag, int ci, int cj, double xc,
                              double yc, double sigma) {
   const double inv = 1 / sigma;
-  constexpr double kNorm = 0.3989422804014327;  // 1 / sqrt(2 pi)
   double px[4], dpx[4], spx[4], py[4], dpy[4], spy[4];
   for (int k = 0; k < 4; ++k) {
     const double zx = (xc - (ci - 1 + k)) * inv;
     const double zy = (yc - (cj - 1 + k)) * inv;
-    // Beyond 7 sigma the edge is a step (erf and exp are the hot spot).
-    if (std::abs(zx) < 7) {
-      const double gx = kNorm * std::exp(-0.5 * zx * zx);
-      px[k] = normal_cdf(zx), dpx[k] = gx * inv, spx[k] = -gx * zx * inv;
-    } else {
-      px[k] = zx > 0 ? 1 : 0, dpx[k] = 0, spx[k] = 0;
-    }
-    if (std::abs(zy) < 7) {
-      const double gy = kNorm * std::exp(-0.5 * zy * zy);
-      py[k] = normal_cdf(zy), dpy[k] = gy * inv, spy[k] = -gy * zy * inv;
-    } else {
-      py[k] = zy > 0 ? 1 : 0, dpy[k] = 0, spy[k] = 0;
-    }
+    double gx, gy;
+    px[k] = normal_cdf(zx, &gx), dpx[k] = gx * inv, spx[k] = -gx * zx * inv;
+    py[k] = normal_cdf(zy, &gy), dpy[k] = gy * inv, spy[k] = -gy * zy * inv;
   }
   const int n = tag.total_width;
   TemplateValue t{0, 0, 0, 0};
@@ -260,10 +261,24 @@ PhotometricResult PhotometricRefiner::refine(const cv::Mat1b& image,
   double r_init[9], t_init[3];
   frame_pose(c, zero3, zero3, r_init, t_init);
   const double band = options_.band_px / cell_px;  // in cells
+  const double band2 = band * band;
   std::vector<PixelData> pixels;
   std::vector<double> black, white;
-  for (int y = iy0; y <= iy1; ++y) {
-    for (int x = ix0; x <= ix1; ++x) {
+  // A big tag is scanned on a coarser pixel grid: about twice the pixels
+  // kept are visited (edge bands cover ~2 band_px / cell_px of the tag).
+  int stride = 1;
+  if (options_.max_pixels > 0) {
+    const double area = static_cast<double>(ix1 - ix0 + 1) * (iy1 - iy0 + 1);
+    const double edge_fraction = std::min(1.0, 2 * options_.band_px / cell_px);
+    stride =
+        std::max(1, static_cast<int>(std::sqrt(area * edge_fraction /
+                                               (2.0 * options_.max_pixels))));
+  }
+  // The grid is anchored to the image, not to the tag's bounding box.
+  const int gx0 = (ix0 + stride - 1) / stride * stride;
+  const int gy0 = (iy0 + stride - 1) / stride * stride;
+  for (int y = gy0; y <= iy1; y += stride) {
+    for (int x = gx0; x <= ix1; x += stride) {
       const cv::Vec2d& ray = rays_[static_cast<size_t>(y) * camera_.width + x];
       double xc, yc;
       tag_plane_point(c, r_init, t_init, ray[0], ray[1], &xc, &yc);
@@ -280,7 +295,7 @@ PhotometricResult PhotometricRefiner::refine(const cv::Mat1b& image,
           // Distance from the pixel to the neighbour cell, in cells.
           const double dx = a < 0 ? xc - ci : a > 0 ? ci + 1 - xc : 0;
           const double dy = b < 0 ? yc - cj : b > 0 ? cj + 1 - yc : 0;
-          if (std::hypot(dx, dy) < band) near_edge = true;
+          if (dx * dx + dy * dy < band2) near_edge = true;
         }
       }
       if (undefined) continue;
@@ -289,11 +304,26 @@ PhotometricResult PhotometricRefiner::refine(const cv::Mat1b& image,
         (here > 0 ? white : black).push_back(g);
         continue;
       }
-      pixels.push_back({ray[0], ray[1], g, ci, cj});
+      pixels.push_back({ray[0], ray[1], g, ci, cj, pixel_key(x, y)});
     }
   }
-  if (pixels.size() < 200 || black.size() < 20 || white.size() < 20) {
+  constexpr size_t kMinPixels = 200;
+  if (pixels.size() < kMinPixels || black.size() < 20 || white.size() < 20) {
     return result;
+  }
+  // A big tag has far more edge pixels than the pose needs: a random (by
+  // position) subsample keeps the cost flat whatever the resolution.
+  if (options_.max_pixels > 0 &&
+      pixels.size() > static_cast<size_t>(options_.max_pixels)) {
+    const double keep =
+        static_cast<double>(options_.max_pixels) / pixels.size();
+    const auto limit = static_cast<uint32_t>(keep * 4294967295.0);
+    std::vector<PixelData> kept;
+    kept.reserve(static_cast<size_t>(options_.max_pixels * 1.1));
+    for (const PixelData& p : pixels) {
+      if (p.key <= limit) kept.push_back(p);
+    }
+    pixels.swap(kept);
   }
   auto median = [](std::vector<double>& v) {
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
@@ -333,14 +363,45 @@ PhotometricResult PhotometricRefiner::refine(const cv::Mat1b& image,
   problem.SetParameterUpperBound(sigma, 0, 3.0 / cell_px);
 
   ceres::Solver::Options solver_options;
-  solver_options.linear_solver_type = ceres::DENSE_QR;
+  // 11 parameters: the normal equations are tiny; QR on the N x 11
+  // Jacobian cost more than the residuals.
+  solver_options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
   solver_options.max_num_iterations = options_.max_iterations;
   solver_options.num_threads = 1;
   solver_options.logging_type = ceres::SILENT;
   solver_options.function_tolerance = 1e-7;
   solver_options.parameter_tolerance = 1e-8;
   ceres::Solver::Summary summary;
-  for (int round = 0; round < options_.irls_rounds; ++round) {
+  // The first round, from the corner pose, only has to bring the pose near
+  // the minimum: a quarter of the pixels do that at a quarter of the cost.
+  std::vector<PixelData> coarse;
+  if (options_.irls_rounds > 1 && pixels.size() >= 4 * kMinPixels) {
+    for (const PixelData& p : pixels) {
+      if ((p.key >> 30) == 0) coarse.push_back(p);  // a quarter
+    }
+  }
+  int round = 0;
+  if (!coarse.empty()) {
+    std::vector<double> coarse_weights;
+    for (size_t i = 0; i < pixels.size(); ++i) {
+      if ((pixels[i].key >> 30) == 0) coarse_weights.push_back(weights[i]);
+    }
+    ceres::Problem coarse_problem(problem_options);
+    PixelsCost coarse_cost(c, coarse, coarse_weights);
+    coarse_problem.AddResidualBlock(&coarse_cost, nullptr, omega, dt, photo,
+                                    sigma);
+    coarse_problem.SetParameterLowerBound(sigma, 0, 0.05 / cell_px);
+    coarse_problem.SetParameterUpperBound(sigma, 0, 3.0 / cell_px);
+    ceres::Solve(solver_options, &coarse_problem, &summary);
+    if (!summary.IsSolutionUsable()) return result;
+    update();
+    round = 1;
+  }
+  for (; round < options_.irls_rounds; ++round) {
+    // Later rounds only re-weight: they start at the solution.
+    if (round > 0) {
+      solver_options.max_num_iterations = options_.max_reweighted_iterations;
+    }
     ceres::Solve(solver_options, &problem, &summary);
     if (!summary.IsSolutionUsable()) return result;
     update();

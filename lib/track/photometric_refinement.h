@@ -11,11 +11,13 @@
 namespace pushlab {
 
 struct PhotometricOptions {
-  int max_iterations = 10;  // per IRLS round
+  int max_iterations = 10;            // first IRLS round
+  int max_reweighted_iterations = 4;  // each later round
   int irls_rounds = 2;
   double loss_scale = 15;        // grey levels; Cauchy: fingers over the tag
   double initial_blur_px = 0.8;  // Gaussian edge spread, also estimated
   double band_px = 2.5;          // pixels this close to a cell edge are used
+  int max_pixels = 2000;         // even subsample beyond this; 0: all
 };
 
 struct PhotometricResult {

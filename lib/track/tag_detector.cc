@@ -15,7 +15,7 @@ TagDetector::TagDetector(const std::string& family,
   }
   apriltag_detector_add_family_bits(detector_, family_->get(),
                                     options.max_hamming);
-  detector_->quad_decimate = static_cast<float>(options.quad_decimate);
+  quad_decimate_ = options.quad_decimate;
   detector_->quad_sigma = 0;
   detector_->refine_edges = 1;
   detector_->decode_sharpening = 0.25;
@@ -39,7 +39,8 @@ cv::Rect TagDetector::aligned_roi(cv::Rect roi, cv::Size image) {
 }
 
 std::vector<TagDetection> TagDetector::detect(const cv::Mat1b& image,
-                                              cv::Rect roi) const {
+                                              cv::Rect roi,
+                                              double quad_decimate) const {
   std::vector<TagDetection> out;
   if (image.empty()) return out;
   const cv::Rect r = aligned_roi(roi, image.size());
@@ -48,6 +49,8 @@ std::vector<TagDetection> TagDetector::detect(const cv::Mat1b& image,
   // libapriltag reads with a stride; a sub-matrix keeps the parent's.
   image_u8_t im{crop.cols, crop.rows, static_cast<int>(crop.step[0]),
                 crop.data};
+  detector_->quad_decimate =
+      static_cast<float>(quad_decimate > 0 ? quad_decimate : quad_decimate_);
   zarray_t* detections = apriltag_detector_detect(detector_, &im);
   if (detections == nullptr) return out;
   for (int i = 0; i < zarray_size(detections); ++i) {

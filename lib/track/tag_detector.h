@@ -40,18 +40,22 @@ class TagDetector {
   // empty); corners are in full-image coordinates. The ROI origin is
   // snapped down to a multiple of kRoiAlign so that libapriltag's
   // threshold tiles fall where they fall in the full frame.
-  std::vector<TagDetection> detect(const cv::Mat1b& image,
-                                   cv::Rect roi = {}) const;
+  // quad_decimate > 0 overrides the options' for this call.
+  std::vector<TagDetection> detect(const cv::Mat1b& image, cv::Rect roi = {},
+                                   double quad_decimate = 0) const;
 
   const TagFamily& family() const { return *family_; }
 
-  static constexpr int kRoiAlign = 16;
+  // A multiple of libapriltag's threshold tile (4 decimated pixels) for
+  // decimation 2, 3 and 4.
+  static constexpr int kRoiAlign = 48;
   // The aligned, clipped rectangle detect() actually looks at.
   static cv::Rect aligned_roi(cv::Rect roi, cv::Size image);
 
  private:
   std::unique_ptr<TagFamily> family_;
   apriltag_detector* detector_ = nullptr;
+  double quad_decimate_ = 2;
 };
 
 }  // namespace pushlab

@@ -36,6 +36,9 @@ struct Token {
   Frame frame;
   bool detected = false;
   TagDetection detection;
+  // Planar solutions from the corners, the one continuing the track first.
+  std::vector<TagPose> poses;
+  bool refine_all = true;  // no recent track: refine every solution
   std::vector<Candidate> candidates;
 };
 
@@ -96,6 +99,8 @@ class DetectionStage {
   DetectionStage(const Session& session, const TrackOptions& options)
       : detector_(session.manifest.tag.family),
         id_(session.manifest.tag.id),
+        camera_(session.camera),
+        size_m_(session.manifest.tag.size_m),
         options_(options) {}
 
   void operator()(Token& token) {
@@ -110,8 +115,12 @@ class DetectionStage {
     const bool recent = have_last_ && index - last_frame_ == 1;
     std::optional<TagDetection> found;
     if (options_.use_roi && recent) {
+      // The hand moves the tag a few pixels per frame; a lost window falls
+      // back to the full frame. A big tag is found as well at a coarser
+      // decimation (its corners are refined at full resolution).
       const double side = side_px(last_corners_);
       const double margin = std::max(24.0, 0.6 * side);
+      const double decimate = std::clamp(std::floor(side / 60), 2.0, 4.0);
       double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
       for (const cv::Point2d& p : last_corners_) {
         x0 = std::min(x0, p.x), y0 = std::min(y0, p.y);
@@ -121,7 +130,7 @@ class DetectionStage {
                                    static_cast<int>(y0 - margin)),
                          cv::Point(static_cast<int>(x1 + margin) + 1,
                                    static_cast<int>(y1 + margin) + 1));
-      found = select(detector_.detect(image, roi), index);
+      found = select(detector_.detect(image, roi, decimate), index);
     }
     if (!found) found = select(detector_.detect(image), index);
     if (found) {
@@ -130,6 +139,7 @@ class DetectionStage {
       have_last_ = true;
       last_frame_ = index;
       last_corners_ = found->corners;
+      solve_planar(token);
     }
   }
 
@@ -167,9 +177,44 @@ class DetectionStage {
     return best;
   }
 
+  // Both planar solutions (unless the corners rule one out). With a recent
+  // track, the one nearer the last frame's comes first and alone is
+  // refined: on generated sessions the photometric cost never overruled
+  // this continuity, and refining both doubled the run time.
+  void solve_planar(Token& token) {
+    std::vector<TagPose> poses =
+        tag_pose_candidates(camera_, token.detection.corners, size_m_);
+    if (poses.empty()) {
+      token.detected = false;
+      return;
+    }
+    if (poses.size() > 1 &&
+        poses[1].reproj_px > std::max(4 * poses[0].reproj_px, 1.0)) {
+      poses.resize(1);
+    }
+    const double t = token.frame.t;
+    const bool recent = have_pose_ && t - last_pose_t_ < 0.5;
+    if (poses.size() > 1 && recent) {
+      if (rotation_angle(poses[1].rotation, last_pose_) <
+          rotation_angle(poses[0].rotation, last_pose_)) {
+        std::swap(poses[0], poses[1]);
+      }
+      token.refine_all = false;
+    }
+    last_pose_ = poses[0].rotation;
+    last_pose_t_ = t;
+    have_pose_ = true;
+    token.poses = std::move(poses);
+  }
+
   TagDetector detector_;
   int id_;
+  CameraModel camera_;
+  double size_m_;
   TrackOptions options_;
+  bool have_pose_ = false;
+  Eigen::Matrix3d last_pose_;
+  double last_pose_t_ = 0;
   bool have_last_ = false;
   long last_frame_ = 0;
   std::array<cv::Point2d, 4> last_corners_;
@@ -177,27 +222,18 @@ class DetectionStage {
   long rejected_ = 0;
 };
 
-// Parallel: both planar solutions, each refined on the tag pattern.
+// Parallel: the planar solutions the detection stage asks for, refined on
+// the tag pattern.
 void solve_candidates(Token& token, const Session& session,
                       const PhotometricRefiner* refiner) {
   const double size = session.manifest.tag.size_m;
   const CameraModel& camera = session.camera;
-  std::vector<TagPose> poses =
-      tag_pose_candidates(camera, token.detection.corners, size);
-  if (poses.empty()) {
-    token.detected = false;
-    return;
-  }
-  // The second solution only matters when the corners cannot rule it out.
-  if (poses.size() > 1 &&
-      poses[1].reproj_px > std::max(4 * poses[0].reproj_px, 1.0)) {
-    poses.resize(1);
-  }
-  for (const TagPose& pose : poses) {
+  for (size_t i = 0; i < token.poses.size(); ++i) {
+    const TagPose& pose = token.poses[i];
     Candidate c;
     c.pose = pose;
     c.covariance = corner_covariance(camera, pose, size, 0.15);
-    if (refiner != nullptr) {
+    if (refiner != nullptr && (i == 0 || token.refine_all)) {
       const PhotometricResult r =
           refiner->refine(cv::Mat1b(token.frame.image), pose);
       // A refinement that wanders far from the corners has locked onto
@@ -221,6 +257,7 @@ void solve_candidates(Token& token, const Session& session,
 size_t choose(const std::vector<Candidate>& c,
               const Eigen::Matrix3d* previous) {
   if (c.size() < 2) return 0;
+  if (c[0].refined && !c[1].refined) return 0;  // continuity chose already
   const bool refined = c[0].refined && c[1].refined;
   if (refined && rotation_angle(c[0].pose.rotation, c[1].pose.rotation) <
                      1.0 * M_PI / 180) {
@@ -261,7 +298,14 @@ Track track_video(const Session& session, const TrackOptions& options,
   const Eigen::Vector3d offset(m.tag.object_offset_m[0],
                                m.tag.object_offset_m[1],
                                m.tag.object_offset_m[2]);
-  VideoSource source(session.dir, m);
+  const int jobs =
+      options.jobs > 0
+          ? options.jobs
+          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  VideoSourceOptions video_options;
+  // Decoding is the one serial stage: it gets threads of its own.
+  video_options.decoder_threads = jobs;
+  VideoSource source(session.dir, m, video_options);
   const std::string video = source.path();
   if (source.width() != session.camera.width ||
       source.height() != session.camera.height) {
@@ -288,10 +332,6 @@ Track track_video(const Session& session, const TrackOptions& options,
   track.frames_expected = source.frame_count_hint().value_or(0);
   // The alternative planar solution of each frame, for the second pass.
   std::vector<std::optional<Candidate>> alternates;
-  const int jobs =
-      options.jobs > 0
-          ? options.jobs
-          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   bool at_end = false;
   std::optional<Eigen::Matrix3d> previous;
   double previous_t = 0;
