@@ -12,6 +12,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "experiment_sessions.h"
 #include "io/camera_model.h"
 #include "io/csv_reader.h"
 #include "io/session_manifest.h"
@@ -132,28 +133,11 @@ DetectionStats detect_session(const std::filesystem::path& dir) {
   return stats;
 }
 
-struct SessionCase {
-  std::string experiment;
-  std::string extra;
-  int pushes = 4;
-};
-
-// Test names show the experiment, not the struct's bytes.
-void PrintTo(const SessionCase& c, std::ostream* os) {
-  *os << c.experiment << " " << c.extra;
-}
-
-class EveryExperiment : public ::testing::TestWithParam<SessionCase> {};
+class EveryExperiment : public ::testing::TestWithParam<test::SessionCase> {};
 
 TEST_P(EveryExperiment, TagIsDetectedWhereTruthProjectsIt) {
-  const SessionCase& c = GetParam();
-  static int seed = 100;
-  const std::string args = c.experiment + " " + c.extra + " --pushes " +
-                           std::to_string(c.pushes) +
-                           " --duration-scale 0.2 --fps 10"
-                           " --occlusion 3 --seed " +
-                           std::to_string(seed++);
-  const auto dir = test::generated_session("detect-" + c.experiment, args);
+  const test::SessionCase& c = GetParam();
+  const auto dir = test::experiment_session(c);
   const DetectionStats stats = detect_session(dir);
   ASSERT_GT(stats.visible_frames, 100);
   const double rate =
@@ -171,23 +155,11 @@ TEST_P(EveryExperiment, TagIsDetectedWhereTruthProjectsIt) {
   EXPECT_EQ(stats.wrong_id_as_object, 0);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Synth, EveryExperiment,
-    ::testing::Values(
-        SessionCase{"repeatability", ""}, SessionCase{"multi-distance", ""},
-        SessionCase{"multi-direction", "--manipulation pitch"},
-        SessionCase{"density", "--distortion on"},
-        SessionCase{"hybrid-direction", "--distortion off"},
-        SessionCase{"hybrid-distance", "--video avi"},
-        SessionCase{"robustness", ""},
-        SessionCase{"enhanced", "--video frames --timestamps irregular"},
-        SessionCase{"virtual-frame", "--camera-form ros --biotac-form ros"},
-        SessionCase{"other", "--resolution 1280x720", 3}),
-    [](const auto& info) {
-      std::string name = info.param.experiment;
-      std::replace(name.begin(), name.end(), '-', '_');
-      return name;
-    });
+INSTANTIATE_TEST_SUITE_P(Synth, EveryExperiment,
+                         ::testing::ValuesIn(test::every_experiment()),
+                         [](const auto& info) {
+                           return test::case_name(info.param);
+                         });
 
 // Every form a generated session can take is a session pushlab reads.
 TEST(SynthForms, PushlabInfoReadsEveryForm) {

@@ -2,6 +2,7 @@
 // (corners only, refined on the tag pattern, refined and smoothed), V_r per
 // push against truth/pushes.csv, no flips, window search equal to full-frame
 // detection, and the bad-input contract.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -370,20 +371,29 @@ TEST(Track, VideoBreakingOffIsTrackedUpToTheBreak) {
   test::write_text(dir / "video.avi", avi.substr(0, avi.size() / 2));
   SessionOpenOptions open;
   open.scan_video = false;
-  Session session;
-  try {
-    session = open_session(dir.string(), open);
-  } catch (const InputError& e) {
-    GTEST_SKIP() << "the reader rejects the cut file: " << e.what();
-  }
+  const Session session = open_session(dir.string(), open);
   const Track track = track_video(session, {});
+  // Truth knows how many frames the uncut video had.
+  const long all_frames = static_cast<long>(
+      read_csv((made / "truth" / "frames.csv").string()).rows.size());
   EXPECT_GT(track.frames_read, 5);
+  EXPECT_LT(track.frames_read, all_frames);
   EXPECT_EQ(static_cast<long>(track.frames.size()), track.frames_read);
-  if (track.broke_off) {
-    ASSERT_FALSE(track.warnings.empty());
-    EXPECT_NE(track.warnings[0].find(std::to_string(track.frames_read)),
-              std::string::npos);
-  }
+  EXPECT_TRUE(track.broke_off);
+  ASSERT_EQ(track.warnings.size(), 1u);
+  EXPECT_EQ(
+      track.warnings[0],
+      fmt::format("{}: decoding stopped after {} of {} frames",
+                  (dir / "video.avi").string(), track.frames_read, all_frames));
+  // The command says the same and still writes its outputs.
+  const auto out = test::fresh_dir("track-broken-out") / "out";
+  const test::RunResult r = test::run(test::pushlab() + " extract " +
+                                      dir.string() + " -o " + out.string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("warning: " + track.warnings[0]), std::string::npos)
+      << r.output;
+  EXPECT_EQ(read_csv((out / "track.csv").string()).rows.size(),
+            static_cast<size_t>(track.frames_read));
 }
 
 }  // namespace
