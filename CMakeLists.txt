@@ -50,6 +50,8 @@ add_subdirectory(lib/track)
 add_subdirectory(lib/synth)
 add_subdirectory(lib/haptic)
 add_subdirectory(lib/features)
+add_subdirectory(lib/stats)
+add_subdirectory(lib/rewards)
 add_subdirectory(lib/report)
 add_subdirectory(cli)
 

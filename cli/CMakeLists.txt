@@ -5,10 +5,13 @@ add_executable(pushlab
   extract_command.cc
   extract_plots.cc
   info_command.cc
+  reward_map_command.cc
+  reward_map_outputs.cc
+  reward_map_plots.cc
   synth_command.cc
 )
 target_include_directories(pushlab PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pushlab PRIVATE pushlab_io pushlab_synth pushlab_track
-                      pushlab_haptic pushlab_features pushlab_report
-                      CLI11::CLI11
+                      pushlab_haptic pushlab_features pushlab_rewards
+                      pushlab_report CLI11::CLI11
                       spdlog::spdlog fmt::fmt TBB::tbb)

@@ -5,6 +5,7 @@ namespace pushlab {
 std::function<int()> setup_check_command(CLI::App& sub);
 std::function<int()> setup_extract_command(CLI::App& sub);
 std::function<int()> setup_info_command(CLI::App& sub);
+std::function<int()> setup_reward_map_command(CLI::App& sub);
 std::function<int()> setup_synth_command(CLI::App& sub);
 
 const std::vector<CommandSpec>& command_table() {
@@ -17,6 +18,8 @@ const std::vector<CommandSpec>& command_table() {
        setup_extract_command},
       {"check", "Compare extracted features with a session's truth/",
        setup_check_command},
+      {"reward-map", "Haptic, visual and combined rewards over push directions",
+       setup_reward_map_command},
   };
   return table;
 }

@@ -10,6 +10,7 @@ add_library(pushlab_io
   progress.cc
   provenance.cc
   push_log_reader.cc
+  push_table_reader.cc
   session.cc
   session_manifest_reader.cc
   session_manifest_writer.cc

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -19,6 +20,14 @@ struct Color {
 Color palette_color(int index);
 Color with_alpha(Color c, double alpha);
 
+// A continuous colour map: linear in RGB between evenly spaced stops.
+struct ColorMap {
+  std::vector<Color> stops;
+  Color at(double t) const;  // t in [0, 1], clamped
+};
+ColorMap viridis();         // perceptually uniform, dark (low) to yellow (high)
+ColorMap blue_white_red();  // diverging: -1 blue, 0 white, +1 red (for r)
+
 // One line and/or set of markers. A non-finite y breaks the line.
 struct Series {
   std::vector<double> x, y;
@@ -30,6 +39,12 @@ struct Series {
   double marker_scale = 1.0;  // 1: about the text height
   double width = 1.5;         // line width, pt
   int line_style = 1;         // PLplot pllsty: 1 solid, 2.. dashed
+  // > 0: markers are filled discs of this radius in pixels instead of the
+  // glyph, fast enough for thousands of points.
+  double dot_px = 0;
+  // Drawn behind each marker (glyph or dot), a little larger: an outline
+  // that keeps the marker visible on any background (e.g. a heat map).
+  std::optional<Color> marker_outline{};
 };
 
 // A shaded x interval spanning the whole panel height (e.g. a push window).
@@ -48,12 +63,49 @@ struct RefLine {
   std::string label;
 };
 
+// A field of values drawn as an image under everything else:
+// z[iy * nx + ix] fills the cell (ix, iy) of an nx x ny lattice (both >= 2)
+// whose outer edges span [x0, x1] x [y0, y1]; NaN cells stay blank.
+struct Raster {
+  int nx = 0, ny = 0;
+  std::vector<double> z;
+  double x0 = 0, x1 = 1, y0 = 0, y1 = 1;
+  ColorMap map = viridis();
+  double z_min = 0, z_max = 1;  // the ends of the colour map
+};
+
+// A colour scale beside a panel (right of it), with its label and units.
+struct ColorBar {
+  std::string label;
+  ColorMap map = viridis();
+  double z_min = 0, z_max = 1;
+};
+
+// A filled and/or outlined polygon in world coordinates, drawn over the
+// raster and under the series.
+struct Polygon {
+  std::vector<double> x, y;
+  std::optional<Color> fill;
+  std::optional<Color> edge;
+  double width = 1.0;
+};
+
+// Text at a point in world coordinates, drawn over the series.
+struct Label {
+  double x = 0, y = 0;
+  std::string text;
+  Color color;
+  double scale = 1.0;  // of the panel's text height
+  double just = 0.5;   // 0 left, 0.5 centred, 1 right of (x, y)
+};
+
 enum class LegendPlace {
   kTopRight,
   kTopLeft,
   kBottomRight,
   kBottomLeft,
   kOutsideRight,  // right of the panel, which is narrowed to make room
+  kBelow,         // under the panel's x label, in one row
   kNone
 };
 
@@ -65,10 +117,50 @@ struct Panel {
   std::vector<RefLine> lines;
   std::optional<std::pair<double, double>> x_range, y_range;  // else data
   LegendPlace legend = LegendPlace::kTopRight;
-  bool show_x_labels = true;  // off for panels stacked above a shared axis
+  bool show_x_labels = true;      // off for panels stacked above a shared axis
+  bool show_y_labels = true;      // off for panels beside a shared axis
+  bool grid = true;               // light grid lines under the data
+  double x_tick = 0, y_tick = 0;  // major tick spacing; 0: automatic
+  std::optional<Raster> raster;
+  std::optional<ColorBar> color_bar;
+  std::vector<Polygon> polygons;
+  std::vector<Label> labels;
+  bool minor_ticks = true;
+  // An outline around the panel's box (a highlight), over the axes.
+  std::optional<Color> frame_color;
+  double frame_width = 1.0;
 };
 
-// A PNG figure (PLplot, pngcairo) of rows x cols panels under one title,
+// An arrow in a 3-D panel (world coordinates).
+struct Arrow3 {
+  std::array<double, 3> from{}, to{};
+  Color color;
+  double width = 1.0;
+  int line_style = 1;
+  double head = 0.15;  // head length as a fraction of the arrow's length
+  std::string label;   // one legend entry per distinct label
+  int layer = 0;       // higher layers are drawn over lower ones
+};
+
+// A 3-D box with arrows (e.g. rotation axes), seen from altitude/azimuth
+// as PLplot's plw3d defines them.
+struct Panel3D {
+  std::string title;
+  std::string x_label, y_label, z_label;  // with units
+  std::array<std::pair<double, double>, 3> range{{{-1, 1}, {-1, 1}, {-1, 1}}};
+  std::vector<Arrow3> arrows;  // by layer, each far to near
+  double altitude_deg = 25, azimuth_deg = 35;
+  std::optional<ColorBar> color_bar;
+  LegendPlace legend = LegendPlace::kTopLeft;
+};
+
+// Where a panel goes on the page, as fractions of the page (0, 0 bottom
+// left): the box itself, without its labels.
+struct Viewport {
+  double x0 = 0, x1 = 1, y0 = 0, y1 = 1;
+};
+
+// A PNG figure (PLplot's cairo renderer) of rows x cols panels under one title,
 // written when the Figure is destroyed or finish() is called. Not thread
 // safe: PLplot keeps global state, so draw one figure at a time.
 class Figure {
@@ -79,19 +171,66 @@ class Figure {
   Figure(const Figure&) = delete;
   Figure& operator=(const Figure&) = delete;
 
+  // The subtitle may hold one line break (two lines).
   void set_title(const std::string& title, const std::string& subtitle = "");
   // Draws `panel` in cell `index` (row-major).
   void draw(int index, const Panel& panel);
+  // Draws `panel` with its box at `box`, for layouts other than the grid
+  // (e.g. a scatter matrix). Its labels go outside the box.
+  void draw_at(const Viewport& box, const Panel& panel);
+  // Draws a 3-D panel in cell `index`.
+  void draw3d(int index, const Panel3D& panel);
+  // Text anywhere on the page (page fractions), rotated by angle_deg.
+  void text(double x, double y, const std::string& text, double scale = 1.0,
+            double angle_deg = 0, double just = 0.5, Color color = {});
+  // Scales all text drawn from now on (1: the default, sized for a page of
+  // about 1200 px; large pages of small panels want less).
+  void set_text_scale(double scale);
   // Closes the file; further drawing is an error.
   void finish();
 
  private:
   int color_index(const Color& c);
   void set_color(const Color& c);
+  // Any colour, without using up a legend slot (for many distinct colours).
+  void set_rgb(const Color& c);
+  // legend_rows: rows of a legend below the panel (0: none there).
+  Viewport cell_box(int index, bool title, bool x_labels, bool legend_right,
+                    int legend_rows, bool color_bar) const;
+  double band_scale() const;
+  void draw_raster(const Raster& r);
+  void draw_color_bar(const Viewport& box, const ColorBar& bar);
+
+  void draw_dots(const std::vector<double>& x, const std::vector<double>& y,
+                 double radius_px, const Color& color, const Viewport& box,
+                 double wx0, double wx1, double wy0, double wy1);
+  // One legend line: PL_LEGEND_* options, text, colour, line, symbol.
+  struct LegendEntry {
+    int options = 0;
+    std::string text;
+    Color color;
+    int line_style = 1;
+    double width = 1;
+    std::string symbol;
+  };
+  std::vector<LegendEntry> legend_entries(const Panel& panel) const;
+  void draw_legend(const std::vector<LegendEntry>& entries, LegendPlace place);
+  // A panel's title, colour bar and legend, after its contents; `window` is
+  // the panel's world window, restored for the legend.
+  void draw_panel_extras(const Viewport& box,
+                         const std::array<double, 4>& window,
+                         const std::string& title,
+                         const std::optional<ColorBar>& color_bar,
+                         const std::vector<LegendEntry>& legend,
+                         LegendPlace place);
 
   std::unique_ptr<plstream> pls_;
+  std::string png_path_;
+  std::vector<unsigned char> pixels_;  // RGB, drawn into by PLplot's memcairo
+  int width_px_, height_px_;
   int rows_, cols_;
   bool has_title_ = false;
+  double text_;                // character height factor (plschr)
   std::vector<Color> colors_;  // cmap0 entries in use (index = position)
 };
 

@@ -1,0 +1,342 @@
+// pushlab reward-map PUSHES.csv -o OUT: haptic, visual and combined rewards
+// over the push directions (methods.md section 2), their maxima and
+// sub-grid optimum, the rotation axes and the covariance diagram (cli.md).
+//
+// Several push distances: --distance picks one; without it every distance
+// gets its own map in OUT/distance_<P_l>mm/ (the same file names as a
+// single map), and the covariance diagram at OUT/ covers all pushes, P_l
+// among its variables (Fig. 4.15). With one distance everything is in OUT/.
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <set>
+
+#include "command.h"
+#include "io/csv_reader.h"
+#include "io/input_error.h"
+#include "io/output_dir.h"
+#include "io/provenance.h"
+#include "io/push_table_reader.h"
+#include "reward_map.h"
+#include "rewards/reward_map.h"
+#include "rewards/sensitivity.h"
+
+namespace fs = std::filesystem;
+
+namespace pushlab {
+namespace {
+
+struct RewardMapArgs {
+  std::string pushes;
+  std::string out;
+  std::string pk_ref, pk_weights, axis;
+  std::optional<double> w_h, w_v, distance;
+  std::string manipulation;
+  bool sensitivity = false;
+  CommonOptions common;
+};
+
+// "a,b,c": three finite numbers.
+std::optional<Vec3> parse_vec3(const std::string& text,
+                               const std::string& option) {
+  if (text.empty()) return std::nullopt;
+  Vec3 v{};
+  size_t start = 0;
+  for (int k = 0; k < 3; ++k) {
+    const size_t end = k < 2 ? text.find(',', start) : text.size();
+    const auto value =
+        end == std::string::npos
+            ? std::nullopt
+            : parse_finite_double(text.substr(start, end - start));
+    if (!value || (k == 2 && text.find(',', start) != std::string::npos)) {
+      throw UsageError(fmt::format("{}: expected three numbers a,b,c, got '{}'",
+                                   option, text));
+    }
+    v[k] = *value;
+    start = end + 1;
+  }
+  return v;
+}
+
+std::string settings_text(const RewardSettings& s, bool defaults_only) {
+  const std::string source =
+      s.manipulation.empty()
+          ? "settings"
+          : fmt::format("{} {}", s.manipulation,
+                        defaults_only ? "thesis settings" : "settings");
+  return fmt::format(
+      "{}: pK' = [{:g}, {:g}, {:g}], w = [{:g}, {:g}, {:g}], V_r' = [{:.3g}, "
+      "{:.3g}, {:.3g}], w_H = {:g}, w_V = {:g}",
+      source, s.pk_ref[0], s.pk_ref[1], s.pk_ref[2], s.pk_weights[0],
+      // + 0.0: a normalised -0 axis component prints as 0.
+      s.pk_weights[1], s.pk_weights[2], s.axis[0] + 0.0, s.axis[1] + 0.0,
+      s.axis[2] + 0.0, s.w_h, s.w_v);
+}
+
+// The session named in titles: the table's session column (one, or the
+// first and how many more), else the file's name.
+std::string session_name(const PushTable& table) {
+  std::set<std::string> names;
+  for (const PushRow& p : table.rows) {
+    if (!p.session.empty()) names.insert(p.session);
+  }
+  if (names.empty()) return fs::path(table.file).filename().string();
+  if (names.size() == 1) return *names.begin();
+  return fmt::format("{} + {} more sessions", *names.begin(), names.size() - 1);
+}
+
+std::string distance_dir(double mm) {
+  return fmt::format("distance_{:g}mm", mm);
+}
+
+// Stops with exit 2 when a reward has no usable push (issue 4: never a map
+// of nothing).
+void require_every_reward(const RewardMap& map, const std::string& file,
+                          bool several) {
+  for (RewardKind kind : kRewardKinds) {
+    if (map.used[index_of(kind)] > 0) continue;
+    throw_in_file(
+        file,
+        fmt::format(
+            "no push{} has what {} needs: all {} pushes have {}",
+            several ? fmt::format(" at P_l = {:g} mm", map.distance_mm) : "",
+            reward_symbol(kind), map.pushes.size(), left_out_reason(kind)));
+  }
+}
+
+// Commanded directions come from a grid: scattered ones would make a
+// lattice of every distinct theta with every distinct alpha, too large to
+// hold (a bad table, e.g. measured angles in the command columns).
+void require_grid(const std::vector<PushRow>& rows, const std::string& file,
+                  double distance_mm) {
+  std::set<double> thetas, alphas;
+  for (const PushRow& p : rows) {
+    thetas.insert(p.theta_deg);
+    alphas.insert(p.alpha_deg);
+  }
+  constexpr size_t kMaxLattice = 1000000;
+  if (thetas.size() * alphas.size() > kMaxLattice) {
+    throw_in_file(file,
+                  fmt::format("the pushes at P_l = {:g} mm have {} distinct "
+                              "theta_deg and {} distinct alpha_deg values: "
+                              "expected commanded directions on a grid",
+                              distance_mm, thetas.size(), alphas.size()));
+  }
+}
+
+void print_map(const RewardMap& map, const std::string& where) {
+  fmt::print("P_l = {:g} mm: {} pushes in {} cells -> {}\n", map.distance_mm,
+             map.pushes.size(), map.cells.size(), where);
+  for (RewardKind kind : kRewardKinds) {
+    const RewardOptimum& o = map.optimum[index_of(kind)];
+    fmt::print(
+        "  {:<8} best ({:g}, {:g}) = {:.4g}; sub-grid ({:.2f}, {:.2f}) = "
+        "{:.4g} [{}]; {} local maxima; {} of {} pushes used, {} left out\n",
+        reward_key(kind), o.grid->x, o.grid->y, o.grid->value, o.subgrid.x,
+        o.subgrid.y, o.subgrid.value, o.subgrid.model, o.local_maxima.size(),
+        map.used[index_of(kind)], map.pushes.size(), map.left_out(kind));
+  }
+}
+
+void print_sensitivity(const std::vector<SensitivityResult>& results) {
+  long same = 0, near = 0, bump = 0;
+  for (const SensitivityResult& r : results) {
+    const auto& h = r.map.optimum[index_of(RewardKind::kHaptic)].grid;
+    const auto& c = r.map.optimum[index_of(RewardKind::kCombined)].grid;
+    same += !r.combined_moved;
+    near += r.combined_shift <= 1;
+    bump += r.haptic_maximum_near_base_best;
+    fmt::print(
+        "  pK' {:<12} [{:g}, {:g}, {:g}]: haptic best ({:g}, {:g}){}, "
+        "combined best ({:g}, {:g}){}{}\n",
+        r.member.name, r.member.pk_ref[0], r.member.pk_ref[1],
+        r.member.pk_ref[2], h->x, h->y, r.haptic_moved ? " (moved)" : "", c->x,
+        c->y,
+        r.combined_moved ? fmt::format(" (moved {} cell{})", r.combined_shift,
+                                       r.combined_shift == 1 ? "" : "s")
+                         : "",
+        r.haptic_maximum_near_base_best
+            ? ""
+            : "; no R_H maximum within one cell of the base best");
+  }
+  const size_t n = results.size();
+  fmt::print(
+      "  sensitivity over {} pK': best combined cell the same in {}, within "
+      "one cell in {}; an R_H local maximum within one cell of it in {}{}\n",
+      n, same, near, bump,
+      near == static_cast<long>(n) && bump == static_cast<long>(n)
+          ? " -- stable, as the thesis found (Figs. 4.18, 4.23)"
+          : " -- NOT stable");
+}
+
+// Logs (-v) how long each output took: the figures dominate the run time.
+class StepTimer {
+ public:
+  void done(const std::string& what) {
+    const auto now = std::chrono::steady_clock::now();
+    spdlog::debug(
+        "{}: {:.1f} ms", what,
+        std::chrono::duration<double, std::milli>(now - last_).count());
+    last_ = now;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_ =
+      std::chrono::steady_clock::now();
+};
+
+// Everything of one map into `prefix` ("" or "distance_4mm/").
+void write_map(OutputDir& out, const std::string& prefix, const RewardMap& map,
+               const MapContext& context, bool sensitivity, bool quiet,
+               StepTimer& timer) {
+  out.write_text(prefix + "reward_grid.csv", reward_grid_csv(map));
+  out.write_text(prefix + "best.json", best_json(map, context));
+  timer.done(prefix + "reward_grid.csv, best.json");
+  for (RewardKind kind : kRewardKinds) {
+    const std::string file = prefix + reward_key(kind) + "_reward.png";
+    plot_reward_heatmap(out.path(file).string(), map, kind, context);
+    timer.done(file);
+  }
+  plot_rotation_axes(out.path(prefix + "rotation_axes.png").string(), map,
+                     context);
+  timer.done(prefix + "rotation_axes.png");
+  if (!quiet)
+    print_map(map, prefix.empty() ? out.dir().string()
+                                  : (out.dir() / prefix).string());
+  if (!sensitivity) return;
+  const std::vector<SensitivityResult> results = pk_ref_sensitivity(map);
+  out.write_text(prefix + "sensitivity.csv", sensitivity_csv(results));
+  plot_sensitivity_overview(out.path(prefix + "sensitivity.png").string(),
+                            results, context);
+  for (const SensitivityResult& r : results) {
+    if (r.member.name == "base") continue;  // the maps above
+    const std::string member = prefix + "sensitivity/" + r.member.name + "_";
+    MapContext c = context;
+    c.settings = settings_text(r.map.settings, false) + " (" +
+                 r.member.description + ")";
+    // Its grid (all three rewards) and its haptic map, the figure the
+    // thesis shows per pK' (Figs. 4.18, 4.23); pK' changes only R_H and
+    // R_total.
+    out.write_text(member + "reward_grid.csv", reward_grid_csv(r.map));
+    plot_reward_heatmap(out.path(member + "haptic_reward.png").string(), r.map,
+                        RewardKind::kHaptic, c);
+  }
+  timer.done(prefix + "sensitivity");
+  if (!quiet) print_sensitivity(results);
+}
+
+int run_reward_map(const RewardMapArgs& a) {
+  StepTimer timer;
+  Provenance provenance("reward-map", command_line());
+  RewardOverrides given;
+  given.manipulation = a.manipulation;
+  given.pk_ref = parse_vec3(a.pk_ref, "--pk-ref");
+  given.pk_weights = parse_vec3(a.pk_weights, "--pk-weights");
+  given.axis = parse_vec3(a.axis, "--axis");
+  given.w_h = a.w_h;
+  given.w_v = a.w_v;
+  const RewardSettings settings = resolve_reward_settings(given);
+  const bool defaults_only = !given.pk_ref && !given.pk_weights &&
+                             !given.axis && !given.w_h && !given.w_v;
+
+  const PushTable table = read_push_table(a.pushes);
+  if (table.rows.empty())
+    throw_in_file(a.pushes, "no pushes: the table has only a header");
+  std::vector<double> distances = push_distances(table.rows);
+  if (a.distance) {
+    const auto it =
+        std::find_if(distances.begin(), distances.end(), [&](double d) {
+          return std::fabs(d - *a.distance) <=
+                 1e-9 * std::max(1.0, std::fabs(d));
+        });
+    if (it == distances.end()) {
+      throw UsageError(fmt::format(
+          "--distance {:g}: {} has no pushes at that distance (it has P_l = "
+          "{} mm)",
+          *a.distance, a.pushes, fmt::join(distances, ", ")));
+    }
+    distances = {*it};
+  }
+  const bool several = distances.size() > 1;
+
+  MapContext context{session_name(table),
+                     settings_text(settings, defaults_only)};
+  // Compute (and check) every map before writing anything.
+  std::vector<RewardMap> maps;
+  std::vector<PushRow> selected;
+  for (double d : distances) {
+    std::vector<PushRow> rows = pushes_at(table.rows, d);
+    require_grid(rows, a.pushes, d);
+    selected.insert(selected.end(), rows.begin(), rows.end());
+    maps.push_back(compute_reward_map(std::move(rows), settings, d));
+    require_every_reward(maps.back(), a.pushes, several);
+  }
+
+  provenance.add_input(a.pushes);
+  provenance.set_option("manipulation", settings.manipulation);
+  provenance.set_option("pk_ref", settings.pk_ref);
+  provenance.set_option("pk_weights", settings.pk_weights);
+  provenance.set_option("axis", settings.axis);
+  provenance.set_option("w_h", settings.w_h);
+  provenance.set_option("w_v", settings.w_v);
+  provenance.set_option("distance", a.distance ? nlohmann::json(*a.distance)
+                                               : nlohmann::json(nullptr));
+  provenance.set_option("distances", distances);
+  provenance.set_option("sensitivity", a.sensitivity);
+
+  timer.done("read and computed " + std::to_string(table.rows.size()) +
+             " pushes");
+  OutputDir out(a.out);
+  for (const RewardMap& map : maps) {
+    write_map(out, several ? distance_dir(map.distance_mm) + "/" : "", map,
+              context, a.sensitivity, a.common.quiet, timer);
+  }
+  const DiagramColumns columns = diagram_columns(selected);
+  const CovarianceTables tables = covariance_tables(columns);
+  out.write_text("covariance.csv", tables.covariance_csv);
+  out.write_text("correlation.csv", tables.correlation_csv);
+  plot_covariance_diagram(out.path("covariance.png").string(), columns, context,
+                          selected.size());
+  timer.done("covariance.png, .csv");
+  out.write_text("provenance.json", provenance.dump());
+  out.commit();
+  return 0;
+}
+
+}  // namespace
+
+std::function<int()> setup_reward_map_command(CLI::App& sub) {
+  auto a = std::make_shared<RewardMapArgs>();
+  sub.add_option("pushes", a->pushes, "pushes.csv (pushlab extract's output)")
+      ->required();
+  sub.add_option("-o,--out", a->out, "Output directory")->required();
+  sub.add_option("--manipulation", a->manipulation,
+                 "yaw or pitch: the thesis settings (methods.md 2) for "
+                 "anything not given")
+      ->check(CLI::IsMember({"yaw", "pitch"}));
+  sub.add_option("--pk-ref", a->pk_ref,
+                 "Expected haptic feature pK' = pk1,pk2,pk4");
+  sub.add_option("--pk-weights", a->pk_weights,
+                 "Weights w of the standardised distance, all > 0");
+  sub.add_option("--axis", a->axis,
+                 "Expected rotation axis V_r' = x,y,z (normalised)");
+  sub.add_option("--wh", a->w_h, "Weight of R_H in R_total");
+  sub.add_option("--wv", a->w_v, "Weight of R_V in R_total");
+  sub.add_option("--distance", a->distance,
+                 "Map only the pushes at this P_l (mm); default: one map "
+                 "per distance (in distance_<P_l>mm/ when several)");
+  sub.add_flag("--sensitivity", a->sensitivity,
+               "Also maps for a family of pK' (each element +-25 %, pk1' = "
+               "mean pk1) and whether the best cell moves");
+  add_common_options(sub, a->common);
+  return [a] { return run_reward_map(*a); };
+}
+
+}  // namespace pushlab

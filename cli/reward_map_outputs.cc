@@ -1,0 +1,196 @@
+// The CSV and JSON files of `pushlab reward-map` (cli.md).
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "io/csv_writer.h"
+#include "reward_map.h"
+#include "stats/correlation.h"
+
+namespace pushlab {
+namespace {
+
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+
+nlohmann::json point_json(double theta, double alpha, double value) {
+  return {{"theta_deg", theta}, {"alpha_deg", alpha}, {"value", value}};
+}
+
+nlohmann::json vec_json(const Vec3& v) { return {v[0], v[1], v[2]}; }
+
+std::string matrix_csv(const std::vector<std::string>& names,
+                       const Eigen::MatrixXd& m) {
+  std::vector<std::string> header{"variable"};
+  header.insert(header.end(), names.begin(), names.end());
+  CsvWriter w(header);
+  for (size_t i = 0; i < names.size(); ++i) {
+    w.cell(names[i]);
+    // NaN (undefined) is written as an empty field by format_number.
+    for (size_t j = 0; j < names.size(); ++j) w.cell(m(i, j));
+    w.end_row();
+  }
+  return w.text();
+}
+
+}  // namespace
+
+const char* left_out_reason(RewardKind kind) {
+  switch (kind) {
+    case RewardKind::kHaptic:
+      return "pk1, pk2 or pk4 missing (empty, or haptic_ok = 0)";
+    case RewardKind::kVisual:
+      return "V_r missing (vr_x, vr_y or vr_z empty, or visual_ok = 0)";
+    default:
+      return "R_H or R_V missing";
+  }
+}
+
+const char* reward_symbol(RewardKind kind) {
+  switch (kind) {
+    case RewardKind::kHaptic:
+      return "R_H";
+    case RewardKind::kVisual:
+      return "R_V";
+    default:
+      return "R_total";
+  }
+}
+
+std::string reward_grid_csv(const RewardMap& map) {
+  CsvWriter w({"theta_deg", "alpha_deg", "n", "r_h", "r_h_sd", "r_v", "r_v_sd",
+               "r_total", "r_total_sd", "n_h", "n_v", "n_total"});
+  for (const RewardCell& c : map.cells) {
+    w.cell(c.theta_deg).cell(c.alpha_deg).cell(static_cast<long long>(c.n));
+    for (const Summary& s : c.reward) w.cell(s.mean).cell(s.sd);
+    for (const Summary& s : c.reward) w.cell(static_cast<long long>(s.n));
+    w.end_row();
+  }
+  return w.text();
+}
+
+std::string best_json(const RewardMap& map, const MapContext& context) {
+  const RewardSettings& s = map.settings;
+  nlohmann::json j;
+  j["session"] = context.session;
+  j["distance_mm"] = map.distance_mm;
+  j["settings"] = {{"manipulation", s.manipulation},
+                   {"pk_ref", vec_json(s.pk_ref)},
+                   {"pk_weights", vec_json(s.pk_weights)},
+                   {"axis", vec_json(s.axis)},
+                   {"w_h", s.w_h},
+                   {"w_v", s.w_v}};
+  nlohmann::json pushes = {{"total", map.pushes.size()},
+                           {"cells", map.cells.size()}};
+  for (RewardKind kind : kRewardKinds) {
+    pushes[reward_key(kind)] = {{"used", map.used[index_of(kind)]},
+                                {"left_out", map.left_out(kind)},
+                                {"left_out_reason", left_out_reason(kind)}};
+  }
+  j["pushes"] = pushes;
+  for (RewardKind kind : kRewardKinds) {
+    const RewardOptimum& o = map.optimum[index_of(kind)];
+    nlohmann::json r;
+    // Every reward has at least one push here: the command stops earlier
+    // (exit 2) when one has none.
+    r["grid"] = point_json(o.grid->x, o.grid->y, o.grid->value);
+    r["subgrid"] = point_json(o.subgrid.x, o.subgrid.y, o.subgrid.value);
+    r["subgrid"]["model"] = o.subgrid.model;
+    r["subgrid"]["cells"] = o.subgrid.cells;
+    nlohmann::json maxima = nlohmann::json::array();
+    for (const GridPoint& p : o.local_maxima) {
+      maxima.push_back(point_json(p.x, p.y, p.value));
+    }
+    r["local_maxima"] = maxima;
+    j[reward_key(kind)] = r;
+  }
+  return j.dump(2) + "\n";
+}
+
+std::string sensitivity_csv(const std::vector<SensitivityResult>& results) {
+  CsvWriter w({"member", "pk1_ref", "pk2_ref", "pk4_ref", "haptic_theta_deg",
+               "haptic_alpha_deg", "haptic_value", "combined_theta_deg",
+               "combined_alpha_deg", "combined_value", "haptic_moved",
+               "combined_moved", "combined_shift_cells",
+               "haptic_max_near_base_best"});
+  for (const SensitivityResult& r : results) {
+    w.cell(r.member.name);
+    for (double v : r.member.pk_ref) w.cell(v);
+    for (RewardKind kind : {RewardKind::kHaptic, RewardKind::kCombined}) {
+      const auto& g = r.map.optimum[index_of(kind)].grid;
+      w.cell(g ? g->x : kNan).cell(g ? g->y : kNan).cell(g ? g->value : kNan);
+    }
+    w.cell(static_cast<long long>(r.haptic_moved))
+        .cell(static_cast<long long>(r.combined_moved))
+        .cell(static_cast<long long>(r.combined_shift))
+        .cell(static_cast<long long>(r.haptic_maximum_near_base_best));
+    w.end_row();
+  }
+  return w.text();
+}
+
+DiagramColumns diagram_columns(const std::vector<PushRow>& rows) {
+  struct Spec {
+    const char* name;
+    const char* label;
+    std::function<double(const PushRow&)> value;
+    double figure_scale = 1.0;
+  };
+  auto opt = [](const std::optional<double>& v) { return v.value_or(kNan); };
+  auto vr = [](const PushRow& p, int k) { return p.vr ? (*p.vr)[k] : kNan; };
+  // The figure shows V_r in mrad (readable ticks); the CSVs keep rad.
+  const std::vector<Spec> specs{
+      {"distance_mm", "P_l [mm]",
+       [](const PushRow& p) { return p.distance_mm; }},
+      {"theta_deg", "θ [deg]", [](const PushRow& p) { return p.theta_deg; }},
+      {"alpha_deg", "α [deg]", [](const PushRow& p) { return p.alpha_deg; }},
+      {"pk1", "pk1 [counts/s]", [&](const PushRow& p) { return opt(p.pk1); }},
+      {"pk2", "pk2 [counts/s]", [&](const PushRow& p) { return opt(p.pk2); }},
+      {"pk4", "pk4 [counts]", [&](const PushRow& p) { return opt(p.pk4); }},
+      {"pk1_plus_pk2", "pk1 + pk2 [counts/s]",
+       [](const PushRow& p) {
+         return p.pk1 && p.pk2 ? *p.pk1 + *p.pk2 : kNan;
+       }},
+      {"vr_x", "V_x [mrad]", [&](const PushRow& p) { return vr(p, 0); },
+       1000.0},
+      {"vr_y", "V_y [mrad]", [&](const PushRow& p) { return vr(p, 1); },
+       1000.0},
+      {"vr_z", "V_z [mrad]", [&](const PushRow& p) { return vr(p, 2); },
+       1000.0},
+      {"delta_deg", "δ [deg]",
+       [&](const PushRow& p) { return opt(p.delta_deg); }},
+  };
+  DiagramColumns out;
+  for (const Spec& spec : specs) {
+    std::vector<double> v;
+    v.reserve(rows.size());
+    double first = kNan;
+    bool varies = false;
+    for (const PushRow& p : rows) {
+      v.push_back(spec.value(p));
+      if (std::isnan(v.back())) continue;
+      if (std::isnan(first)) first = v.back();
+      varies = varies || v.back() != first;
+    }
+    if (!varies) {
+      out.constant.push_back(spec.name);
+      continue;
+    }
+    out.names.push_back(spec.name);
+    out.labels.push_back(spec.label);
+    out.values.push_back(std::move(v));
+    out.figure_scale.push_back(spec.figure_scale);
+  }
+  return out;
+}
+
+CovarianceTables covariance_tables(const DiagramColumns& columns) {
+  const CorrelationMatrix c = correlation_matrix(columns.values);
+  return {columns.names, matrix_csv(columns.names, c.covariance),
+          matrix_csv(columns.names, c.correlation)};
+}
+
+}  // namespace pushlab

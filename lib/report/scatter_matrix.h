@@ -1,0 +1,24 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace pushlab {
+
+// A matrix of pairwise scatter plots (the thesis's covariance diagrams,
+// Figs. 4.15, 4.28, 4.29): below the diagonal each pair's points with its
+// Pearson r, on the diagonal each variable's histogram, above it r on a tile
+// coloured by r. Pairs with |r| >= highlight get a red frame and, in the
+// scatter, their least-squares line.
+struct ScatterMatrix {
+  std::string title, subtitle;
+  std::vector<std::string> labels;           // with units
+  std::vector<std::vector<double>> columns;  // NaN: missing (left out)
+  double highlight = 0.8;
+  int size_px = 1800;
+};
+
+// Writes the figure; r is computed over each pair's complete rows.
+void plot_scatter_matrix(const std::string& png_path, const ScatterMatrix& m);
+
+}  // namespace pushlab

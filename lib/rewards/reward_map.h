@@ -1,0 +1,69 @@
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/push_table_reader.h"
+#include "rewards/grid_maxima.h"
+#include "rewards/push_rewards.h"
+#include "rewards/reward_settings.h"
+#include "rewards/subgrid_fit.h"
+#include "stats/summary.h"
+
+namespace pushlab {
+
+enum class RewardKind { kHaptic = 0, kVisual = 1, kCombined = 2 };
+constexpr std::array<RewardKind, 3> kRewardKinds{
+    RewardKind::kHaptic, RewardKind::kVisual, RewardKind::kCombined};
+inline int index_of(RewardKind k) { return static_cast<int>(k); }
+// "haptic", "visual", "combined": the keys of best.json (cli.md).
+const char* reward_key(RewardKind kind);
+
+// One push direction (theta, alpha) of the grid: the pushes commanded there
+// and, per reward, mean / sd / n over those of them that have it.
+struct RewardCell {
+  double theta_deg = 0, alpha_deg = 0;
+  long n = 0;
+  std::array<Summary, 3> reward;  // by index_of(RewardKind)
+};
+
+// Where a reward is best: the global maximum cell, its sub-grid estimate and
+// every local maximum (8-neighbourhood) of the cell means.
+struct RewardOptimum {
+  std::optional<GridPoint> grid;  // none when no cell has this reward
+  SubgridOptimum subgrid;
+  std::vector<GridPoint> local_maxima;
+};
+
+// The reward map of one push distance (methods.md section 2).
+struct RewardMap {
+  double distance_mm = 0;
+  RewardSettings settings;
+  std::vector<PushRow> pushes;         // the pushes at this distance
+  std::vector<PushRewards> rewards;    // parallel to pushes
+  std::vector<double> thetas, alphas;  // distinct commanded values, sorted
+  std::vector<RewardCell> cells;       // only where pushes exist; theta,
+                                       // then alpha ascending
+  std::array<long, 3> used{};          // pushes with the reward
+  std::array<RewardOptimum, 3> optimum;
+
+  long left_out(RewardKind k) const {
+    return static_cast<long>(pushes.size()) - used[index_of(k)];
+  }
+  // Cell means on the theta x alpha lattice, NaN where none.
+  GridValues values(RewardKind kind) const;
+};
+
+RewardMap compute_reward_map(std::vector<PushRow> pushes,
+                             const RewardSettings& settings,
+                             double distance_mm);
+
+// The distinct push distances of a table, ascending.
+std::vector<double> push_distances(const std::vector<PushRow>& rows);
+// The rows commanded at `distance_mm`.
+std::vector<PushRow> pushes_at(const std::vector<PushRow>& rows,
+                               double distance_mm);
+
+}  // namespace pushlab

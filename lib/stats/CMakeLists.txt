@@ -1,0 +1,7 @@
+# General statistics shared by the analysis stages (reward-map, fit).
+add_library(pushlab_stats
+  correlation.cc
+  summary.cc
+)
+target_include_directories(pushlab_stats PUBLIC ${PROJECT_SOURCE_DIR}/lib)
+target_link_libraries(pushlab_stats PUBLIC Eigen3::Eigen)
