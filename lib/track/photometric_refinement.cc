@@ -264,15 +264,15 @@ PhotometricResult PhotometricRefiner::refine(const cv::Mat1b& image,
   const double band2 = band * band;
   std::vector<PixelData> pixels;
   std::vector<double> black, white;
-  // A big tag is scanned on a coarser pixel grid: about twice the pixels
-  // kept are visited (edge bands cover ~2 band_px / cell_px of the tag).
+  // A big tag is scanned on a coarser pixel grid, leaving at least 1.3x the
+  // pixels kept (edge bands cover ~2 band_px / cell_px of the tag).
   int stride = 1;
   if (options_.max_pixels > 0) {
     const double area = static_cast<double>(ix1 - ix0 + 1) * (iy1 - iy0 + 1);
     const double edge_fraction = std::min(1.0, 2 * options_.band_px / cell_px);
     stride =
         std::max(1, static_cast<int>(std::sqrt(area * edge_fraction /
-                                               (2.0 * options_.max_pixels))));
+                                               (1.3 * options_.max_pixels))));
   }
   // The grid is anchored to the image, not to the tag's bounding box.
   const int gx0 = (ix0 + stride - 1) / stride * stride;
