@@ -54,6 +54,7 @@ add_subdirectory(lib/stats)
 add_subdirectory(lib/rewards)
 add_subdirectory(lib/report)
 add_subdirectory(cli)
+add_subdirectory(scripts/bench)
 
 if(PUSHLAB_TESTS)
   enable_testing()

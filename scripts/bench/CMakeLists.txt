@@ -1,0 +1,3 @@
+# Baselines that scripts/bench-* compare pushlab against.
+add_executable(naive_track naive_track.cc)
+target_link_libraries(naive_track PRIVATE ${OpenCV_LIBS} PkgConfig::APRILTAG)
