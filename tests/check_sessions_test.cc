@@ -1,6 +1,6 @@
 // pushlab extract + pushlab check on a session of every experiment type at
 // the thesis geometry (issue 3's targets), including an image-directory
-// session with irregular frame times, an AVI, ROS layouts and 720p.
+// session with irregular frame times, an AVI and the ROS layouts.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -26,7 +26,7 @@ class ExtractEveryExperiment
 
 TEST_P(ExtractEveryExperiment, MeetsTheTargetsAgainstTruth) {
   const test::SessionCase& c = GetParam();
-  const fs::path session = test::thesis_session(c);
+  const fs::path session = test::experiment_session(c);
   const fs::path out = test::fresh_dir("check-" + c.experiment) / "out";
   const test::RunResult e =
       test::run(test::pushlab() + " extract '" + session.string() +

@@ -2,7 +2,7 @@
 // One generated session of every experiment type of session-format.md at
 // the thesis geometry (pushlab synth defaults: 640x480, 40 mm tag ~24 cm
 // away), with the forms a lab may record (distortion, AVI, image frames
-// with irregular times, ROS layouts, 720p), made once and shared by the
+// with irregular times, ROS layouts), made once and shared by the
 // detection tests and the extract+check tests.
 #include <algorithm>
 #include <filesystem>
@@ -16,7 +16,6 @@ namespace pushlab::test {
 struct SessionCase {
   std::string experiment;
   std::string extra;
-  int pushes = 4;
 };
 
 inline const std::vector<SessionCase>& every_experiment() {
@@ -30,30 +29,19 @@ inline const std::vector<SessionCase>& every_experiment() {
       {"robustness", ""},
       {"enhanced", "--video frames --timestamps irregular"},
       {"virtual-frame", "--camera-form ros --biotac-form ros"},
-      {"other", "--resolution 1280x720", 3},
+      {"other", ""},
   };
   return cases;
 }
 
-// Short action pairs (duration scale 0.2) at 10 fps, three times the usual
-// finger occlusions.
+// The thesis's timing (duration scale 1, where pk1..pk3 are as precise as
+// the targets ask), three pushes at 10 fps, three times the usual finger
+// occlusions. Detection and extract+check tests share each session (the
+// first test to ask generates it, the others wait for it).
 inline std::filesystem::path experiment_session(const SessionCase& c) {
-  const std::string args = c.experiment + " " + c.extra + " --pushes " +
-                           std::to_string(c.pushes) +
-                           " --duration-scale 0.2 --fps 10 --occlusion 3"
-                           " --seed 100";
-  return generated_session("detect-" + c.experiment, args);
-}
-
-// The same forms at the thesis's timing (duration scale 1, where pk1..pk3
-// are as precise as the targets ask) and geometry (640x480 for every case),
-// three pushes at 10 fps: the extract+check sessions.
-inline std::filesystem::path thesis_session(const SessionCase& c) {
-  const std::string extra =
-      c.extra.find("--resolution") == std::string::npos ? c.extra : "";
-  const std::string args = c.experiment + " " + extra +
+  const std::string args = c.experiment + " " + c.extra +
                            " --pushes 3 --fps 10 --occlusion 3 --seed 200";
-  return generated_session("thesis-" + c.experiment, args);
+  return generated_session("session-" + c.experiment, args);
 }
 
 // gtest parameter names: the experiment, '-' as '_'.

@@ -28,13 +28,7 @@ fs::path small_session() {
   return test::generated_session("extract-small", kSmall);
 }
 
-// Single-quoted for the shell (GCC 12 warns on "'" + string, PR 105329).
-std::string q(const fs::path& p) {
-  std::string quoted = "'";
-  quoted += p.string();
-  quoted += '\'';
-  return quoted;
-}
+using test::q;
 
 // A table back to CSV text (cells hold no separators here).
 std::string csv_text(const CsvTable& t) {

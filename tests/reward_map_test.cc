@@ -23,13 +23,7 @@ namespace fs = std::filesystem;
 namespace pushlab {
 namespace {
 
-// Single-quoted for the shell (GCC 12 warns on "'" + string, PR 105329).
-std::string q(const fs::path& p) {
-  std::string quoted = "'";
-  quoted += p.string();
-  quoted += '\'';
-  return quoted;
-}
+using test::q;
 
 test::RunResult reward_map(const fs::path& table, const fs::path& out,
                            const std::string& options) {

@@ -133,26 +133,43 @@ DetectionStats detect_session(const std::filesystem::path& dir) {
   return stats;
 }
 
-class EveryExperiment : public ::testing::TestWithParam<test::SessionCase> {};
-
-TEST_P(EveryExperiment, TagIsDetectedWhereTruthProjectsIt) {
-  const test::SessionCase& c = GetParam();
-  const auto dir = test::experiment_session(c);
+// libapriltag finds the object's tag where it is unoccluded, at the corners
+// truth projects.
+void expect_detected_where_truth_projects(const std::filesystem::path& dir,
+                                          const std::string& name) {
   const DetectionStats stats = detect_session(dir);
   ASSERT_GT(stats.visible_frames, 100);
   const double rate =
       static_cast<double>(stats.detected) / stats.visible_frames;
   const double p50 = percentile(stats.corner_errors_px, 0.5);
   const double p95 = percentile(stats.corner_errors_px, 0.95);
-  RecordProperty("detection_rate", std::to_string(rate));
-  RecordProperty("corner_p95_px", std::to_string(p95));
+  ::testing::Test::RecordProperty("detection_rate", std::to_string(rate));
+  ::testing::Test::RecordProperty("corner_p95_px", std::to_string(p95));
   std::printf(
       "%s: %d visible frames, detected %.1f %%, corners p50 %.3f px, "
       "p95 %.3f px\n",
-      c.experiment.c_str(), stats.visible_frames, 100 * rate, p50, p95);
+      name.c_str(), stats.visible_frames, 100 * rate, p50, p95);
   EXPECT_GE(rate, 0.95);
   EXPECT_LE(p95, 0.5);
   EXPECT_EQ(stats.wrong_id_as_object, 0);
+}
+
+class EveryExperiment : public ::testing::TestWithParam<test::SessionCase> {};
+
+TEST_P(EveryExperiment, TagIsDetectedWhereTruthProjectsIt) {
+  const test::SessionCase& c = GetParam();
+  expect_detected_where_truth_projects(test::experiment_session(c),
+                                       c.experiment);
+}
+
+// The same at 1280x720 (short action pairs: detection needs no timing).
+TEST(Synth, TagIsDetectedWhereTruthProjectsItAt1280x720) {
+  expect_detected_where_truth_projects(
+      test::generated_session("detect-720p",
+                              "other --resolution 1280x720 --pushes 3 "
+                              "--duration-scale 0.2 --fps 10 --occlusion 3 "
+                              "--seed 100"),
+      "other 1280x720");
 }
 
 INSTANTIATE_TEST_SUITE_P(Synth, EveryExperiment,

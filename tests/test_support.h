@@ -1,5 +1,7 @@
 #pragma once
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -68,6 +70,18 @@ inline std::filesystem::path generated_session(const std::string& name,
   const auto stamp = dir / "provenance.json";
   if (std::filesystem::exists(stamp)) return dir;
   std::filesystem::create_directories(dir.parent_path());
+  // Tests run in parallel processes: the first to ask generates, the others
+  // wait for it instead of generating the same session again.
+  const std::string lock_path = dir.string() + ".lock";
+  const int lock = ::open(lock_path.c_str(), O_CREAT | O_RDWR, 0644);
+  if (lock >= 0) ::flock(lock, LOCK_EX);
+  struct Unlock {
+    int fd;
+    ~Unlock() {
+      if (fd >= 0) ::close(fd);  // closing releases the lock
+    }
+  } unlock{lock};
+  if (std::filesystem::exists(stamp)) return dir;
   const auto aside =
       dir.parent_path() / (name + ".tmp-" + std::to_string(::getpid()));
   std::filesystem::remove_all(aside);
@@ -80,6 +94,14 @@ inline std::filesystem::path generated_session(const std::string& name,
   std::filesystem::rename(aside, dir, ec);
   if (ec) std::filesystem::remove_all(aside);  // another process won
   return dir;
+}
+
+// Single-quoted for the shell (GCC 12 warns on "'" + string, PR 105329).
+inline std::string q(const std::filesystem::path& p) {
+  std::string quoted = "'";
+  quoted += p.string();
+  quoted += '\'';
+  return quoted;
 }
 
 inline std::string read_text(const std::filesystem::path& p) {
