@@ -4,6 +4,9 @@ add_executable(pushlab
   command_table.cc
   extract_command.cc
   extract_plots.cc
+  fit_command.cc
+  fit_outputs.cc
+  fit_plots.cc
   info_command.cc
   reward_map_command.cc
   reward_map_outputs.cc
@@ -12,6 +15,6 @@ add_executable(pushlab
 )
 target_include_directories(pushlab PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pushlab PRIVATE pushlab_io pushlab_synth pushlab_track
-                      pushlab_haptic pushlab_features pushlab_rewards
+                      pushlab_haptic pushlab_features pushlab_rewards pushlab_models
                       pushlab_report CLI11::CLI11
                       spdlog::spdlog fmt::fmt TBB::tbb)

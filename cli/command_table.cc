@@ -4,6 +4,7 @@ namespace pushlab {
 
 std::function<int()> setup_check_command(CLI::App& sub);
 std::function<int()> setup_extract_command(CLI::App& sub);
+std::function<int()> setup_fit_command(CLI::App& sub);
 std::function<int()> setup_info_command(CLI::App& sub);
 std::function<int()> setup_reward_map_command(CLI::App& sub);
 std::function<int()> setup_synth_command(CLI::App& sub);
@@ -20,6 +21,8 @@ const std::vector<CommandSpec>& command_table() {
        setup_check_command},
       {"reward-map", "Haptic, visual and combined rewards over push directions",
        setup_reward_map_command},
+      {"fit", "Fit the distance, direction and stiffness laws with uncertainty",
+       setup_fit_command},
   };
   return table;
 }

@@ -80,18 +80,6 @@ std::string settings_text(const RewardSettings& s, bool defaults_only) {
       s.axis[2] + 0.0, s.w_h, s.w_v);
 }
 
-// The session named in titles: the table's session column (one, or the
-// first and how many more), else the file's name.
-std::string session_name(const PushTable& table) {
-  std::set<std::string> names;
-  for (const PushRow& p : table.rows) {
-    if (!p.session.empty()) names.insert(p.session);
-  }
-  if (names.empty()) return fs::path(table.file).filename().string();
-  if (names.size() == 1) return *names.begin();
-  return fmt::format("{} + {} more sessions", *names.begin(), names.size() - 1);
-}
-
 std::string distance_dir(double mm) {
   return fmt::format("distance_{:g}mm", mm);
 }
@@ -266,7 +254,7 @@ int run_reward_map(const RewardMapArgs& a) {
   }
   const bool several = distances.size() > 1;
 
-  MapContext context{session_name(table),
+  MapContext context{table_session_name(table),
                      settings_text(settings, defaults_only)};
   // Compute (and check) every map before writing anything.
   std::vector<RewardMap> maps;

@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <filesystem>
+#include <set>
+
 #include "io/input_error.h"
 
 namespace pushlab {
@@ -74,6 +77,17 @@ PushTable read_push_table(const CsvTable& t) {
 
 PushTable read_push_table(const std::string& path) {
   return read_push_table(read_csv(path));
+}
+
+std::string table_session_name(const PushTable& table) {
+  std::set<std::string> names;
+  for (const PushRow& p : table.rows) {
+    if (!p.session.empty()) names.insert(p.session);
+  }
+  if (names.empty())
+    return std::filesystem::path(table.file).filename().string();
+  if (names.size() == 1) return *names.begin();
+  return fmt::format("{} + {} more sessions", *names.begin(), names.size() - 1);
 }
 
 }  // namespace pushlab

@@ -32,4 +32,8 @@ struct PushTable {
 PushTable read_push_table(const CsvTable& table);
 PushTable read_push_table(const std::string& path);
 
+// The session named in titles: the table's session column (one, or the
+// first and how many more), else the file's name.
+std::string table_session_name(const PushTable& table);
+
 }  // namespace pushlab

@@ -1,0 +1,160 @@
+// The CSV and JSON files of `pushlab fit` (cli.md).
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "fit.h"
+#include "io/csv_writer.h"
+
+namespace pushlab {
+namespace {
+
+// NaN (undefined, e.g. R^2 of constant data) is null, never a number.
+nlohmann::json number(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+nlohmann::json number(const std::optional<double>& v) {
+  return v ? number(*v) : nlohmann::json(nullptr);
+}
+
+// Three significant digits in equations: as the thesis writes its laws.
+std::string sig(double v) { return fmt::format("{:.3g}", v + 0.0); }
+
+std::string with_interval(const FitParameter& p) {
+  return fmt::format("{} [{}, {}]", sig(p.value), sig(p.ci_low),
+                     sig(p.ci_high));
+}
+
+// "+ 1.2 [0.9, 1.5]" or "− 10.2 [8.97, 11.5]": the term after the first,
+// its sign pulled out (the interval of the magnitude).
+std::string signed_term(const FitParameter& p) {
+  if (p.value >= 0) return fmt::format("+ {}", with_interval(p));
+  return fmt::format("− {} [{}, {}]", sig(-p.value), sig(-p.ci_high),
+                     sig(-p.ci_low));
+}
+
+// "− 12.6 [12, 13.4]" for phi >= 0, "+ 85.3 [...]" for a negative one.
+std::string minus_term(const FitParameter& p) {
+  if (p.value >= 0) return fmt::format("− {}", with_interval(p));
+  return fmt::format("+ {} [{}, {}]", sig(-p.value), sig(-p.ci_high),
+                     sig(-p.ci_low));
+}
+
+}  // namespace
+
+std::string fits_csv(const std::vector<FitResult>& fits) {
+  CsvWriter w({"law", "x", "y", "param", "value", "se", "ci_low", "ci_high",
+               "r2", "resid_sd", "n", "loss"});
+  for (const FitResult& f : fits) {
+    for (const FitParameter& p : f.fit.params) {
+      w.cell(f.law).cell(f.x).cell(f.y).cell(p.name);
+      w.cell(p.value).cell(p.se).cell(p.ci_low).cell(p.ci_high);
+      // format_number leaves NaN empty: an undefined R^2 is not a value.
+      w.cell(f.fit.r2).cell(f.fit.resid_sd);
+      w.cell(static_cast<long long>(f.fit.n)).cell(f.loss);
+      w.end_row();
+    }
+  }
+  return w.text();
+}
+
+std::string fits_json(const std::vector<FitResult>& fits,
+                      const std::vector<std::string>& skipped,
+                      const FitContext& context) {
+  nlohmann::json j;
+  j["session"] = context.session;
+  j["input"] = context.input;
+  j["interval"] = "95 %";
+  nlohmann::json list = nlohmann::json::array();
+  for (const FitResult& f : fits) {
+    nlohmann::json e;
+    e["law"] = f.law;
+    e["x"] = f.x;
+    e["y"] = f.y;
+    e["loss"] = f.loss;
+    if (f.loss != "l2") e["loss_scale"] = f.loss_scale;
+    e["by_means"] = f.by_means;
+    e["equation"] = equation_text(f);
+    e["n"] = f.fit.n;
+    e["dof"] = f.fit.dof;
+    e["left_out"] = f.left_out;
+    e["r2"] = number(f.fit.r2);
+    e["resid_sd"] = number(f.fit.resid_sd);
+    e["t_quantile"] = f.fit.t_quantile;
+    if (f.theta_deg) e["theta_deg"] = *f.theta_deg;
+    if (f.distance_mm) e["distance_mm"] = *f.distance_mm;
+    nlohmann::json params = nlohmann::json::object();
+    std::vector<std::string> order;
+    for (const FitParameter& p : f.fit.params) {
+      params[p.name] = {{"value", p.value},
+                        {"se", p.se},
+                        {"ci_low", p.ci_low},
+                        {"ci_high", p.ci_high}};
+      order.push_back(p.name);
+    }
+    e["params"] = params;
+    e["param_order"] = order;
+    nlohmann::json cov = nlohmann::json::array();
+    for (long r = 0; r < f.fit.covariance.rows(); ++r) {
+      nlohmann::json row = nlohmann::json::array();
+      for (long c = 0; c < f.fit.covariance.cols(); ++c)
+        row.push_back(f.fit.covariance(r, c));
+      cov.push_back(row);
+    }
+    e["covariance"] = cov;
+    nlohmann::json derived = nlohmann::json::object();
+    for (const DerivedQuantity& d : f.derived) {
+      derived[d.name] = {{"value", d.value},
+                         {"se", d.se},
+                         {"ci_low", number(d.ci_low)},
+                         {"ci_high", number(d.ci_high)},
+                         {"unit", d.unit},
+                         {"equation", d.equation}};
+    }
+    if (!f.derived.empty()) e["derived"] = derived;
+    if (f.bootstrap) {
+      const BootstrapResult& b = *f.bootstrap;
+      nlohmann::json bp = nlohmann::json::object();
+      for (size_t k = 0; k < b.params.size(); ++k) {
+        bp[f.fit.params[k].name] = {{"se", b.params[k].se},
+                                    {"ci_low", b.params[k].ci_low},
+                                    {"ci_high", b.params[k].ci_high}};
+      }
+      e["bootstrap"] = {
+          {"method", "case resampling, percentile interval"},
+          {"resamples", b.resamples},
+          {"failed", b.failed},
+          {"seed", b.seed},
+          {"params", b.params.empty() ? nlohmann::json(nullptr) : bp}};
+    }
+    if (!f.notes.empty()) e["notes"] = f.notes;
+    list.push_back(e);
+  }
+  j["fits"] = list;
+  j["skipped"] = skipped;
+  return j.dump(2) + "\n";
+}
+
+std::string equation_text(const FitResult& f) {
+  const auto& p = f.fit.params;
+  if (f.law == "direction") {
+    std::string s = fmt::format("{} = {} cos({} {})", f.y, with_interval(p[0]),
+                                f.x, minus_term(p[1]));
+    if (p.size() > 2) s += fmt::format(" {}", signed_term(p[2]));
+    return s;
+  }
+  if (f.law == "haptic_map") {
+    std::string s = fmt::format("{} =", f.y);
+    for (size_t k = 0; k < p.size(); ++k) {
+      s += fmt::format(" {}{}", k ? signed_term(p[k]) : with_interval(p[k]),
+                       p[k].name == "intercept" ? "" : " " + p[k].name);
+    }
+    return s;
+  }
+  return fmt::format("{} = {} {} {}", f.y, with_interval(p[0]), f.x,
+                     signed_term(p[1]));
+}
+
+}  // namespace pushlab

@@ -1,0 +1,234 @@
+// The figures of `pushlab fit`: each law's data with its fit, 95 %
+// confidence band and residual panel (as Figs. 4.16, 4.17, 4.30, 4.32-4.34).
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "fit.h"
+#include "models/direction_fit.h"
+#include "models/linear_law.h"
+#include "report/plot.h"
+
+namespace pushlab {
+namespace {
+
+const Color kData{31, 119, 180};
+const Color kPush{150, 150, 150};
+const Color kFit{214, 39, 40};
+const Color kBand{214, 39, 40, 0.18};
+
+// Axis labels with units, in the thesis's symbols.
+std::string axis_label(const std::string& column) {
+  if (column == "distance_mm") return "push distance P_l [mm]";
+  if (column == "alpha_deg") return "push angle α [deg]";
+  if (column == "spring_disp_mm") return "spring finger displacement [mm]";
+  if (column == "pk1") return "pk1 [PDC counts/s]";
+  if (column == "delta_deg") return "rotation δ about V_r' [deg]";
+  if (column == "trans_mm") return "translation [mm]";
+  if (column == "spring_pdc") return "spring finger PDC [counts]";
+  return column;
+}
+
+// tab10 without blue (the means) and red (the fit): orange, green, purple...
+Color sequence_color(size_t k) {
+  const int index = static_cast<int>(k);  // 1-based
+  return palette_color(index >= 3 ? index + 1 : index);
+}
+
+std::string law_name(const FitResult& f) {
+  if (f.law == "distance") return "distance law";
+  if (f.law == "direction") return "direction law";
+  if (f.law == "stiffness") return "stiffness law";
+  return "haptic map Tr_H";
+}
+
+Series series(std::vector<double> x, std::vector<double> y, std::string label,
+              Color color) {
+  Series s;
+  s.x = std::move(x);
+  s.y = std::move(y);
+  s.label = std::move(label);
+  s.color = color;
+  return s;
+}
+
+// Markers only: filled discs of `dot` px.
+Series points(std::vector<double> x, std::vector<double> y, std::string label,
+              Color color, double dot) {
+  Series s = series(std::move(x), std::move(y), std::move(label), color);
+  s.line = false;
+  s.markers = true;
+  s.dot_px = dot;
+  return s;
+}
+
+Series line(std::vector<double> x, std::vector<double> y, std::string label,
+            Color color, double width, int style) {
+  Series s = series(std::move(x), std::move(y), std::move(label), color);
+  s.width = width;
+  s.line_style = style;
+  return s;
+}
+
+}  // namespace
+
+void plot_fit(const std::string& png_path, const FitResult& f,
+              const FitContext& context) {
+  const LawFit& fit = f.fit;
+  const bool map = f.law == "haptic_map";
+  Panel top, bottom;
+  // Inside the panel, over headroom added above the data: a legend below
+  // would be too wide for the equations with their intervals.
+  top.legend = LegendPlace::kTopLeft;
+  bottom.legend = LegendPlace::kNone;
+
+  // The x axis: the law's variable, or for the haptic map the fitted delta
+  // (observed against fitted).
+  std::vector<double> xs = map ? f.fitted : fit.x;
+  double lo = *std::min_element(xs.begin(), xs.end());
+  double hi = *std::max_element(xs.begin(), xs.end());
+  for (double v : f.push_x) lo = std::min(lo, v), hi = std::max(hi, v);
+  const double pad = 0.05 * (hi - lo > 0 ? hi - lo : 1.0);
+  lo -= pad;
+  hi += pad;
+
+  if (!f.push_x.empty() && f.push_sequence.empty()) {
+    top.series.push_back(
+        points(f.push_x, f.push_y,
+               fmt::format("single pushes ({})", f.push_x.size()), kPush, 2.5));
+  }
+  // Behind a fit over means, each manipulation sequence's pushes in its own
+  // colour (the thesis keeps them apart).
+  std::vector<std::string> seen;
+  for (const std::string& seq : f.push_sequence) {
+    if (std::find(seen.begin(), seen.end(), seq) != seen.end()) continue;
+    seen.push_back(seq);
+    std::vector<double> sx, sy;
+    for (size_t i = 0; i < f.push_x.size(); ++i) {
+      if (f.push_sequence[i] != seq) continue;
+      sx.push_back(f.push_x[i]);
+      sy.push_back(f.push_y[i]);
+    }
+    // Joined in push order, so that each sequence reads as one curve.
+    Series pushes = points(sx, sy,
+                           fmt::format("sequence {} pushes ({})",
+                                       seq.empty() ? "-" : seq, sx.size()),
+                           sequence_color(seen.size()), 3);
+    pushes.line = true;
+    pushes.width = 0.8;
+    top.series.push_back(pushes);
+  }
+  constexpr int kSteps = 200;
+  std::vector<double> gx, gy, band_lo, band_hi;
+  for (int i = 0; i <= kSteps; ++i) {
+    const double x = lo + (hi - lo) * i / kSteps;
+    double mean = x, half = 0;
+    if (f.law == "direction") {
+      mean = direction_law(fit, x);
+      half = direction_band(fit, x);
+    } else if (!map) {
+      const BandPoint b = line_band(fit, x);
+      mean = b.mean;
+      half = b.half_width;
+    }
+    gx.push_back(x);
+    gy.push_back(mean);
+    band_lo.push_back(mean - half);
+    band_hi.push_back(mean + half);
+  }
+  if (!map) {
+    Polygon band;
+    band.x = gx;
+    band.y = band_lo;
+    band.x.insert(band.x.end(), gx.rbegin(), gx.rend());
+    band.y.insert(band.y.end(), band_hi.rbegin(), band_hi.rend());
+    band.fill = kBand;
+    top.polygons.push_back(band);
+    top.series.push_back(line(gx, band_lo, "95 % confidence band of the fit",
+                              with_alpha(kFit, 0.6), 0.8, 2));
+    top.series.push_back(line(gx, band_hi, "", with_alpha(kFit, 0.6), 0.8, 2));
+  }
+  const std::string data_label =
+      f.by_means
+          ? fmt::format("mean per {} ({} points)", f.x, fit.n)
+          : fmt::format("pushes used (n = {}, {} left out)", fit.n, f.left_out);
+  top.series.push_back(points(xs, fit.y, data_label, kData, 4));
+  if (!map) {
+    top.series.push_back(line(gx, gy, "fit: " + equation_text(f), kFit, 2, 1));
+  } else {
+    // The identity line, and Tr_H two elements a legend line (text-only
+    // entries): the whole equation is too wide for one.
+    top.series.push_back(line(gx, gy,
+                              "observed = fitted, δ = Tr_H · [pk1, pk2, "
+                              "pk4, 1]ᵀ with (95 % intervals):",
+                              kFit, 2, 1));
+    const auto& p = fit.params;
+    for (size_t k = 0; k < p.size(); k += 2) {
+      std::string text;
+      for (size_t m = k; m < std::min(k + 2, p.size()); ++m) {
+        text += fmt::format("{}{} {:.3g} [{:.3g}, {:.3g}]", m > k ? ",   " : "",
+                            p[m].name, p[m].value + 0.0, p[m].ci_low + 0.0,
+                            p[m].ci_high + 0.0);
+      }
+      Series entry = line({}, {}, text, kFit, 1, 1);
+      entry.line = false;
+      top.series.push_back(entry);
+    }
+  }
+  top.x_label = map ? "fitted δ [deg]" : axis_label(f.x);
+  top.y_label = axis_label(f.y);
+
+  bottom.series.push_back(points(xs, fit.residuals, "", kData, 4));
+  bottom.lines.push_back({0.0, false, {0, 0, 0, 0.6}, 2, ""});
+  bottom.x_label = top.x_label;
+  bottom.y_label = "residual [" +
+                   std::string(f.y == "pk1"          ? "counts/s"
+                               : f.y == "trans_mm"   ? "mm"
+                               : f.y == "spring_pdc" ? "counts"
+                                                     : "deg") +
+                   "]";
+  bottom.title =
+      fmt::format("residuals (sd {:.3g}, R² = {:.4g})", fit.resid_sd, fit.r2);
+  top.x_range = bottom.x_range = std::make_pair(lo, hi);
+  double ylo = std::numeric_limits<double>::infinity(), yhi = -ylo;
+  for (const Series& s : top.series) {
+    for (size_t i = 0; i < s.x.size(); ++i) {
+      if (s.x[i] < lo || s.x[i] > hi || !std::isfinite(s.y[i])) continue;
+      ylo = std::min(ylo, s.y[i]);
+      yhi = std::max(yhi, s.y[i]);
+    }
+  }
+  const double span = yhi - ylo > 0 ? yhi - ylo : 1.0;
+  top.y_range = std::make_pair(ylo - 0.05 * span, yhi + 0.5 * span);
+
+  Figure fig(png_path, 1150, 1000, 2, 1);
+  std::string where;
+  if (f.theta_deg)
+    where =
+        fmt::format(", θ = {:g}°, P_l = {:g} mm", *f.theta_deg, *f.distance_mm);
+  std::string sub = fmt::format(
+      "{}, loss {}{}; {}[intervals]: 95 %, t with {} dof",
+      f.by_means ? "fit over the per-distance means" : "fit over all pushes",
+      f.loss,
+      f.loss != "l2" ? fmt::format(" (scale {:.3g})", f.loss_scale) : "",
+      map ? "" : "band and ", fit.dof);
+  for (const DerivedQuantity& d : f.derived) {
+    sub +=
+        fmt::format("{}{} = {:.3g} {} [{}, {}]",
+                    &d == &f.derived.front() ? "\n" : "; ", d.name, d.value,
+                    d.unit, d.ci_low ? fmt::format("{:.3g}", *d.ci_low) : "−∞",
+                    d.ci_high ? fmt::format("{:.3g}", *d.ci_high) : "∞");
+  }
+  fig.set_title(
+      fmt::format("{} — {}: {} against {}{}", context.session, law_name(f), f.y,
+                  map ? "pk1, pk2, pk4" : f.x, where),
+      sub);
+  fig.draw(0, top);
+  fig.draw(1, bottom);
+  fig.finish();
+}
+
+}  // namespace pushlab

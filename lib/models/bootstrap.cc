@@ -1,0 +1,61 @@
+#include "models/bootstrap.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include "stats/summary.h"
+
+namespace pushlab {
+namespace {
+
+// Linear interpolation between order statistics (numpy's default).
+double percentile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  const double pos = q * (v.size() - 1);
+  const size_t i = static_cast<size_t>(pos);
+  return i + 1 < v.size() ? v[i] + (pos - i) * (v[i + 1] - v[i]) : v[i];
+}
+
+}  // namespace
+
+BootstrapResult case_bootstrap(size_t points, long resamples,
+                               std::uint64_t seed, const Refit& refit) {
+  BootstrapResult out;
+  out.resamples = resamples;
+  out.seed = seed;
+  std::mt19937_64 rng(seed);
+  std::vector<std::vector<double>> replicates;  // per parameter
+  std::vector<size_t> pick(points);
+  for (long b = 0; b < resamples; ++b) {
+    // Uniform index from the top 53 bits: no implementation-defined
+    // distribution, so the same draws everywhere.
+    for (size_t& i : pick) {
+      i = std::min(
+          points - 1,
+          static_cast<size_t>(
+              std::ldexp(static_cast<double>(rng() >> 11), -53) * points));
+    }
+    std::vector<double> values;
+    try {
+      values = refit(pick);
+    } catch (const std::invalid_argument&) {
+      ++out.failed;
+      continue;
+    }
+    replicates.resize(values.size());
+    for (size_t k = 0; k < values.size(); ++k)
+      replicates[k].push_back(values[k]);
+  }
+  for (const std::vector<double>& r : replicates) {
+    BootstrapInterval interval;
+    interval.se = summarize(r).sd.value_or(0.0);
+    interval.ci_low = percentile(r, 0.025);
+    interval.ci_high = percentile(r, 0.975);
+    out.params.push_back(interval);
+  }
+  return out;
+}
+
+}  // namespace pushlab
