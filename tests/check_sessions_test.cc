@@ -29,11 +29,11 @@ TEST_P(ExtractEveryExperiment, MeetsTheTargetsAgainstTruth) {
   const fs::path session = test::experiment_session(c);
   const fs::path out = test::fresh_dir("check-" + c.experiment) / "out";
   const test::RunResult e =
-      test::run(test::pushlab() + " extract '" + session.string() +
-                "' -q -o '" + out.string() + "'");
+      test::run(test::pushlab() + " extract " + test::q(session) + " -q -o " +
+                test::q(out));
   ASSERT_EQ(e.exit_code, 0) << e.output;
   const test::RunResult r =
-      test::run(test::pushlab() + " check '" + out.string() + "'");
+      test::run(test::pushlab() + " check " + test::q(out));
   std::printf("%s\n%s\n", c.experiment.c_str(), r.output.c_str());
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("result       PASS"), std::string::npos);
