@@ -38,6 +38,10 @@ TEST_P(ExtractEveryExperiment, MeetsTheTargetsAgainstTruth) {
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("result       PASS"), std::string::npos);
   EXPECT_NE(r.output.find("flips        0 "), std::string::npos);
+  // Every frame the generator rendered is read back: none lost in the
+  // container (an MP4 edit list once hid the last frame).
+  EXPECT_EQ(read_csv((out / "track.csv").string()).rows.size(),
+            read_csv((session / "truth" / "frames.csv").string()).rows.size());
 
   // The same targets, computed here from the two tables.
   const CsvTable got = read_csv((out / "pushes.csv").string());

@@ -47,6 +47,9 @@ struct H264Writer::State {
       const int r = avcodec_receive_packet(codec, packet);
       if (r == AVERROR(EAGAIN) || r == AVERROR_EOF) return;
       check(r, "encoding a frame");
+      // One frame per tick of the codec's time base. Without a duration the
+      // MP4 edit list ends at the last frame's start and players drop it.
+      if (packet->duration == 0) packet->duration = 1;
       av_packet_rescale_ts(packet, codec->time_base, stream->time_base);
       packet->stream_index = stream->index;
       check(av_interleaved_write_frame(format, packet), "writing a packet");
