@@ -8,6 +8,7 @@ add_executable(pushlab
   fit_outputs.cc
   fit_plots.cc
   info_command.cc
+  model_command.cc
   reward_map_command.cc
   reward_map_outputs.cc
   reward_map_plots.cc

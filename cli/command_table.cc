@@ -6,6 +6,7 @@ std::function<int()> setup_check_command(CLI::App& sub);
 std::function<int()> setup_extract_command(CLI::App& sub);
 std::function<int()> setup_fit_command(CLI::App& sub);
 std::function<int()> setup_info_command(CLI::App& sub);
+std::function<int()> setup_model_command(CLI::App& sub);
 std::function<int()> setup_reward_map_command(CLI::App& sub);
 std::function<int()> setup_synth_command(CLI::App& sub);
 
@@ -23,6 +24,8 @@ const std::vector<CommandSpec>& command_table() {
        setup_reward_map_command},
       {"fit", "Fit the distance, direction and stiffness laws with uncertainty",
        setup_fit_command},
+      {"model", "Predictions of the analytic push-and-support models (ch. 3)",
+       setup_model_command},
   };
   return table;
 }

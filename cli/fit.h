@@ -9,6 +9,7 @@
 
 #include "models/bootstrap.h"
 #include "models/law_fit.h"
+#include "models/manipulation_comparison.h"
 
 namespace pushlab {
 
@@ -20,8 +21,27 @@ struct DerivedQuantity {
   std::optional<double> ci_low, ci_high;
 };
 
+// fit --model: the hybrid model's direction law (Eq. 3.49) for the model
+// file's contacts at the fitted group's P_l, beside the fitted one.
+struct DirectionModel {
+  std::string file;
+  double amplitude_deg = 0, phase_deg = 0;
+  double contact_distance_mm = 0;  // |C1 C2| of the model
+  double distance_mm = 0;          // S_p = the fitted group's P_l
+};
+
+// The comparison law (Table 4.2): one manipulation table's maxima, and the
+// pushes behind them for the figure.
+struct ComparisonData {
+  std::string table;  // the pushes.csv
+  ManipulationComparison result;
+  std::vector<long> line;  // file line of each push (PushRow::line)
+  std::vector<double> rotation_deg, trans_mm;  // |delta|, per push
+  std::vector<std::string> sequence;           // per push; empty: none
+};
+
 struct FitResult {
-  std::string law;   // distance, direction, haptic_map
+  std::string law;   // distance, direction, haptic_map, comparison
   std::string x, y;  // column names of fits.csv
   std::string loss;  // l2, huber, cauchy
   bool by_means = false;
@@ -37,6 +57,8 @@ struct FitResult {
   std::vector<std::string> push_sequence;  // per push point; empty: none
   std::vector<double> fitted;              // haptic map: fitted delta per point
   std::optional<BootstrapResult> bootstrap;  // --bootstrap N
+  std::optional<DirectionModel> model;       // direction law, --model
+  std::optional<ComparisonData> comparison;  // law comparison
 };
 
 struct FitContext {
@@ -54,5 +76,9 @@ std::string equation_text(const FitResult& fit);
 // OUT/<law>_<y>.png: data, fit, 95 % band, residual panel.
 void plot_fit(const std::string& png_path, const FitResult& fit,
               const FitContext& context);
+// OUT/comparison_trans_mm.png: position error against rotation of every
+// compared manipulation, the maxima marked (Table 4.2).
+void plot_comparison(const std::string& png_path,
+                     const std::vector<const FitResult*>& fits);
 
 }  // namespace pushlab

@@ -1,6 +1,8 @@
 // pushlab fit PUSHES.csv -o OUT: the laws of chapters 3 and 4 with their
-// uncertainty (cli.md "pushlab fit", methods.md section 3): the distance
-// laws, the direction law, the stiffness law and the haptic map Tr_H.
+// uncertainty (cli.md "pushlab fit", methods.md sections 3 and 5): the
+// distance laws, the direction law (with --model beside the hybrid model's
+// prediction), the stiffness law, the haptic map Tr_H and the manipulation
+// comparison of Table 4.2 (with --compare, a second manipulation's table).
 //
 // A law the table cannot support (one distance, one push angle, no spring
 // columns) is skipped with a message under --law all and is an error (exit
@@ -28,6 +30,9 @@
 #include "models/bootstrap.h"
 #include "models/direction_fit.h"
 #include "models/linear_law.h"
+#include "models/manipulation_comparison.h"
+#include "models/push_support_model.h"
+#include "stats/student_t.h"
 
 namespace pushlab {
 namespace {
@@ -43,6 +48,8 @@ struct FitArgs {
   bool offset = false;
   long bootstrap = 0;
   std::optional<double> theta, distance;  // the direction law's group
+  std::string model;    // --model: hybrid-model YAML for the direction law
+  std::string compare;  // --compare: a second manipulation's pushes.csv
   CommonOptions common;
 };
 
@@ -290,6 +297,66 @@ FitResult haptic_map(const PushTable& t) {
   return r;
 }
 
+// The comparison law (Table 4.2, methods.md 5) of one manipulation table:
+// per sequence the push of the largest |delta| and trans_mm there, their
+// mean over sequences with a t interval. y names the manipulation (its
+// session), x the columns read.
+FitResult comparison_law(const std::string& file, const CsvTable& csv,
+                         const PushTable& t) {
+  ComparisonData d;
+  d.table = file;
+  d.sequence = sequences(csv);
+  for (const PushRow& p : t.rows) {
+    d.line.push_back(p.line);
+    d.rotation_deg.push_back(p.delta_deg ? std::fabs(*p.delta_deg) : kNan);
+    d.trans_mm.push_back(value_or_nan(p.trans_mm));
+  }
+  try {
+    d.result = compare_manipulation(d.rotation_deg, d.trans_mm, d.sequence);
+  } catch (const std::invalid_argument& e) {
+    throw Unsupported(e.what());
+  }
+  const ManipulationComparison& c = d.result;
+  FitResult r;
+  r.law = "comparison";
+  r.x = "delta_deg,trans_mm";
+  r.y = table_session_name(t);
+  r.loss = "";  // a mean and a maximum: no loss function
+  r.fit.params = c.params;
+  r.fit.n = c.n[0];
+  r.fit.dof = c.n[0] - 1;
+  r.fit.r2 = kNan;
+  r.fit.resid_sd = c.sd[0];
+  r.fit.t_quantile =
+      c.n[0] > 1 ? student_t_quantile(0.975, c.n[0] - 1.0) : kNan;
+  r.left_out = c.left_out;
+  if (c.manipulations.size() == 1)
+    r.notes.push_back(
+        "one manipulation (sequence): its maxima have no interval");
+  else
+    r.notes.push_back(fmt::format(
+        "mean over {} manipulations (sequences), t interval with {} dof",
+        c.manipulations.size(), c.manipulations.size() - 1));
+  if (c.n[1] < static_cast<long>(c.manipulations.size()))
+    r.notes.push_back(fmt::format(
+        "{} manipulation(s) without trans_mm at their maximum: left out of "
+        "position_error_mm and mm_per_deg",
+        static_cast<long>(c.manipulations.size()) - c.n[1]));
+  r.comparison = std::move(d);
+  return r;
+}
+
+// --model: the hybrid model's delta(alpha) = S_p / |C1 C2| cos(alpha) (Eq.
+// 3.49) at the fitted group's P_l; the model file's own push (alpha, S_p)
+// is not used here.
+void add_model(FitResult& f, const std::string& file,
+               const PushSupportInput& model) {
+  if (f.law != "direction" || !f.distance_mm) return;
+  const DirectionPrediction p = hybrid_direction_law(model, *f.distance_mm);
+  f.model = DirectionModel{file, p.amplitude_deg, p.phase_deg,
+                           p.contact_distance_mm, *f.distance_mm};
+}
+
 // The fixed seed of --bootstrap: the same resamples on every run.
 constexpr std::uint64_t kBootstrapSeed = 20170;
 
@@ -302,6 +369,7 @@ void add_bootstrap(FitResult& f, long resamples, FitLoss loss, bool offset) {
     f.notes.push_back("no bootstrap for the haptic map");
     return;
   }
+  if (f.law == "comparison") return;  // maxima: nothing to resample
   const std::vector<double>& x = f.fit.x;
   const std::vector<double>& y = f.fit.y;
   const bool direction = f.law == "direction";
@@ -327,6 +395,12 @@ FitLoss parse_loss(const std::string& s) {
 }
 
 void print_fit(const FitResult& f) {
+  if (f.law == "comparison") {
+    fmt::print("comparison {} (n = {} manipulations, {} pushes left out)\n",
+               equation_text(f), f.fit.n, f.left_out);
+    for (const std::string& n : f.notes) fmt::print("  {}\n", n);
+    return;
+  }
   fmt::print(
       "{} {}: {} (n = {}, R² = {:.4g}, resid sd = {:.4g}, {} left "
       "out, loss {})\n",
@@ -350,6 +424,13 @@ void print_fit(const FitResult& f) {
           b.params[k].ci_high, b.resamples, b.failed);
     }
   }
+  if (f.model) {
+    fmt::print(
+        "  hybrid model (3.49, {}): delta = {:.4g} cos(alpha - {:g}) at P_l = "
+        "{:g} mm, |C1 C2| = {:.4g} mm\n",
+        f.model->file, f.model->amplitude_deg, f.model->phase_deg,
+        f.model->distance_mm, f.model->contact_distance_mm);
+  }
   for (const std::string& n : f.notes) fmt::print("  {}\n", n);
 }
 
@@ -361,6 +442,12 @@ int run_fit(const FitArgs& a) {
     throw_in_file(a.pushes, "no pushes: the table has only a header");
   const FitLoss loss = parse_loss(a.loss);
   const bool all = a.law == "all";
+  std::optional<PushSupportInput> model;
+  if (!a.model.empty()) model = read_push_support_input(a.model);
+  if (!a.compare.empty() && !all && a.law != "comparison")
+    throw UsageError("--compare goes with --law comparison or all");
+  if (!a.model.empty() && !all && a.law != "direction")
+    throw UsageError("--model goes with --law direction or all");
 
   std::vector<FitResult> fits;
   std::vector<std::string> skipped;
@@ -384,6 +471,37 @@ int run_fit(const FitArgs& a) {
   });
   attempt("stiffness", [&] { fits.push_back(stiffness_law(csv)); });
   attempt("haptic_map", [&] { fits.push_back(haptic_map(table)); });
+  // Under --law all only with a second table: a lone table's maxima are
+  // asked for by name.
+  if (a.law == "comparison" || !a.compare.empty()) {
+    attempt("comparison",
+            [&] { fits.push_back(comparison_law(a.pushes, csv, table)); });
+  }
+  if (!a.compare.empty()) {
+    const CsvTable other_csv = read_csv(a.compare);
+    const PushTable other = read_push_table(other_csv);
+    if (other.rows.empty())
+      throw_in_file(a.compare, "no pushes: the table has only a header");
+    try {
+      FitResult r = comparison_law(a.compare, other_csv, other);
+      if (!fits.empty() && fits.back().law == "comparison" &&
+          fits.back().y == r.y)
+        r.y += " (--compare)";  // two tables of one session name
+      fits.push_back(std::move(r));
+    } catch (const Unsupported& e) {
+      throw_in_file(a.compare, fmt::format("law comparison: {}", e.what()));
+    }
+  }
+  if (model) {
+    bool used = false;
+    for (FitResult& f : fits) {
+      add_model(f, a.model, *model);
+      used = used || f.model;
+    }
+    if (!used)
+      spdlog::warn("--model {}: no direction law was fitted to set it beside",
+                   a.model);
+  }
   for (FitResult& f : fits) add_bootstrap(f, a.bootstrap, loss, a.offset);
   if (fits.empty()) {
     throw_in_file(a.pushes, fmt::format("no law could be fitted: {}",
@@ -391,6 +509,8 @@ int run_fit(const FitArgs& a) {
   }
 
   provenance.add_input(a.pushes);
+  if (!a.compare.empty()) provenance.add_input(a.compare);
+  if (!a.model.empty()) provenance.add_input(a.model);
   provenance.set_option("law", a.law);
   provenance.set_option("loss", a.loss);
   provenance.set_option("by_means", a.by_means);
@@ -405,9 +525,16 @@ int run_fit(const FitArgs& a) {
   OutputDir out(a.out);
   out.write_text("fits.csv", fits_csv(fits));
   out.write_text("fits.json", fits_json(fits, skipped, context));
+  std::vector<const FitResult*> compared;
   for (const FitResult& f : fits) {
+    if (f.law == "comparison") {
+      compared.push_back(&f);
+      continue;
+    }
     plot_fit(out.path(f.law + "_" + f.y + ".png").string(), f, context);
   }
+  if (!compared.empty())
+    plot_comparison(out.path("comparison_trans_mm.png").string(), compared);
   out.write_text("provenance.json", provenance.dump());
   out.commit();
   if (!a.common.quiet) {
@@ -426,10 +553,11 @@ std::function<int()> setup_fit_command(CLI::App& sub) {
       ->required();
   sub.add_option("-o,--out", a->out, "Output directory")->required();
   sub.add_option("--law", a->law,
-                 "distance, direction, stiffness, haptic_map or all (default: "
-                 "every law the table supports)")
-      ->check(CLI::IsMember(
-          {"distance", "direction", "stiffness", "haptic_map", "all"}));
+                 "distance, direction, stiffness, haptic_map, comparison or "
+                 "all (default: every law the table supports; comparison "
+                 "only with --compare)")
+      ->check(CLI::IsMember({"distance", "direction", "stiffness", "haptic_map",
+                             "comparison", "all"}));
   sub.add_option("--loss", a->loss,
                  "Loss of the direction fit: l2, huber or cauchy (robust "
                  "against slips); the linear laws are least squares")
@@ -447,6 +575,16 @@ std::function<int()> setup_fit_command(CLI::App& sub) {
                  "Also case-resampling bootstrap intervals from N resamples "
                  "(fixed seed: the same every run), in fits.json")
       ->check(CLI::Range(0L, 1000000L));
+  sub.add_option("--model", a->model,
+                 "Hybrid-model YAML (pushlab model's input): its direction "
+                 "law delta = S_p / |C1 C2| cos(alpha) (Eq. 3.49) at the "
+                 "fitted P_l beside the fitted one, in fits.json and the "
+                 "direction figure");
+  sub.add_option("--compare", a->compare,
+                 "A second manipulation's pushes.csv (e.g. virtual-frame "
+                 "beside enhanced): law comparison (Table 4.2) for both: "
+                 "max rotation, position error there, mm per degree, mean "
+                 "over each table's sequences");
   add_common_options(sub, a->common);
   return [a] { return run_fit(*a); };
 }

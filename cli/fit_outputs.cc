@@ -20,9 +20,14 @@ nlohmann::json number(const std::optional<double>& v) {
 }
 
 // Three significant digits in equations: as the thesis writes its laws.
-std::string sig(double v) { return fmt::format("{:.3g}", v + 0.0); }
+std::string sig(double v) {
+  if (std::isnan(v)) return "missing";  // e.g. no trans_mm at a maximum
+  return fmt::format("{:.3g}", v + 0.0);
+}
 
 std::string with_interval(const FitParameter& p) {
+  // No interval to give (a single manipulation's maximum).
+  if (std::isnan(p.ci_low) || std::isnan(p.ci_high)) return sig(p.value);
   return fmt::format("{} [{}, {}]", sig(p.value), sig(p.ci_low),
                      sig(p.ci_high));
 }
@@ -48,12 +53,17 @@ std::string fits_csv(const std::vector<FitResult>& fits) {
   CsvWriter w({"law", "x", "y", "param", "value", "se", "ci_low", "ci_high",
                "r2", "resid_sd", "n", "loss"});
   for (const FitResult& f : fits) {
-    for (const FitParameter& p : f.fit.params) {
+    for (size_t k = 0; k < f.fit.params.size(); ++k) {
+      const FitParameter& p = f.fit.params[k];
       w.cell(f.law).cell(f.x).cell(f.y).cell(p.name);
       w.cell(p.value).cell(p.se).cell(p.ci_low).cell(p.ci_high);
       // format_number leaves NaN empty: an undefined R^2 is not a value.
-      w.cell(f.fit.r2).cell(f.fit.resid_sd);
-      w.cell(static_cast<long long>(f.fit.n)).cell(f.loss);
+      // The comparison's parameters each have their own n and spread (sd
+      // over manipulations, in resid_sd).
+      const ManipulationComparison* c =
+          f.comparison ? &f.comparison->result : nullptr;
+      w.cell(f.fit.r2).cell(c ? c->sd[k] : f.fit.resid_sd);
+      w.cell(static_cast<long long>(c ? c->n[k] : f.fit.n)).cell(f.loss);
       w.end_row();
     }
   }
@@ -74,7 +84,7 @@ std::string fits_json(const std::vector<FitResult>& fits,
     e["x"] = f.x;
     e["y"] = f.y;
     e["loss"] = f.loss;
-    if (f.loss != "l2") e["loss_scale"] = f.loss_scale;
+    if (f.loss == "huber" || f.loss == "cauchy") e["loss_scale"] = f.loss_scale;
     e["by_means"] = f.by_means;
     e["equation"] = equation_text(f);
     e["n"] = f.fit.n;
@@ -129,6 +139,40 @@ std::string fits_json(const std::vector<FitResult>& fits,
           {"seed", b.seed},
           {"params", b.params.empty() ? nlohmann::json(nullptr) : bp}};
     }
+    if (f.model) {
+      const DirectionModel& m = *f.model;
+      e["model"] = {
+          {"file", m.file},
+          {"equation", "3.49"},
+          {"law", "delta = S_p / |C1 C2| cos(alpha) (hybrid support model)"},
+          {"amplitude_deg", m.amplitude_deg},
+          {"phase_deg", m.phase_deg},
+          {"contact_distance_mm", m.contact_distance_mm},
+          {"distance_mm", m.distance_mm},
+          {"amplitude_minus_fitted_deg",
+           m.amplitude_deg - f.fit.params[0].value},
+          {"phase_minus_fitted_deg", m.phase_deg - f.fit.params[1].value}};
+    }
+    if (f.comparison) {
+      const ComparisonData& d = *f.comparison;
+      e["table"] = d.table;
+      e["uncertainty"] =
+          "mean over the table's manipulations (sequences), se = sd / "
+          "sqrt(n), t interval with n - 1 dof; none for one manipulation";
+      nlohmann::json per = nlohmann::json::array();
+      for (const ManipulationMaximum& m : d.result.manipulations) {
+        per.push_back({{"sequence", m.sequence},
+                       {"line", d.line[static_cast<size_t>(m.push_index)]},
+                       {"max_rotation_deg", m.max_rotation_deg},
+                       {"position_error_mm", number(m.position_error_mm)},
+                       {"mm_per_deg", number(m.mm_per_deg)}});
+      }
+      e["manipulations"] = per;
+      nlohmann::json n = nlohmann::json::object();
+      for (size_t k = 0; k < f.fit.params.size(); ++k)
+        n[f.fit.params[k].name] = d.result.n[k];
+      e["n_per_param"] = n;
+    }
     if (!f.notes.empty()) e["notes"] = f.notes;
     list.push_back(e);
   }
@@ -144,6 +188,12 @@ std::string equation_text(const FitResult& f) {
                                 f.x, minus_term(p[1]));
     if (p.size() > 2) s += fmt::format(" {}", signed_term(p[2]));
     return s;
+  }
+  if (f.law == "comparison") {
+    return fmt::format(
+        "{}: max rotation {} deg, position error {} mm, {} "
+        "mm/deg",
+        f.y, with_interval(p[0]), with_interval(p[1]), with_interval(p[2]));
   }
   if (f.law == "haptic_map") {
     std::string s = fmt::format("{} =", f.y);

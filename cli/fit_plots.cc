@@ -19,6 +19,7 @@ const Color kData{31, 119, 180};
 const Color kPush{150, 150, 150};
 const Color kFit{214, 39, 40};
 const Color kBand{214, 39, 40, 0.18};
+const Color kModel{44, 160, 44};
 
 // Axis labels with units, in the thesis's symbols.
 std::string axis_label(const std::string& column) {
@@ -158,7 +159,27 @@ void plot_fit(const std::string& png_path, const FitResult& f,
   top.series.push_back(points(xs, fit.y, data_label, kData, 4));
   if (!map) {
     top.series.push_back(line(gx, gy, "fit: " + equation_text(f), kFit, 2, 1));
-  } else {
+  }
+  if (f.model) {
+    // The hybrid model's prediction (Eq. 3.49) over the fitted alpha range;
+    // its phase is 0 (alpha is measured from x_1).
+    const DirectionModel& m = *f.model;
+    const double a_lo = *std::min_element(fit.x.begin(), fit.x.end());
+    const double a_hi = *std::max_element(fit.x.begin(), fit.x.end());
+    std::vector<double> mx, my;
+    for (int i = 0; i <= kSteps; ++i) {
+      const double x = a_lo + (a_hi - a_lo) * i / kSteps;
+      mx.push_back(x);
+      my.push_back(m.amplitude_deg * std::cos(x * M_PI / 180.0));
+    }
+    top.series.push_back(
+        line(mx, my,
+             fmt::format("hybrid model (Eq. 3.49): δ = {:.3g} cos α, |C1C2| = "
+                         "{:.3g} mm (model file)",
+                         m.amplitude_deg, m.contact_distance_mm),
+             kModel, 2, 3));
+  }
+  if (map) {
     // The identity line, and Tr_H two elements a legend line (text-only
     // entries): the whole equation is too wide for one.
     top.series.push_back(line(gx, gy,
@@ -228,6 +249,73 @@ void plot_fit(const std::string& png_path, const FitResult& f,
       sub);
   fig.draw(0, top);
   fig.draw(1, bottom);
+  fig.finish();
+}
+
+void plot_comparison(const std::string& png_path,
+                     const std::vector<const FitResult*>& fits) {
+  Panel panel;
+  panel.legend = LegendPlace::kTopLeft;
+  panel.x_label = "rotation |δ| about V_r' [deg]";
+  panel.y_label = "position error (translation) [mm]";
+  double x_hi = 0, y_hi = 0;
+  std::string sub;
+  for (size_t k = 0; k < fits.size(); ++k) {
+    const FitResult& f = *fits[k];
+    const ComparisonData& d = *f.comparison;
+    const Color color = palette_color(static_cast<int>(k));
+    // Each manipulation (sequence) as one path through its pushes.
+    for (const ManipulationMaximum& m : d.result.manipulations) {
+      std::vector<double> x, y;
+      for (size_t i = 0; i < d.rotation_deg.size(); ++i) {
+        if ((d.sequence.empty() ? "" : d.sequence[i]) != m.sequence) continue;
+        if (std::isnan(d.rotation_deg[i]) || std::isnan(d.trans_mm[i]))
+          continue;
+        x.push_back(d.rotation_deg[i]);
+        y.push_back(d.trans_mm[i]);
+        x_hi = std::max(x_hi, x.back());
+        y_hi = std::max(y_hi, y.back());
+      }
+      Series s =
+          points(x, y,
+                 &m == &d.result.manipulations.front()
+                     ? fmt::format("{}: pushes, one line per sequence", f.y)
+                     : "",
+                 with_alpha(color, 0.7), 3);
+      s.line = true;
+      s.width = 0.8;
+      panel.series.push_back(s);
+    }
+    std::vector<double> mx, my;
+    for (const ManipulationMaximum& m : d.result.manipulations) {
+      if (!m.position_error_mm) continue;
+      mx.push_back(m.max_rotation_deg);
+      my.push_back(*m.position_error_mm);
+    }
+    panel.series.push_back(points(
+        mx, my, fmt::format("{}: maximum of each sequence", f.y), color, 7));
+    // The mean error per degree as a line through the origin.
+    const FitParameter& per = f.fit.params[2];
+    if (std::isfinite(per.value)) {
+      const double end = f.fit.params[0].value * 1.08;
+      panel.series.push_back(
+          line({0.0, end}, {0.0, per.value * end},
+               fmt::format("{}: {:.3g} mm/° (mean{})", f.y, per.value,
+                           std::isnan(per.ci_low)
+                               ? ""
+                               : fmt::format(", 95 % [{:.3g}, {:.3g}]",
+                                             per.ci_low, per.ci_high)),
+               color, 1.5, 2));
+    }
+    sub += fmt::format("{}{}", k ? "\n" : "", equation_text(f));
+  }
+  panel.x_range = std::make_pair(0.0, std::max(1.0, x_hi * 1.1));
+  panel.y_range = std::make_pair(0.0, std::max(0.5, y_hi * 1.6));
+  Figure fig(png_path, 1150, 800);
+  fig.set_title(
+      "Manipulation comparison (Table 4.2): position error against rotation",
+      sub);
+  fig.draw(0, panel);
   fig.finish();
 }
 

@@ -156,6 +156,254 @@ void write(const fs::path& p, const std::string& text) {
   test::write_text(p, text);
 }
 
+// Through synth + extract: the noisy multi-distance session of
+// features_test (shared: only extract is extra; the thesis's timing, where
+// pk1 is as precise as the targets ask) recovers the distance laws' slopes
+// within 3 % of the generator's laws (pk1 3.79, delta 0.61) and within 3 %
+// of the same fit over the session's drawn truth. Its trans_mm slope is too
+// noisy at 5 fps for 3 %: the truth's slope lies in its 95 % interval.
+TEST(FitCommand, ExtractedMultiDistanceSessionRecoversTheSlopes) {
+  const fs::path session = test::generated_session(
+      "feat-noisy",
+      "multi-distance --noise 1 --occlusion 0 --duration-scale 1 --fps 5 "
+      "--seed 31 --resolution 320x240");
+  const fs::path extracted = test::fresh_dir("fit-md-session-extract");
+  const auto e = test::run(test::pushlab() + " extract " + q(session) +
+                           " -q -o " + q(extracted));
+  ASSERT_EQ(e.exit_code, 0) << e.output;
+  const fs::path out = test::fresh_dir("fit-md-session-out");
+  const auto r = fit(extracted / "pushes.csv", out, "--law distance");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto m = fits(out);
+  EXPECT_EQ(m["distance/pk1/slope"]["n"], "21");
+  // The truth's slopes: ordinary least squares by closed form over the
+  // drawn features (truth/pushes.csv, by push_id) at the pushes' P_l.
+  const CsvTable pushes = read_csv((extracted / "pushes.csv").string());
+  const CsvTable truth = read_csv((session / "truth" / "pushes.csv").string());
+  ASSERT_EQ(truth.rows.size(), 21u);
+  std::map<std::string, double> distance;
+  for (size_t i = 0; i < pushes.rows.size(); ++i)
+    distance[pushes.rows[i][pushes.column("push_id")]] =
+        num(pushes.rows[i][pushes.column("distance_mm")]);
+  auto truth_slope = [&](const std::string& y) {
+    std::vector<double> xs, ys;
+    for (const auto& row : truth.rows) {
+      xs.push_back(distance.at(row[truth.column("push_id")]));
+      ys.push_back(num(row[truth.column(y)]));
+    }
+    double mx = 0, my = 0, sxy = 0, sxx = 0;
+    for (size_t i = 0; i < xs.size(); ++i) mx += xs[i], my += ys[i];
+    mx /= xs.size();
+    my /= ys.size();
+    for (size_t i = 0; i < xs.size(); ++i)
+      sxy += (xs[i] - mx) * (ys[i] - my), sxx += (xs[i] - mx) * (xs[i] - mx);
+    return sxy / sxx;
+  };
+  const double pk1 = num(m["distance/pk1/slope"]["value"]);
+  const double delta = num(m["distance/delta_deg/slope"]["value"]);
+  EXPECT_NEAR(pk1, 3.79, 0.03 * 3.79);
+  EXPECT_NEAR(delta, 0.61, 0.03 * 0.61);
+  EXPECT_NEAR(pk1, truth_slope("pk1"), 0.03 * truth_slope("pk1"));
+  EXPECT_NEAR(delta, truth_slope("delta_deg"), 0.03 * truth_slope("delta_deg"));
+  const double trans = truth_slope("trans_mm");
+  EXPECT_LT(num(m["distance/trans_mm/slope"]["ci_low"]), trans);
+  EXPECT_GT(num(m["distance/trans_mm/slope"]["ci_high"]), trans);
+}
+
+// The hybrid model (Eq. 3.49) beside the fitted direction law: A = S_p /
+// |C1 C2| (deg) at the fitted P_l, phase 0.
+TEST(FitCommand, ModelFilePutsTheHybridPredictionBesideTheDirectionLaw) {
+  const fs::path table = synth_table("fit-model", "hybrid-direction --seed 4");
+  const fs::path dir = test::fresh_dir("fit-model-out");
+  test::write_text(dir / "m.yaml",
+                   "contacts: {push_mm: [10, -40], fixed_mm: [0, 40], "
+                   "spring_mm: [30, -40]}\n"
+                   "stiffness: {spring_n_per_mm: 1, fixed_y_n_per_mm: 2}\n"
+                   "push: {alpha_deg: 30, distance_mm: 3}\n");
+  const fs::path out = dir / "out";
+  const auto r = fit(table, out, "--model " + q(dir / "m.yaml"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(test::read_text(out / "fits.json"));
+  const nlohmann::json* direction = nullptr;
+  for (const auto& f : j["fits"]) {
+    if (f["law"] == "direction")
+      direction = &f;
+    else
+      EXPECT_FALSE(f.contains("model")) << f["law"];
+  }
+  ASSERT_NE(direction, nullptr);
+  const auto& model = (*direction)["model"];
+  const double l12 = std::sqrt(10.0 * 10 + 80.0 * 80);
+  // P_l of the fitted group (8 mm), not the model file's push distance.
+  EXPECT_EQ(model["distance_mm"].get<double>(), 8.0);
+  EXPECT_NEAR(model["contact_distance_mm"].get<double>(), l12, 1e-9);
+  EXPECT_NEAR(model["amplitude_deg"].get<double>(), 8 / l12 * 180 / M_PI, 1e-9);
+  EXPECT_EQ(model["phase_deg"].get<double>(), 0.0);
+  EXPECT_EQ(model["equation"], "3.49");
+  EXPECT_NEAR(model["amplitude_minus_fitted_deg"].get<double>(),
+              8 / l12 * 180 / M_PI -
+                  (*direction)["params"]["amplitude"]["value"].get<double>(),
+              1e-9);
+  EXPECT_TRUE(fs::exists(out / "direction_delta_deg.png"));
+  EXPECT_NE(r.output.find("hybrid model (3.49"), std::string::npos) << r.output;
+  // A bad model file is exit 2 naming it, and nothing is written.
+  test::write_text(dir / "bad.yaml", "contacts: {}\n");
+  const auto bad =
+      fit(table, dir / "bad-out", "--model " + q(dir / "bad.yaml"));
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("bad.yaml"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(dir / "bad-out" / "fits.csv"));
+}
+
+// Per sequence the push of the largest |delta| and trans_mm there; mean,
+// se = sd / sqrt(n), t_{n-1} interval, computed here from the table.
+struct Maxima {
+  std::vector<double> rotation, error, per_deg;
+};
+Maxima maxima_of(const fs::path& table) {
+  const CsvTable t = read_csv(table.string());
+  std::map<std::string, std::pair<double, std::string>> best;  // seq -> max
+  for (const auto& row : t.rows) {
+    const std::string& d = row[t.column("delta_deg")];
+    if (d.empty()) continue;
+    auto& b = best[row[t.column("sequence")]];
+    if (std::fabs(num(d)) > b.first)
+      b = {std::fabs(num(d)), row[t.column("trans_mm")]};
+  }
+  Maxima m;
+  for (const auto& [seq, b] : best) {
+    m.rotation.push_back(b.first);
+    if (b.second.empty()) continue;
+    m.error.push_back(num(b.second));
+    m.per_deg.push_back(num(b.second) / b.first);
+  }
+  return m;
+}
+
+void expect_mean(std::map<std::string, std::string>& row,
+                 const std::vector<double>& v, const char* what) {
+  double mean = 0, ss = 0;
+  for (double x : v) mean += x / v.size();
+  for (double x : v) ss += (x - mean) * (x - mean);
+  EXPECT_NEAR(num(row["value"]), mean, 1e-7 * std::fabs(mean)) << what;
+  EXPECT_EQ(row["n"], std::to_string(v.size())) << what;
+  if (v.size() < 2) {
+    EXPECT_EQ(row["se"], "") << what;
+    EXPECT_EQ(row["ci_low"], "") << what;
+    return;
+  }
+  const double se = std::sqrt(ss / (v.size() - 1) / v.size());
+  EXPECT_NEAR(num(row["se"]), se, 1e-6 * se) << what;
+  // t_{0.975} with 1 dof is tan(0.475 pi) = 12.7062...
+  if (v.size() == 2) {
+    EXPECT_NEAR(num(row["ci_high"]), mean + std::tan(0.475 * M_PI) * se,
+                1e-6 * mean)
+        << what;
+  }
+}
+
+TEST(FitCommand, ComparisonRecoversTheGeneratorsMaxima) {
+  const fs::path enhanced = synth_table("fit-cmp-e", "enhanced --seed 5");
+  const fs::path virtual_frame =
+      synth_table("fit-cmp-v", "virtual-frame --seed 5");
+  const fs::path out = test::fresh_dir("fit-cmp-out");
+  const auto r =
+      fit(enhanced, out, "--law comparison --compare " + q(virtual_frame));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto m = fits(out);
+  EXPECT_EQ(m.size(), 6u);
+  // The generator's laws (lib/synth/motion_model.cc, sections 4.8-4.9):
+  // enhanced 18 deg with 4.6 mm, virtual frame 12 deg with 3.7 mm, at the
+  // last push of each sequence; 2 % and 5 % push-to-push variation.
+  struct Truth {
+    std::string session;
+    fs::path table;
+    double rotation, error;
+  };
+  for (const Truth& t :
+       {Truth{"enhanced-yaw-s5", enhanced, 18.0, 4.6},
+        Truth{"virtual-frame-yaw-s5", virtual_frame, 12.0, 3.7}}) {
+    const std::string key = "comparison/" + t.session + "/";
+    auto& rot = m[key + "max_rotation_deg"];
+    auto& err = m[key + "position_error_mm"];
+    auto& per = m[key + "mm_per_deg"];
+    EXPECT_EQ(rot["x"], "delta_deg,trans_mm");
+    EXPECT_NEAR(num(rot["value"]), t.rotation, 0.04 * t.rotation);
+    EXPECT_NEAR(num(err["value"]), t.error, 0.1 * t.error);
+    EXPECT_NEAR(num(per["value"]), t.error / t.rotation,
+                0.1 * t.error / t.rotation);
+    EXPECT_LT(num(rot["ci_low"]), t.rotation);
+    EXPECT_GT(num(rot["ci_high"]), t.rotation);
+    // Exactly the maxima of the table.
+    const Maxima hand = maxima_of(t.table);
+    ASSERT_EQ(hand.rotation.size(), 2u);
+    expect_mean(rot, hand.rotation, "rotation");
+    expect_mean(err, hand.error, "error");
+    expect_mean(per, hand.per_deg, "per degree");
+  }
+  // Table 4.2's ordering: enhanced rotates further with less error per deg.
+  EXPECT_GT(
+      num(m["comparison/enhanced-yaw-s5/max_rotation_deg"]["value"]),
+      num(m["comparison/virtual-frame-yaw-s5/max_rotation_deg"]["value"]));
+  EXPECT_LT(num(m["comparison/enhanced-yaw-s5/mm_per_deg"]["value"]),
+            num(m["comparison/virtual-frame-yaw-s5/mm_per_deg"]["value"]));
+  EXPECT_TRUE(fs::exists(out / "comparison_trans_mm.png"));
+  const auto j = nlohmann::json::parse(test::read_text(out / "fits.json"));
+  EXPECT_EQ(j["fits"][0]["manipulations"].size(), 2u);
+  // --law all with --compare: the other laws of the first table, and the
+  // comparison of both.
+  const fs::path all = test::fresh_dir("fit-cmp-all");
+  ASSERT_EQ(fit(enhanced, all, "--compare " + q(virtual_frame)).exit_code, 0);
+  auto ma = fits(all);
+  EXPECT_TRUE(ma.count("distance/pk1/slope"));
+  EXPECT_TRUE(ma.count("comparison/virtual-frame-yaw-s5/mm_per_deg"));
+  // Without --compare, --law all leaves the comparison out.
+  const fs::path plain = test::fresh_dir("fit-cmp-plain");
+  ASSERT_EQ(fit(enhanced, plain).exit_code, 0);
+  EXPECT_FALSE(fits(plain).count("comparison/enhanced-yaw-s5/mm_per_deg"));
+}
+
+TEST(FitCommand, ComparisonOfOneManipulationHasNoIntervalAndBadUseIsExit2) {
+  const fs::path dir = test::fresh_dir("fit-cmp-hand");
+  // Sequence 0: max |delta| 5 (trans 2); sequence 1: max |-6| with trans
+  // missing, so its position error is left out, never 0.
+  write(dir / "t.csv",
+        "session,sequence,theta_deg,alpha_deg,distance_mm,delta_deg,trans_mm\n"
+        "lab,0,-30,15,2,2,1\nlab,0,-30,15,4,5,2\nlab,0,-30,15,6,4,\n"
+        "lab,1,-30,15,2,3,1.5\nlab,1,-30,15,4,-6,\nlab,1,-30,15,6,,9\n");
+  const auto r = fit(dir / "t.csv", dir / "out", "--law comparison");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto m = fits(dir / "out");
+  expect_mean(m["comparison/lab/max_rotation_deg"], {5, 6}, "rotation");
+  expect_mean(m["comparison/lab/position_error_mm"], {2}, "error");
+  expect_mean(m["comparison/lab/mm_per_deg"], {0.4}, "per degree");
+  const auto j =
+      nlohmann::json::parse(test::read_text(dir / "out" / "fits.json"));
+  EXPECT_EQ(j["fits"][0]["left_out"], 1);
+  EXPECT_TRUE(j["fits"][0]["manipulations"][1]["position_error_mm"].is_null());
+  // --compare with a law other than comparison/all, a missing table, a
+  // table without rotations: exit 2 naming the problem or file.
+  auto bad = fit(dir / "t.csv", dir / "o2",
+                 "--law distance --compare " + q(dir / "t.csv"));
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--compare"), std::string::npos) << bad.output;
+  bad = fit(dir / "t.csv", dir / "o3",
+            "--law comparison --compare " + q(dir / "none.csv"));
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("none.csv"), std::string::npos) << bad.output;
+  write(dir / "flat.csv",
+        "theta_deg,alpha_deg,distance_mm,delta_deg\n"
+        "0,0,4,\n0,0,6,\n");
+  bad = fit(dir / "t.csv", dir / "o4",
+            "--law comparison --compare " + q(dir / "flat.csv"));
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("flat.csv"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("no push has a value for delta_deg"),
+            std::string::npos)
+      << bad.output;
+  EXPECT_FALSE(fs::exists(dir / "o4" / "fits.csv"));
+}
+
 TEST(FitCommand, DegenerateTablesAreExit2Errors) {
   const fs::path dir = test::fresh_dir("fit-degenerate");
   const std::string header =
