@@ -1,5 +1,10 @@
 add_executable(pushlab
   main.cc
+  batch_command.cc
+  batch_discovery.cc
+  batch_index_html.cc
+  batch_session.cc
+  batch_summary.cc
   check_command.cc
   command_table.cc
   extract_command.cc
@@ -9,6 +14,7 @@ add_executable(pushlab
   fit_plots.cc
   info_command.cc
   model_command.cc
+  merge_command.cc
   reward_map_command.cc
   reward_map_outputs.cc
   reward_map_plots.cc

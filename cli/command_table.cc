@@ -2,11 +2,13 @@
 
 namespace pushlab {
 
+std::function<int()> setup_batch_command(CLI::App& sub);
 std::function<int()> setup_check_command(CLI::App& sub);
 std::function<int()> setup_extract_command(CLI::App& sub);
 std::function<int()> setup_fit_command(CLI::App& sub);
 std::function<int()> setup_info_command(CLI::App& sub);
 std::function<int()> setup_model_command(CLI::App& sub);
+std::function<int()> setup_merge_command(CLI::App& sub);
 std::function<int()> setup_reward_map_command(CLI::App& sub);
 std::function<int()> setup_synth_command(CLI::App& sub);
 
@@ -26,6 +28,10 @@ const std::vector<CommandSpec>& command_table() {
        setup_fit_command},
       {"model", "Predictions of the analytic push-and-support models (ch. 3)",
        setup_model_command},
+      {"batch", "Run every session of an archive into one report",
+       setup_batch_command},
+      {"merge", "Join the reports of batch --shard runs into one",
+       setup_merge_command},
   };
   return table;
 }

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "command.h"
 #include "features/push_features.h"
@@ -16,6 +17,9 @@ struct Extraction {
   Track track;
   SessionFeatures features;
 };
+
+// Every file of the session that extract reads (provenance, batch).
+std::vector<std::string> session_inputs(const Session& s);
 
 // Opens the session, re-tracks the tag and computes the features; throws
 // InputError for bad input (the tracker's included: tag never seen, ...).

@@ -31,7 +31,8 @@ struct ExtractArgs {
   CommonOptions common;
 };
 
-// Every file of the session that extract reads, for provenance.json.
+}  // namespace
+
 std::vector<std::string> session_inputs(const Session& s) {
   const fs::path dir(s.dir);
   const SessionManifest& m = s.manifest;
@@ -53,8 +54,6 @@ std::vector<std::string> session_inputs(const Session& s) {
   files.push_back(s.pushes.file);
   return files;
 }
-
-}  // namespace
 
 Extraction extract_session(const std::string& session_dir,
                            const CommonOptions& common,

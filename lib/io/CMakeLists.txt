@@ -2,6 +2,7 @@ add_library(pushlab_io
   biotac_reader.cc
   camera_reader.cc
   camera_writer.cc
+  child_process.cc
   csv_reader.cc
   csv_writer.cc
   input_error.cc

@@ -19,6 +19,7 @@ Progress::~Progress() { finish(); }
 
 void Progress::update(long done) {
   if (!enabled_ || finished_) return;
+  done_ = done;
   const auto now = std::chrono::steady_clock::now();
   if (done < total_ && now - last_draw_ < std::chrono::milliseconds(200))
     return;
@@ -37,6 +38,16 @@ void Progress::update(long done) {
                            static_cast<int>(eta) % 60)
                    .c_str());
   std::fflush(stderr);
+}
+
+void Progress::message(const std::string& line) {
+  if (!enabled_ || finished_) {
+    std::fprintf(stderr, "%s\n", line.c_str());
+    return;
+  }
+  std::fprintf(stderr, "\r\033[K%s\n", line.c_str());
+  last_draw_ = start_;  // redraw now
+  update(done_);
 }
 
 void Progress::finish() {

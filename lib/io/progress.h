@@ -12,6 +12,8 @@ class Progress {
   Progress(std::string label, long total, bool enabled = true);
   ~Progress();
   void update(long done);
+  // A line of its own above the bar (the bar is redrawn below it).
+  void message(const std::string& line);
   void finish();
 
  private:
@@ -19,6 +21,7 @@ class Progress {
   long total_;
   bool enabled_;
   bool finished_ = false;
+  long done_ = 0;
   std::chrono::steady_clock::time_point start_, last_draw_;
 };
 
