@@ -11,6 +11,8 @@ std::function<int()> setup_model_command(CLI::App& sub);
 std::function<int()> setup_merge_command(CLI::App& sub);
 std::function<int()> setup_reward_map_command(CLI::App& sub);
 std::function<int()> setup_synth_command(CLI::App& sub);
+std::function<int()> setup_simulate_command(CLI::App& sub);
+std::function<int()> setup_learn_command(CLI::App& sub);
 
 const std::vector<CommandSpec>& command_table() {
   static const std::vector<CommandSpec> table{
@@ -32,6 +34,10 @@ const std::vector<CommandSpec>& command_table() {
        setup_batch_command},
       {"merge", "Join the reports of batch --shard runs into one",
        setup_merge_command},
+      {"simulate", "Train or evaluate the RBFN manipulation simulator",
+       setup_simulate_command},
+      {"learn", "Learn push paths in the simulator (REINFORCE, eNAC)",
+       setup_learn_command},
   };
   return table;
 }
