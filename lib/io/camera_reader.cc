@@ -19,7 +19,7 @@
 #include "io/camera_model.h"
 #include "io/csv_reader.h"
 #include "io/input_error.h"
-#include "io/yaml_error.h"
+#include "io/yaml_reader.h"
 
 namespace pushlab {
 namespace {
@@ -132,37 +132,10 @@ CameraModel read_opencv_form(const std::string& path) {
 }
 
 // The ROS form, keys as camera_calibration writes them.
-class RosCameraParser {
+class RosCameraParser : public YamlReader {
  public:
   RosCameraParser(std::string file, YAML::Node root)
-      : file_(std::move(file)), root_(std::move(root)) {}
-
-  [[noreturn]] void fail(const std::string& key, const YAML::Node& node,
-                         const std::string& message) const {
-    throw_at_yaml_key(file_, key, node, message);
-  }
-
-  YAML::Node required(const YAML::Node& map, const std::string& key,
-                      const std::string& path) const {
-    const YAML::Node node = map[key];
-    if (!node) fail(path, map, "required key is missing");
-    return node;
-  }
-
-  double number(const YAML::Node& node, const std::string& key) const {
-    const auto value =
-        node.IsScalar() ? parse_finite_double(node.Scalar()) : std::nullopt;
-    if (!value) fail(key, node, "expected a finite number");
-    return *value;
-  }
-
-  int integer(const YAML::Node& node, const std::string& key) const {
-    const double value = number(node, key);
-    if (value != std::floor(value) || std::fabs(value) > 1e9) {
-      fail(key, node, fmt::format("expected an integer, got {}", value));
-    }
-    return static_cast<int>(value);
-  }
+      : YamlReader(std::move(file)), root_(std::move(root)) {}
 
   // {rows, cols, data} with data.size() == rows * cols.
   std::vector<double> matrix(const std::string& key, int* rows,
@@ -190,7 +163,7 @@ class RosCameraParser {
 
   CameraModel parse() const {
     if (!root_.IsMap()) {
-      throw_in_file(file_, "expected a YAML mapping (ROS camera_info form)");
+      throw_in_file(file(), "expected a YAML mapping (ROS camera_info form)");
     }
     CameraModel c;
     c.width =
@@ -224,7 +197,6 @@ class RosCameraParser {
   }
 
  private:
-  std::string file_;
   YAML::Node root_;
 };
 

@@ -11,20 +11,15 @@
 
 #include "io/csv_reader.h"
 #include "io/input_error.h"
-#include "io/yaml_error.h"
+#include "io/yaml_reader.h"
 #include "models/push_support_model.h"
 
 namespace pushlab {
 namespace {
 
-class ModelParser {
+class ModelParser : public YamlReader {
  public:
-  explicit ModelParser(std::string file) : file_(std::move(file)) {}
-
-  [[noreturn]] void fail(const std::string& key, const YAML::Node& node,
-                         const std::string& message) const {
-    throw_at_yaml_key(file_, key, node, message);
-  }
+  explicit ModelParser(std::string file) : YamlReader(std::move(file)) {}
 
   // A mapping whose keys are all in `allowed`.
   void mapping(const YAML::Node& node, const std::string& key,
@@ -38,26 +33,6 @@ class ModelParser {
              fmt::format("unknown key; expected {}", fmt::join(allowed, ", ")));
       }
     }
-  }
-
-  YAML::Node required(const YAML::Node& map, const std::string& name,
-                      const std::string& path) const {
-    const YAML::Node node = map[name];
-    if (!node) fail(path, map, "required key is missing");
-    return node;
-  }
-
-  double number(const YAML::Node& node, const std::string& key) const {
-    const auto value =
-        node.IsScalar() ? parse_finite_double(node.Scalar()) : std::nullopt;
-    if (!value) fail(key, node, "expected a finite number");
-    return *value;
-  }
-
-  double positive(const YAML::Node& node, const std::string& key) const {
-    const double v = number(node, key);
-    if (!(v > 0)) fail(key, node, fmt::format("expected > 0, got {}", v));
-    return v;
   }
 
   double in_range(const YAML::Node& node, const std::string& key, double lo,
@@ -78,7 +53,7 @@ class ModelParser {
 
   PushSupportInput parse(const YAML::Node& root) const {
     if (!root.IsMap())
-      throw_in_file(file_, "expected a YAML mapping of the model's inputs");
+      throw_in_file(file(), "expected a YAML mapping of the model's inputs");
     mapping(root, "",
             {"contacts", "stiffness", "push", "single_support",
              "contact_errors", "grasp_forces_n"});
@@ -158,9 +133,6 @@ class ModelParser {
     }
     return in;
   }
-
- private:
-  std::string file_;
 };
 
 }  // namespace
