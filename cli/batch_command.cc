@@ -57,6 +57,9 @@ int run_batch(const BatchArgs& a) {
   options.step_jobs = std::max(1, jobs / concurrent);
 
   const fs::path report(a.out);
+  if (fs::exists(report) && !fs::is_directory(report)) {
+    throw UsageError(fmt::format("{}: exists and is not a directory", a.out));
+  }
   fs::create_directories(report);
   if (!a.common.quiet) {
     spdlog::info("batch: {} of {} sessions{} -> {} ({} at a time, -j {} each)",

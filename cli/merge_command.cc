@@ -55,6 +55,9 @@ int run_merge(const MergeArgs& a) {
     }
     provenance.add_input((fs::path(r) / "report.json").string());
   }
+  if (fs::exists(out) && !fs::is_directory(out)) {
+    throw UsageError(fmt::format("{}: exists and is not a directory", a.out));
+  }
   fs::create_directories(out);
   std::vector<SessionOutcome> outcomes;
   long failed = 0;

@@ -498,6 +498,14 @@ TEST(Batch, UsageErrorsExitTwoAndShardsSplitTheSortedSessions) {
   EXPECT_NE(r.output.find("would both be reported as 'a'"), std::string::npos)
       << r.output;
 
+  // A report path that is a file.
+  test::write_text(dir / "a-file", "x");
+  r = test::run(batch_in(dir, "arch -o a-file"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("a-file: exists and is not a directory"),
+            std::string::npos)
+      << r.output;
+
   // merge needs reports written by batch.
   r = test::run("cd " + test::q(dir) + " && " + test::pushlab() +
                 " merge arch -o m");

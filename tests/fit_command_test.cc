@@ -156,17 +156,18 @@ void write(const fs::path& p, const std::string& text) {
   test::write_text(p, text);
 }
 
-// Through synth + extract: the noisy multi-distance session of
-// features_test (shared: only extract is extra; the thesis's timing, where
-// pk1 is as precise as the targets ask) recovers the distance laws' slopes
-// within 3 % of the generator's laws (pk1 3.79, delta 0.61) and within 3 %
-// of the same fit over the session's drawn truth. Its trans_mm slope is too
-// noisy at 5 fps for 3 %: the truth's slope lies in its 95 % interval.
+// A multi-distance session at the thesis geometry (640x480, the thesis's
+// timing, noise, fingers; 5 fps keeps it short) through synth + extract +
+// fit recovers the distance laws' pk1 and delta slopes within 3 % of the
+// generator's laws (3.79, 0.61) and of the same fit over the session's
+// drawn truth. trans_mm inherits the tilt precision through the 20 mm lever
+// from tag to object centre: its slope came out 1.000, 1.125 and 1.032 times
+// the truth's on seeds 31, 33, 36, so 3 % is not claimed for it; the
+// truth's slope must lie in its 95 % interval.
 TEST(FitCommand, ExtractedMultiDistanceSessionRecoversTheSlopes) {
   const fs::path session = test::generated_session(
-      "feat-noisy",
-      "multi-distance --noise 1 --occlusion 0 --duration-scale 1 --fps 5 "
-      "--seed 31 --resolution 320x240");
+      "fit-multi-distance",
+      "multi-distance --noise 1 --duration-scale 1 --fps 5 --seed 31");
   const fs::path extracted = test::fresh_dir("fit-md-session-extract");
   const auto e = test::run(test::pushlab() + " extract " + q(session) +
                            " -q -o " + q(extracted));
