@@ -434,9 +434,14 @@ TEST(Batch, IndexHtmlLoadsInHeadlessChromium) {
 
   // The checker sees a missing image, a dead link and a console message.
   std::string bad = html;
-  bad.replace(bad.find("thumbs/extract_signals.png"), 26, "thumbs/no_such.png");
-  bad.replace(bad.find("href=\"summary.csv\""), 18, "href=\"no_such.csv\"");
-  bad.replace(bad.find("<body>"), 6, "<body><script>console.log('x')</script>");
+  const auto swap = [&bad](const std::string& from, const std::string& to) {
+    const size_t at = bad.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    bad.replace(at, from.size(), to);
+  };
+  swap("thumbs/extract_signals.png", "thumbs/no_such.png");
+  swap("href=\"summary.csv\"", "href=\"no_such.csv\"");
+  swap("<body>", "<body><script>console.log('x')</script>");
   test::write_text(work / "report/bad.html", bad);
   const PageCheck b = check_page(work / "report/bad.html", work);
   EXPECT_EQ(b.result["bad_images"].size(), 1u) << b.result.dump();

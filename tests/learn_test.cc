@@ -380,17 +380,21 @@ TEST(Learners, BothImproveTheEpisodeReward) {
 
 // --- CLI -------------------------------------------------------------------
 
+// A simulator trained once and shared by the CLI tests' processes (ctest
+// runs each test in its own process, in parallel).
 std::filesystem::path trained_dir() {
-  static const std::filesystem::path dir = [] {
-    const auto session = test::generated_session(
-        "learn-density", "density --table-only --seed 5");
-    const auto out = test::fresh_dir("learn-cli-simulator");
-    const auto r = test::run(test::pushlab() + " simulate train " +
-                             q(session / "pushes.csv") + " -q -o " + q(out));
-    EXPECT_EQ(r.exit_code, 0) << r.output;
-    return out;
-  }();
-  return dir;
+  return test::shared_dir(
+      "shared", "learn-simulator", "density --table-only --seed 5",
+      [](const std::filesystem::path& out) {
+        const auto session = test::generated_session(
+            "learn-density", "density --table-only --seed 5");
+        const auto r =
+            test::run(test::pushlab() + " simulate train " +
+                      q(session / "pushes.csv") + " -q -o " + q(out));
+        if (r.exit_code != 0) {
+          throw std::runtime_error("simulate train failed: " + r.output);
+        }
+      });
 }
 
 TEST(SimulateCli, TrainWritesEverythingAndEvalFollowsTheJson) {
