@@ -115,14 +115,22 @@ class DetectionStage {
     const bool recent = have_last_ && index - last_frame_ == 1;
     std::optional<TagDetection> found;
     if (options_.use_roi && recent) {
-      // The hand moves the tag a few pixels per frame; a lost window falls
-      // back to the full frame. A big tag is found as well at a coarser
-      // decimation (its corners are refined at full resolution).
+      // The hand moves the tag a few pixels per frame, smoothly: the window
+      // follows the last motion (a window of 0.6 tag sizes either side was
+      // 40 % of the detection time), and a lost window falls back to the
+      // full frame. A big tag is found as well at a coarser decimation (its
+      // corners are refined at full resolution); coarser than side / 60
+      // found half-occluded tags with corners 5-15 px off.
       const double side = side_px(last_corners_);
-      const double margin = std::max(24.0, 0.6 * side);
+      const cv::Point2d motion =
+          have_motion_ ? centroid(last_corners_) - centroid(previous_corners_)
+                       : cv::Point2d(0, 0);
+      const double margin =
+          std::max(24.0, 0.25 * side) + 0.5 * cv::norm(motion);
       const double decimate = std::clamp(std::floor(side / 60), 2.0, 4.0);
       double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
-      for (const cv::Point2d& p : last_corners_) {
+      for (const cv::Point2d& corner : last_corners_) {
+        const cv::Point2d p = corner + motion;
         x0 = std::min(x0, p.x), y0 = std::min(y0, p.y);
         x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
       }
@@ -136,6 +144,8 @@ class DetectionStage {
     if (found) {
       token.detected = true;
       token.detection = *found;
+      have_motion_ = recent;
+      previous_corners_ = last_corners_;
       have_last_ = true;
       last_frame_ = index;
       last_corners_ = found->corners;
@@ -218,6 +228,8 @@ class DetectionStage {
   bool have_last_ = false;
   long last_frame_ = 0;
   std::array<cv::Point2d, 4> last_corners_;
+  bool have_motion_ = false;  // previous_corners_ from the frame before
+  std::array<cv::Point2d, 4> previous_corners_;
   std::set<int> other_ids_;
   long rejected_ = 0;
 };
