@@ -92,13 +92,24 @@ void smooth_track(std::vector<TrackedFrame>& frames,
     for (size_t i = begin; i < end; ++i) {
       if (measured[i].detected) idx.push_back(i);
     }
+    std::vector<double> gaps;
+    for (size_t a = 1; a < idx.size(); ++a) {
+      gaps.push_back(measured[idx[a]].t - measured[idx[a - 1]].t);
+    }
+    double half_window = o.half_window_s;
+    if (!gaps.empty()) {
+      std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2,
+                       gaps.end());
+      half_window = std::max(half_window,
+                             o.min_half_window_frames * gaps[gaps.size() / 2]);
+    }
     for (size_t a = 0; a < idx.size(); ++a) {
       const TrackedFrame& centre = measured[idx[a]];
       std::vector<size_t> near;
       std::vector<double> dt, kernel;
       for (size_t b = 0; b < idx.size(); ++b) {
         const double d = measured[idx[b]].t - centre.t;
-        const double k = tricube(d / o.half_window_s);
+        const double k = tricube(d / half_window);
         if (k <= 0) continue;
         near.push_back(idx[b]);
         dt.push_back(d);

@@ -8,7 +8,10 @@ namespace pushlab {
 
 struct SmoothingOptions {
   double half_window_s = 0.15;  // local polynomial support, each side
-  int degree = 2;               // the object moves smoothly within a push
+  // ... but at least this many frame intervals: at low frame rates a window
+  // fixed in seconds would hold one frame and smooth nothing.
+  double min_half_window_frames = 2.2;
+  int degree = 2;  // the object moves smoothly within a push
   // A segment (never smoothed across) ends at a gap longer than this or at a
   // jump larger than max_jump_deg + max_rate_deg_s * dt (or the same in mm).
   double max_gap_s = 0.25;
