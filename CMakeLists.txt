@@ -16,6 +16,10 @@ add_compile_options(-Wall -Wextra)
 if(PUSHLAB_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
+  # With the instrumentation GCC 12 reports maybe-uninitialized inside
+  # libstdc++'s <regex> (std::function moved in _State): false positives in
+  # a system header that the Release build does not show.
+  add_compile_options(-Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
