@@ -46,34 +46,6 @@ std::string law_name(const FitResult& f) {
   return "haptic map Tr_H";
 }
 
-Series series(std::vector<double> x, std::vector<double> y, std::string label,
-              Color color) {
-  Series s;
-  s.x = std::move(x);
-  s.y = std::move(y);
-  s.label = std::move(label);
-  s.color = color;
-  return s;
-}
-
-// Markers only: filled discs of `dot` px.
-Series points(std::vector<double> x, std::vector<double> y, std::string label,
-              Color color, double dot) {
-  Series s = series(std::move(x), std::move(y), std::move(label), color);
-  s.line = false;
-  s.markers = true;
-  s.dot_px = dot;
-  return s;
-}
-
-Series line(std::vector<double> x, std::vector<double> y, std::string label,
-            Color color, double width, int style) {
-  Series s = series(std::move(x), std::move(y), std::move(label), color);
-  s.width = width;
-  s.line_style = style;
-  return s;
-}
-
 }  // namespace
 
 void plot_fit(const std::string& png_path, const FitResult& f,
@@ -97,9 +69,9 @@ void plot_fit(const std::string& png_path, const FitResult& f,
   hi += pad;
 
   if (!f.push_x.empty() && f.push_sequence.empty()) {
-    top.series.push_back(
-        points(f.push_x, f.push_y,
-               fmt::format("single pushes ({})", f.push_x.size()), kPush, 2.5));
+    top.series.push_back(dot_series(
+        f.push_x, f.push_y, fmt::format("single pushes ({})", f.push_x.size()),
+        kPush, 2.5));
   }
   // Behind a fit over means, each manipulation sequence's pushes in its own
   // colour (the thesis keeps them apart).
@@ -114,10 +86,10 @@ void plot_fit(const std::string& png_path, const FitResult& f,
       sy.push_back(f.push_y[i]);
     }
     // Joined in push order, so that each sequence reads as one curve.
-    Series pushes = points(sx, sy,
-                           fmt::format("sequence {} pushes ({})",
-                                       seq.empty() ? "-" : seq, sx.size()),
-                           sequence_color(seen.size()), 3);
+    Series pushes = dot_series(sx, sy,
+                               fmt::format("sequence {} pushes ({})",
+                                           seq.empty() ? "-" : seq, sx.size()),
+                               sequence_color(seen.size()), 3);
     pushes.line = true;
     pushes.width = 0.8;
     top.series.push_back(pushes);
@@ -148,17 +120,20 @@ void plot_fit(const std::string& png_path, const FitResult& f,
     band.y.insert(band.y.end(), band_hi.rbegin(), band_hi.rend());
     band.fill = kBand;
     top.polygons.push_back(band);
-    top.series.push_back(line(gx, band_lo, "95 % confidence band of the fit",
-                              with_alpha(kFit, 0.6), 0.8, 2));
-    top.series.push_back(line(gx, band_hi, "", with_alpha(kFit, 0.6), 0.8, 2));
+    top.series.push_back(line_series(gx, band_lo,
+                                     "95 % confidence band of the fit",
+                                     with_alpha(kFit, 0.6), 0.8, 2));
+    top.series.push_back(
+        line_series(gx, band_hi, "", with_alpha(kFit, 0.6), 0.8, 2));
   }
   const std::string data_label =
       f.by_means
           ? fmt::format("mean per {} ({} points)", f.x, fit.n)
           : fmt::format("pushes used (n = {}, {} left out)", fit.n, f.left_out);
-  top.series.push_back(points(xs, fit.y, data_label, kData, 4));
+  top.series.push_back(dot_series(xs, fit.y, data_label, kData, 4));
   if (!map) {
-    top.series.push_back(line(gx, gy, "fit: " + equation_text(f), kFit, 2, 1));
+    top.series.push_back(
+        line_series(gx, gy, "fit: " + equation_text(f), kFit, 2, 1));
   }
   if (f.model) {
     // The hybrid model's prediction (Eq. 3.49) over the fitted alpha range;
@@ -172,20 +147,20 @@ void plot_fit(const std::string& png_path, const FitResult& f,
       mx.push_back(x);
       my.push_back(m.amplitude_deg * std::cos(x * M_PI / 180.0));
     }
-    top.series.push_back(
-        line(mx, my,
-             fmt::format("hybrid model (Eq. 3.49): δ = {:.3g} cos α, |C1C2| = "
-                         "{:.3g} mm (model file)",
-                         m.amplitude_deg, m.contact_distance_mm),
-             kModel, 2, 3));
+    top.series.push_back(line_series(
+        mx, my,
+        fmt::format("hybrid model (Eq. 3.49): δ = {:.3g} cos α, |C1C2| = "
+                    "{:.3g} mm (model file)",
+                    m.amplitude_deg, m.contact_distance_mm),
+        kModel, 2, 3));
   }
   if (map) {
     // The identity line, and Tr_H two elements a legend line (text-only
     // entries): the whole equation is too wide for one.
-    top.series.push_back(line(gx, gy,
-                              "observed = fitted, δ = Tr_H · [pk1, pk2, "
-                              "pk4, 1]ᵀ with (95 % intervals):",
-                              kFit, 2, 1));
+    top.series.push_back(line_series(gx, gy,
+                                     "observed = fitted, δ = Tr_H · [pk1, pk2, "
+                                     "pk4, 1]ᵀ with (95 % intervals):",
+                                     kFit, 2, 1));
     const auto& p = fit.params;
     for (size_t k = 0; k < p.size(); k += 2) {
       std::string text;
@@ -194,7 +169,7 @@ void plot_fit(const std::string& png_path, const FitResult& f,
                             p[m].name, p[m].value + 0.0, p[m].ci_low + 0.0,
                             p[m].ci_high + 0.0);
       }
-      Series entry = line({}, {}, text, kFit, 1, 1);
+      Series entry = line_series({}, {}, text, kFit, 1, 1);
       entry.line = false;
       top.series.push_back(entry);
     }
@@ -202,7 +177,7 @@ void plot_fit(const std::string& png_path, const FitResult& f,
   top.x_label = map ? "fitted δ [deg]" : axis_label(f.x);
   top.y_label = axis_label(f.y);
 
-  bottom.series.push_back(points(xs, fit.residuals, "", kData, 4));
+  bottom.series.push_back(dot_series(xs, fit.residuals, "", kData, 4));
   bottom.lines.push_back({0.0, false, {0, 0, 0, 0.6}, 2, ""});
   bottom.x_label = top.x_label;
   bottom.y_label = "residual [" +
@@ -277,11 +252,11 @@ void plot_comparison(const std::string& png_path,
         y_hi = std::max(y_hi, y.back());
       }
       Series s =
-          points(x, y,
-                 &m == &d.result.manipulations.front()
-                     ? fmt::format("{}: pushes, one line per sequence", f.y)
-                     : "",
-                 with_alpha(color, 0.7), 3);
+          dot_series(x, y,
+                     &m == &d.result.manipulations.front()
+                         ? fmt::format("{}: pushes, one line per sequence", f.y)
+                         : "",
+                     with_alpha(color, 0.7), 3);
       s.line = true;
       s.width = 0.8;
       panel.series.push_back(s);
@@ -292,20 +267,20 @@ void plot_comparison(const std::string& png_path,
       mx.push_back(m.max_rotation_deg);
       my.push_back(*m.position_error_mm);
     }
-    panel.series.push_back(points(
+    panel.series.push_back(dot_series(
         mx, my, fmt::format("{}: maximum of each sequence", f.y), color, 7));
     // The mean error per degree as a line through the origin.
     const FitParameter& per = f.fit.params[2];
     if (std::isfinite(per.value)) {
       const double end = f.fit.params[0].value * 1.08;
       panel.series.push_back(
-          line({0.0, end}, {0.0, per.value * end},
-               fmt::format("{}: {:.3g} mm/° (mean{})", f.y, per.value,
-                           std::isnan(per.ci_low)
-                               ? ""
-                               : fmt::format(", 95 % [{:.3g}, {:.3g}]",
-                                             per.ci_low, per.ci_high)),
-               color, 1.5, 2));
+          line_series({0.0, end}, {0.0, per.value * end},
+                      fmt::format("{}: {:.3g} mm/° (mean{})", f.y, per.value,
+                                  std::isnan(per.ci_low)
+                                      ? ""
+                                      : fmt::format(", 95 % [{:.3g}, {:.3g}]",
+                                                    per.ci_low, per.ci_high)),
+                      color, 1.5, 2));
     }
     sub += fmt::format("{}{}", k ? "\n" : "", equation_text(f));
   }

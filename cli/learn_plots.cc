@@ -70,18 +70,6 @@ Polygon band_polygon(const Band& b, Color c) {
   return p;
 }
 
-Series line(std::vector<double> x, std::vector<double> y, std::string label,
-            Color color, double width = 1.5, int style = 1) {
-  Series s;
-  s.x = std::move(x);
-  s.y = std::move(y);
-  s.label = std::move(label);
-  s.color = color;
-  s.width = width;
-  s.line_style = style;
-  return s;
-}
-
 Panel curve_panel(const LearnCell& c, bool visual) {
   const Band b = band(c, visual);
   const auto& plateaus = visual ? c.visual_plateau : c.reward_plateau;
@@ -98,10 +86,11 @@ Panel curve_panel(const LearnCell& c, bool visual) {
   p.x_label = "episode";
   p.y_label = visual ? "visual episode reward [rad]" : "episode reward [1]";
   const Color col = cell_color(c);
-  p.series.push_back(line(b.x, visual ? c.runs[0].visual : c.runs[0].reward,
-                          "run 0, each episode", kRun, 0.6));
+  p.series.push_back(line_series(b.x,
+                                 visual ? c.runs[0].visual : c.runs[0].reward,
+                                 "run 0, each episode", kRun, 0.6));
   p.polygons.push_back(band_polygon(b, col));
-  p.series.push_back(line(
+  p.series.push_back(line_series(
       b.x, b.mean,
       fmt::format("mean of {} runs ({}-episode moving average), band ±1 sd",
                   c.runs.size(), w),
@@ -172,11 +161,11 @@ void plot_traces(const std::string& png_path, const LearnCell& c,
       p.y_label = "max |θ_i| [1]";
     }
     p.series.push_back(
-        line(x, panel == 0 ? c.runs[0].baseline : c.runs[0].max_param, "run 0",
-             kRun, 1.0));
-    p.series.push_back(line(x, mean,
-                            fmt::format("mean over {} runs", c.runs.size()),
-                            cell_color(c), 2.0));
+        line_series(x, panel == 0 ? c.runs[0].baseline : c.runs[0].max_param,
+                    "run 0", kRun, 1.0));
+    p.series.push_back(
+        line_series(x, mean, fmt::format("mean over {} runs", c.runs.size()),
+                    cell_color(c), 2.0));
     p.legend = LegendPlace::kBottomRight;
     fig.draw(panel, p);
   }
@@ -227,7 +216,7 @@ void plot_learning_speed(const std::string& png_path,
     const Band b = band(c, true, true);
     const EpisodesSummary s = summarize_episodes(c.visual_plateau);
     p.polygons.push_back(band_polygon(b, cell_color(c)));
-    p.series.push_back(line(
+    p.series.push_back(line_series(
         b.x, b.mean,
         s.n ? fmt::format(
                   "{}: {:.0f} episodes to plateau{}", cell_name(c), s.mean,

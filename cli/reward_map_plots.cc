@@ -58,11 +58,7 @@ double step_of(const std::vector<double>& v, double fallback) {
 Series marks(std::vector<double> x, std::vector<double> y, std::string label,
              Color color, std::optional<Color> outline, const char* glyph,
              double scale) {
-  Series s;
-  s.x = std::move(x);
-  s.y = std::move(y);
-  s.label = std::move(label);
-  s.color = color;
+  Series s = line_series(std::move(x), std::move(y), std::move(label), color);
   s.marker_outline = outline;
   s.line = false;
   s.markers = true;

@@ -12,6 +12,28 @@
 #include "report/plot_style.h"
 
 namespace pushlab {
+
+Series line_series(std::vector<double> x, std::vector<double> y,
+                   std::string label, Color color, double width,
+                   int line_style) {
+  Series s;
+  s.x = std::move(x);
+  s.y = std::move(y);
+  s.label = std::move(label);
+  s.color = color;
+  s.width = width;
+  s.line_style = line_style;
+  return s;
+}
+
+Series dot_series(std::vector<double> x, std::vector<double> y,
+                  std::string label, Color color, double dot_px) {
+  Series s = line_series(std::move(x), std::move(y), std::move(label), color);
+  s.line = false;
+  s.markers = true;
+  s.dot_px = dot_px;
+  return s;
+}
 namespace {
 
 using plot_detail::escape;

@@ -47,6 +47,14 @@ struct Series {
   std::optional<Color> marker_outline{};
 };
 
+// A line through (x, y); line_style as Series::line_style.
+Series line_series(std::vector<double> x, std::vector<double> y,
+                   std::string label, Color color, double width = 1.5,
+                   int line_style = 1);
+// Markers only: filled discs of `dot_px` pixels.
+Series dot_series(std::vector<double> x, std::vector<double> y,
+                  std::string label, Color color, double dot_px);
+
 // A shaded x interval spanning the whole panel height (e.g. a push window).
 struct Span {
   double x0 = 0, x1 = 0;
