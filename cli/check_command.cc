@@ -105,8 +105,9 @@ int run_check(const CheckArgs& a) {
   std::string session_dir;
   CsvTable pushes, track;
   bool have_track = false;
-  if (fs::exists(target / "session.yaml") &&
-      !fs::exists(target / "pushes.csv")) {
+  // A session has session.yaml (and its push log is also a pushes.csv); an
+  // extract output never has session.yaml.
+  if (fs::exists(target / "session.yaml")) {
     session_dir = a.target;
     FeatureOptions options;
     TrackOptions track_options;

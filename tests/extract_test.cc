@@ -131,6 +131,25 @@ TEST(Check, PassesAFaithfulExtraction) {
   EXPECT_NE(r.output.find("flips        0"), std::string::npos) << r.output;
 }
 
+TEST(Check, ExtractsASessionInMemory) {
+  // A session directory holds its own pushes.csv (the push log): check
+  // must still take it for a session, extract it and write nothing.
+  const fs::path session = small_session();
+  size_t files_before = 0, files_after = 0;
+  for (const auto& e : fs::recursive_directory_iterator(session)) {
+    files_before += e.is_regular_file();
+  }
+  const test::RunResult r = test::run(test::pushlab() + " check " + q(session));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("missing      0 of 4"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("result       PASS"), std::string::npos) << r.output;
+  for (const auto& e : fs::recursive_directory_iterator(session)) {
+    files_after += e.is_regular_file();
+  }
+  EXPECT_EQ(files_after, files_before);
+}
+
 TEST(Check, FailsACorruptedExtraction) {
   // delta_deg of push 1 off by 1 degree: p95 over 4 pushes exceeds 0.1.
   const fs::path out = faithful_output("check-corrupt");
