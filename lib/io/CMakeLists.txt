@@ -12,6 +12,7 @@ add_library(pushlab_io
   provenance.cc
   push_log_reader.cc
   push_table_reader.cc
+  read_ahead.cc
   session.cc
   session_manifest_reader.cc
   session_manifest_writer.cc

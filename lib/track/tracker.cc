@@ -11,10 +11,12 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 #include <set>
 #include <thread>
 
 #include "io/input_error.h"
+#include "io/read_ahead.h"
 #include "io/video_source.h"
 #include "track/photometric_refinement.h"
 #include "track/tag_detector.h"
@@ -315,8 +317,11 @@ Track track_video(const Session& session, const TrackOptions& options,
           ? options.jobs
           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   VideoSourceOptions video_options;
-  // Decoding is the one serial stage: it gets threads of its own.
-  video_options.decoder_threads = jobs;
+  // With two or more jobs, decoding (the one serial stage) has a thread of
+  // its own (ReadAhead) and jobs - 1 workers detect and refine. libav's
+  // frame threading costs ~20 % more CPU for its synchronisation, so it is
+  // left for machines with cores to spare.
+  video_options.decoder_threads = 1 + jobs / 4;
   VideoSource source(session.dir, m, video_options);
   const std::string video = source.path();
   if (source.width() != session.camera.width ||
@@ -348,20 +353,28 @@ Track track_video(const Session& session, const TrackOptions& options,
   std::optional<Eigen::Matrix3d> previous;
   double previous_t = 0;
 
+  const int workers = jobs > 1 ? jobs - 1 : 1;
+  const size_t tokens = static_cast<size_t>(2 * workers + 2);
+  // About a second of video read ahead absorbs the frames where the tag is
+  // lost and the whole frame is searched (~20x a window's time).
+  constexpr size_t kReadAhead = 32;
+  std::optional<ReadAhead> reader;
+  if (jobs > 1) reader.emplace(source, kReadAhead);
   auto run = [&] {
     tbb::parallel_pipeline(
-        static_cast<size_t>(2 * jobs + 2),
-        tbb::make_filter<void, Token*>(tbb::filter_mode::serial_in_order,
-                                       [&](tbb::flow_control& fc) -> Token* {
-                                         auto token = std::make_unique<Token>();
-                                         if (at_end ||
-                                             !source.read(token->frame)) {
-                                           at_end = true;
-                                           fc.stop();
-                                           return nullptr;
-                                         }
-                                         return token.release();
-                                       }) &
+        tokens,
+        tbb::make_filter<void, Token*>(
+            tbb::filter_mode::serial_in_order,
+            [&](tbb::flow_control& fc) -> Token* {
+              auto token = std::make_unique<Token>();
+              if (at_end || !(reader ? reader->next(token->frame)
+                                     : source.read(token->frame))) {
+                at_end = true;
+                fc.stop();
+                return nullptr;
+              }
+              return token.release();
+            }) &
             tbb::make_filter<Token*, Token*>(tbb::filter_mode::serial_in_order,
                                              [&](Token* token) {
                                                (*detection)(*token);
@@ -404,7 +417,7 @@ Track track_video(const Session& session, const TrackOptions& options,
                 }));
   };
   try {
-    tbb::task_arena arena(jobs);
+    tbb::task_arena arena(workers);
     arena.execute(run);
   } catch (const cv::Exception& e) {
     throw InputError(fmt::format("{}: {}", video, e.what()));

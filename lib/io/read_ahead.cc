@@ -1,0 +1,75 @@
+#include "io/read_ahead.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <ctime>
+
+namespace pushlab {
+
+ReadAhead::ReadAhead(VideoSource& source, size_t capacity)
+    : source_(source),
+      capacity_(std::max<size_t>(1, capacity)),
+      reader_([this] { read_all(); }) {}
+
+ReadAhead::~ReadAhead() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  changed_.notify_all();
+  reader_.join();
+}
+
+void ReadAhead::read_all() {
+  try {
+    while (true) {
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        changed_.wait(lock,
+                      [this] { return stop_ || frames_.size() < capacity_; });
+        if (stop_) return;
+      }
+      Frame frame;
+      const bool more = source_.read(frame);
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (more) {
+          frames_.push_back(std::move(frame));
+        } else {
+          ended_ = true;
+        }
+      }
+      changed_.notify_all();
+      if (!more) {
+        timespec ts;
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+        if (getenv("PLDBG"))
+          fprintf(stderr, "reader cpu %.2f s\n", ts.tv_sec + 1e-9 * ts.tv_nsec);
+        return;
+      }
+    }
+  } catch (...) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      error_ = std::current_exception();
+      ended_ = true;
+    }
+    changed_.notify_all();
+  }
+}
+
+bool ReadAhead::next(Frame& frame) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  changed_.wait(lock, [this] { return ended_ || !frames_.empty(); });
+  if (!frames_.empty()) {
+    frame = std::move(frames_.front());
+    frames_.pop_front();
+    lock.unlock();
+    changed_.notify_all();
+    return true;
+  }
+  if (error_) std::rethrow_exception(error_);
+  return false;
+}
+
+}  // namespace pushlab
