@@ -382,7 +382,9 @@ PhotometricResult PhotometricRefiner::refine(const cv::Mat1b& image,
     }
   }
   std::vector<PixelData> pixels;
-  std::vector<double> black, white;
+  // Grey-level histograms of the cell interiors, for their medians.
+  std::array<int, 256> black{}, white{};
+  int black_count = 0, white_count = 0;
   // A big tag is scanned on a coarser pixel grid, leaving at least 1.3x the
   // pixels kept (edge bands cover ~2 band_px / cell_px of the tag).
   int stride = 1;
@@ -415,17 +417,21 @@ PhotometricResult PhotometricRefiner::refine(const cv::Mat1b& image,
         const double dy = b < 0 ? yc - cj : b > 0 ? cj + 1 - yc : 0;
         near_edge = dx * dx + dy * dy < band2;
       }
-      const double g = image(y, x);
+      const uint8_t g = image(y, x);
       if (!near_edge) {
-        (tag_.cells(cj, ci) > 0 ? white : black).push_back(g);
+        if (tag_.cells(cj, ci) > 0) {
+          ++white[g], ++white_count;
+        } else {
+          ++black[g], ++black_count;
+        }
         continue;
       }
-      pixels.push_back(
-          {ray[0], ray[1], g, ci, cj, pixel_key(x, y), info.white});
+      pixels.push_back({ray[0], ray[1], static_cast<double>(g), ci, cj,
+                        pixel_key(x, y), info.white});
     }
   }
   constexpr size_t kMinPixels = 200;
-  if (pixels.size() < kMinPixels || black.size() < 20 || white.size() < 20) {
+  if (pixels.size() < kMinPixels || black_count < 20 || white_count < 20) {
     return result;
   }
   // A big tag has far more edge pixels than the pose needs: a random (by
@@ -442,12 +448,21 @@ PhotometricResult PhotometricRefiner::refine(const cv::Mat1b& image,
     }
     pixels.swap(kept);
   }
+  // The value of rank count / 2, as nth_element would pick it.
+  auto histogram_median = [](const std::array<int, 256>& h, int count) {
+    int seen = 0;
+    for (int g = 0; g < 256; ++g) {
+      seen += h[g];
+      if (seen > count / 2) return static_cast<double>(g);
+    }
+    return 255.0;
+  };
   auto median = [](std::vector<double>& v) {
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
     return v[v.size() / 2];
   };
-  const double black_level = median(black);
-  const double white_level = median(white);
+  const double black_level = histogram_median(black, black_count);
+  const double white_level = histogram_median(white, white_count);
   if (white_level - black_level < 10) return result;  // no contrast
 
   double omega[3] = {0, 0, 0}, dt[3] = {0, 0, 0};
@@ -560,16 +575,14 @@ PhotometricResult PhotometricRefiner::refine(const cv::Mat1b& image,
     if (!cost.Evaluate(params, r.data(), jac)) return result;
   }
   constexpr int kP = PixelsCost::kParameters;
-  Eigen::Matrix<double, kP, kP> information =
-      Eigen::Matrix<double, kP, kP>::Zero();
-  for (size_t i = 0; i < pixels.size(); ++i) {
-    const Eigen::Map<const Eigen::Matrix<double, kP, 1>> g(cost.rows().data() +
-                                                           kP * i);
-    information.selfadjointView<Eigen::Lower>().rankUpdate(g, weights[i]);
-  }
+  const auto n_pixels = static_cast<Eigen::Index>(pixels.size());
+  const Eigen::Map<
+      const Eigen::Matrix<double, Eigen::Dynamic, kP, Eigen::RowMajor>>
+      jacobian(cost.rows().data(), n_pixels, kP);
+  const Eigen::Map<const Eigen::VectorXd> weight(weights.data(), n_pixels);
   // Dynamic size: Eigen's condition estimate warns at fixed size 11.
   const Eigen::MatrixXd full_information =
-      information.selfadjointView<Eigen::Lower>();
+      jacobian.transpose() * weight.asDiagonal() * jacobian;
   Eigen::LDLT<Eigen::MatrixXd> ldlt(full_information);
   if (ldlt.info() != Eigen::Success || ldlt.rcond() < 1e-14) return result;
   const Eigen::MatrixXd full = ldlt.solve(Eigen::MatrixXd::Identity(kP, kP));
