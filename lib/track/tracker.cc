@@ -306,6 +306,18 @@ TrackedFrame to_frame(const Frame& f, const Token& token, const Candidate& c,
 
 }  // namespace
 
+int refinement_pixels(const TrackOptions& options, double fps) {
+  const SmoothingOptions& s = options.smoothing;
+  if (!options.smooth || !(fps > 0)) return options.max_pixels;
+  const double window_frames =
+      std::max(s.min_half_window_frames, s.half_window_s * fps);
+  const double budget =
+      options.max_pixels * s.min_half_window_frames / window_frames;
+  return std::clamp(static_cast<int>(std::lround(budget)),
+                    std::min(options.min_pixels, options.max_pixels),
+                    options.max_pixels);
+}
+
 Track track_video(const Session& session, const TrackOptions& options,
                   const ProgressCallback& progress) {
   const SessionManifest& m = session.manifest;
@@ -336,9 +348,11 @@ Track track_video(const Session& session, const TrackOptions& options,
   try {
     detection = std::make_unique<DetectionStage>(session, options);
     if (options.refine) {
+      PhotometricOptions photometric;
+      photometric.max_pixels = refinement_pixels(options, m.video.fps);
       refiner = std::make_unique<PhotometricRefiner>(
           session.camera, make_tag_template(detection->family(), m.tag.id),
-          m.tag.size_m);
+          m.tag.size_m, photometric);
     }
   } catch (const std::invalid_argument& e) {
     throw InputError(

@@ -20,7 +20,18 @@ struct TrackOptions {
   double max_jump_tag_sizes = 0.5;
   int jump_memory_frames = 5;
   SmoothingOptions smoothing;
+  // Refinement pixels per frame. The smoothing averages over a window fixed
+  // in time, so a high frame rate puts more frames in it: the budget is
+  // max_pixels for a window of smoothing.min_half_window_frames frames and
+  // shrinks in proportion to the frames in the window (never below
+  // min_pixels), keeping the pixels per window, and the smoothed precision,
+  // what they are at low rates.
+  int max_pixels = 2000;
+  int min_pixels = 600;
 };
+
+// The per-frame pixel budget of the refinement at the given frame rate.
+int refinement_pixels(const TrackOptions& options, double fps);
 
 // frames done, frames expected (0 if unknown)
 using ProgressCallback = std::function<void(long, long)>;
