@@ -191,8 +191,11 @@ class DetectionStage {
 
   // Both planar solutions (unless the corners rule one out). With a recent
   // track, the one nearer the last frame's comes first and alone is
-  // refined: on generated sessions the photometric cost never overruled
-  // this continuity, and refining both doubled the run time.
+  // refined (refining both doubled the run time), unless the two are
+  // within near_frontal_deg: then continuity cannot tell them apart (a tag
+  // facing the camera within ~2 deg has solutions ~4 deg apart, and the
+  // track followed the mirror one for 60 frames), and both are refined for
+  // choose() to weigh.
   void solve_planar(Token& token) {
     std::vector<TagPose> poses =
         tag_pose_candidates(camera_, token.detection.corners, size_m_);
@@ -211,7 +214,8 @@ class DetectionStage {
           rotation_angle(poses[0].rotation, last_pose_)) {
         std::swap(poses[0], poses[1]);
       }
-      token.refine_all = false;
+      token.refine_all = rotation_angle(poses[0].rotation, poses[1].rotation) <
+                         options_.near_frontal_deg * M_PI / 180;
     }
     last_pose_ = poses[0].rotation;
     last_pose_t_ = t;

@@ -19,6 +19,8 @@ struct TrackOptions {
   double min_margin = 25;
   double max_jump_tag_sizes = 0.5;
   int jump_memory_frames = 5;
+  // Both planar solutions are refined when they are closer than this.
+  double near_frontal_deg = 10;
   SmoothingOptions smoothing;
   // Refinement pixels per frame. The smoothing averages over a window fixed
   // in time, so a high frame rate puts more frames in it: the budget is
