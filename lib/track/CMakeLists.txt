@@ -1,4 +1,5 @@
 add_library(pushlab_track
+  excursions.cc
   normal_cdf.cc
   photometric_refinement.cc
   tag_detector.cc

@@ -18,6 +18,7 @@
 #include "io/input_error.h"
 #include "io/read_ahead.h"
 #include "io/video_source.h"
+#include "track/excursions.h"
 #include "track/photometric_refinement.h"
 #include "track/tag_detector.h"
 #include "track/tag_pose.h"
@@ -465,6 +466,8 @@ Track track_video(const Session& session, const TrackOptions& options,
         seen.empty() ? "none" : seen));
   }
 
+  // Before smoothing, which would keep an excursion as a segment of its own.
+  track.rejected += reject_excursions(track.frames, options.smoothing);
   if (options.smooth) {
     std::vector<TrackedFrame> measured = track.frames;
     smooth_track(track.frames, options.smoothing);
