@@ -1,8 +1,6 @@
 #include "io/read_ahead.h"
 
 #include <algorithm>
-#include <cstdio>
-#include <ctime>
 
 namespace pushlab {
 
@@ -40,13 +38,7 @@ void ReadAhead::read_all() {
         }
       }
       changed_.notify_all();
-      if (!more) {
-        timespec ts;
-        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-        if (getenv("PLDBG"))
-          fprintf(stderr, "reader cpu %.2f s\n", ts.tv_sec + 1e-9 * ts.tv_nsec);
-        return;
-      }
+      if (!more) return;
     }
   } catch (...) {
     {
