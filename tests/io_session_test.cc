@@ -82,6 +82,32 @@ TEST(IoSession, OpenSessionCrossChecksAndStreamsFrames) {
   EXPECT_LT(f.image.at<uint8_t>(18, 4), 100);
 }
 
+// Frames straight from the decoder's buffers (no copy) must stay what they
+// were while later frames are decoded, and after the source is gone.
+TEST(IoSession, KeptFramesOutliveTheDecoderAndLaterFrames) {
+  const fs::path dir = make_session("session-kept", {});
+  const Session s = open_session(dir.string());
+  std::vector<Frame> kept;
+  {
+    VideoSource video(dir.string(), s.manifest);
+    Frame f;
+    while (video.read(f)) kept.push_back(f);
+  }
+  ASSERT_EQ(kept.size(), static_cast<size_t>(testing::kFrames));
+  // MJPEG decodes to full-range luma: the frames after the first (decoded
+  // when the source opened) are the decoder's own buffers.
+  EXPECT_TRUE(kept.back().pixels_owner != nullptr);
+  for (int i = 0; i < testing::kFrames; ++i) {
+    const cv::Mat& image = kept[static_cast<size_t>(i)].image;
+    ASSERT_EQ(image.type(), CV_8UC1);
+    // The square's left edge is at column 4 + i, its right one at 23 + i.
+    EXPECT_GT(image.at<uint8_t>(18, 4 + i + 2), 150) << "frame " << i;
+    EXPECT_LT(image.at<uint8_t>(18, 4 + i - 3), 100) << "frame " << i;
+    EXPECT_GT(image.at<uint8_t>(18, 23 + i - 2), 150) << "frame " << i;
+    EXPECT_LT(image.at<uint8_t>(18, 23 + i + 3), 100) << "frame " << i;
+  }
+}
+
 struct Malformed {
   const char* name;
   testing::SessionOptions options;

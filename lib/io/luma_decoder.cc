@@ -125,7 +125,8 @@ std::unique_ptr<LumaDecoder> LumaDecoder::open(const std::string& path,
   return d;
 }
 
-bool LumaDecoder::next(cv::Mat1b* luma, bool decode) {
+bool LumaDecoder::next(cv::Mat1b* luma, bool decode,
+                       std::shared_ptr<const void>* owner) {
   State& s = *state_;
   if (s.ended) return false;
   // Corrupt packets are skipped, as players do; a decoder that produces
@@ -173,9 +174,23 @@ bool LumaDecoder::next(cv::Mat1b* luma, bool decode) {
     s.ended = true;
     return false;
   }
+  if (owner != nullptr) owner->reset();
+  const bool full = is_full_range(f);
+  if (decode && luma != nullptr && owner != nullptr && full) {
+    AVFrame* kept = av_frame_clone(s.frame);  // a new reference, no copy
+    if (kept != nullptr) {
+      *owner = std::shared_ptr<const void>(kept, [](const void* p) {
+        AVFrame* frame = static_cast<AVFrame*>(const_cast<void*>(p));
+        av_frame_free(&frame);
+      });
+      *luma = cv::Mat1b(height_, width_, kept->data[0],
+                        static_cast<size_t>(kept->linesize[0]));
+      av_frame_unref(s.frame);
+      return true;
+    }
+  }
   if (decode && luma != nullptr) {
     luma->create(height_, width_);
-    const bool full = is_full_range(f);
     const auto& table = limited_to_full();
     for (int y = 0; y < height_; ++y) {
       const uint8_t* in = f.data[0] + static_cast<ptrdiff_t>(y) * f.linesize[0];

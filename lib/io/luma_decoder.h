@@ -23,8 +23,12 @@ class LumaDecoder {
   LumaDecoder& operator=(const LumaDecoder&) = delete;
 
   // The next frame's luma; false at the end of what decodes. decode false:
-  // the frame is decoded (to find corrupt data) but not copied out.
-  bool next(cv::Mat1b* luma, bool decode = true);
+  // the frame is decoded (to find corrupt data) but not copied out. With
+  // owner, full-range luma is not copied: *luma points into the decoder's
+  // reference-counted buffer, which *owner keeps alive (a 1280x720 copy
+  // per frame was 7 % of the decoding thread's time).
+  bool next(cv::Mat1b* luma, bool decode = true,
+            std::shared_ptr<const void>* owner = nullptr);
 
   int width() const { return width_; }
   int height() const { return height_; }

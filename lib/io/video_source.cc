@@ -209,6 +209,7 @@ void VideoSource::finish() {
 bool VideoSource::read(Frame& frame) {
   if (ended_) return false;
   cv::Mat raw;
+  std::shared_ptr<const void> owner;
   bool ok = true;
   if (have_first_) {
     raw = first_;
@@ -220,7 +221,7 @@ bool VideoSource::read(Frame& frame) {
   } else {
     if (capture_->luma) {
       cv::Mat1b luma;
-      ok = capture_->luma->next(&luma, options_.decode);
+      ok = capture_->luma->next(&luma, options_.decode, &owner);
       raw = luma;
     } else {
       QuietOpenCv quiet;
@@ -248,6 +249,7 @@ bool VideoSource::read(Frame& frame) {
   }
   frame.index = index;
   frame.t = time_of(index);
+  frame.pixels_owner.reset();
   if (raw.empty()) {
     frame.image.release();
   } else if (options_.gray && raw.channels() == 3) {
@@ -258,6 +260,7 @@ bool VideoSource::read(Frame& frame) {
     cv::cvtColor(raw, frame.image, cv::COLOR_GRAY2BGR);
   } else {
     frame.image = raw;
+    frame.pixels_owner = std::move(owner);
   }
   ++frames_read_;
   return true;

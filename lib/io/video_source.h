@@ -15,6 +15,9 @@ struct Frame {
   long index = 0;
   double t = 0;
   cv::Mat image;  // CV_8UC1 when VideoSourceOptions::gray, else BGR
+  // Keeps image's pixels alive when they are a decoder's buffer (image
+  // then does not own them): release both together.
+  std::shared_ptr<const void> pixels_owner;
 };
 
 struct VideoSourceOptions {
