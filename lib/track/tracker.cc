@@ -1,11 +1,16 @@
 #include "track/tracker.h"
 
 #include <fmt/format.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
 #include <tbb/parallel_pipeline.h>
 #include <tbb/task_arena.h>
+#include <tbb/task_scheduler_observer.h>
+#include <unistd.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <memory>
 #include <opencv2/calib3d.hpp>
@@ -113,6 +118,7 @@ class DetectionStage {
     } else {
       cv::cvtColor(token.frame.image, image, cv::COLOR_BGR2GRAY);
       token.frame.image = image;
+      token.frame.pixels_owner.reset();
     }
     const long index = token.frame.index;
     const bool recent = have_last_ && index - last_frame_ == 1;
@@ -270,6 +276,7 @@ void solve_candidates(Token& token, const Session& session,
     token.candidates.push_back(c);
   }
   token.frame.image.release();  // only poses travel further
+  token.frame.pixels_owner.reset();
 }
 
 // Index of the candidate to keep, given the previous kept rotation.
@@ -309,6 +316,29 @@ TrackedFrame to_frame(const Frame& f, const Token& token, const Candidate& c,
   return out;
 }
 
+// One of the arena's TBB workers runs at the lowest priority (nice 19,
+// which it keeps: an unprivileged thread cannot raise it again; extract has
+// no later parallel stage). The arena has one thread more than there are
+// cores besides decoding: the background one takes up what the decoding
+// thread leaves idle when it is ahead, and never slows it (a third thread
+// of equal weight on 2 cores would take a third of its core).
+class BackgroundWorker : public tbb::task_scheduler_observer {
+ public:
+  explicit BackgroundWorker(tbb::task_arena& arena)
+      : tbb::task_scheduler_observer(arena) {
+    observe(true);
+  }
+  ~BackgroundWorker() override { observe(false); }
+  void on_scheduler_entry(bool is_worker) override {
+    if (is_worker && !niced_.exchange(true)) {
+      setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 19);
+    }
+  }
+
+ private:
+  std::atomic<bool> niced_{false};
+};
+
 }  // namespace
 
 int refinement_pixels(const TrackOptions& options, double fps) {
@@ -335,7 +365,7 @@ Track track_video(const Session& session, const TrackOptions& options,
           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   VideoSourceOptions video_options;
   // With two or more jobs, decoding (the one serial stage) has a thread of
-  // its own (ReadAhead) and jobs - 1 workers detect and refine. libav's
+  // its own (ReadAhead) and the arena's threads detect and refine. libav's
   // frame threading costs ~20 % more CPU for its synchronisation, so it is
   // left for machines with cores to spare.
   video_options.decoder_threads = 1 + jobs / 4;
@@ -372,7 +402,12 @@ Track track_video(const Session& session, const TrackOptions& options,
   std::optional<Eigen::Matrix3d> previous;
   double previous_t = 0;
 
-  const int workers = jobs > 1 ? jobs - 1 : 1;
+  // The calling thread and jobs - 1 TBB workers detect and refine; with
+  // the decoding thread that is one thread more than cores, and one worker
+  // runs in the background (BackgroundWorker): decoding, the serial stage,
+  // keeps its core, and that worker takes what decoding leaves idle when it
+  // is ahead (on 2 cores, without it, a core was idle 10-17 % of the run).
+  const int workers = jobs;
   const size_t tokens = static_cast<size_t>(2 * workers + 2);
   // About a second of video read ahead absorbs the frames where the tag is
   // lost and the whole frame is searched (~20x a window's time).
@@ -406,6 +441,7 @@ Track track_video(const Session& session, const TrackOptions& options,
                     solve_candidates(*token, session, refiner.get());
                   }
                   token->frame.image.release();
+                  token->frame.pixels_owner.reset();
                   return token;
                 }) &
             tbb::make_filter<Token*, void>(
@@ -437,6 +473,8 @@ Track track_video(const Session& session, const TrackOptions& options,
   };
   try {
     tbb::task_arena arena(workers);
+    std::optional<BackgroundWorker> background;
+    if (jobs > 1) background.emplace(arena);
     arena.execute(run);
   } catch (const cv::Exception& e) {
     throw InputError(fmt::format("{}: {}", video, e.what()));
