@@ -378,6 +378,12 @@ Track track_video(const Session& session, const TrackOptions& options,
                     video, source.width(), source.height(), m.camera,
                     session.camera.width, session.camera.height));
   }
+  // About a second of video read ahead absorbs the frames where the tag is
+  // lost and the whole frame is searched (~20x a window's time). Decoding
+  // starts before the per-pixel rays of the refiner are computed.
+  constexpr size_t kReadAhead = 32;
+  std::optional<ReadAhead> reader;
+  if (jobs > 1) reader.emplace(source, kReadAhead);
   std::unique_ptr<DetectionStage> detection;
   std::unique_ptr<PhotometricRefiner> refiner;
   try {
@@ -409,11 +415,6 @@ Track track_video(const Session& session, const TrackOptions& options,
   // is ahead (on 2 cores, without it, a core was idle 10-17 % of the run).
   const int workers = jobs;
   const size_t tokens = static_cast<size_t>(2 * workers + 2);
-  // About a second of video read ahead absorbs the frames where the tag is
-  // lost and the whole frame is searched (~20x a window's time).
-  constexpr size_t kReadAhead = 32;
-  std::optional<ReadAhead> reader;
-  if (jobs > 1) reader.emplace(source, kReadAhead);
   auto run = [&] {
     tbb::parallel_pipeline(
         tokens,
