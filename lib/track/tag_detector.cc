@@ -19,6 +19,7 @@ TagDetector::TagDetector(const std::string& family,
   detector_->quad_sigma = 0;
   detector_->refine_edges = 1;
   detector_->decode_sharpening = 0.25;
+  detector_->qtp.min_white_black_diff = options.min_white_black_diff;
   detector_->nthreads = 1;  // parallelism is over frames, not inside one
 }
 

@@ -25,6 +25,11 @@ struct TagDetection {
 struct TagDetectorOptions {
   double quad_decimate = 2.0;  // corners are refined at full resolution
   int max_hamming = 1;         // fewer false ids than libapriltag's 2
+  // Least grey-level range of a pixel's neighbourhood for it to be
+  // thresholded. libapriltag's 5 turns the sensor noise in uniform cells
+  // (a range of 10-15 levels over a neighbourhood) into speckle that a
+  // third of the detection time went to; a tag's edges span ~100 levels.
+  int min_white_black_diff = 15;
 };
 
 // libapriltag detector for one family. Not thread-safe: one per thread.

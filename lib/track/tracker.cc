@@ -125,17 +125,19 @@ class DetectionStage {
     std::optional<TagDetection> found;
     if (options_.use_roi && recent) {
       // The hand moves the tag a few pixels per frame, smoothly: the window
-      // follows the last motion (a window of 0.6 tag sizes either side was
-      // 40 % of the detection time), and a lost window falls back to the
-      // full frame. A big tag is found as well at a coarser decimation (its
-      // corners are refined at full resolution); coarser than side / 60
-      // found half-occluded tags with corners 5-15 px off.
+      // follows the last motion, and a lost window falls back to the full
+      // frame. Its margin holds the white quiet zone (side / 8) and the
+      // prediction error; 0.25 sides instead of 0.15 cost 35 % more
+      // detection time (0.6 sides: 40 % of it). A big tag is found as well at a
+      // coarser decimation (its corners are refined at full resolution);
+      // coarser than side / 60 found half-occluded tags with corners 5-15 px
+      // off.
       const double side = side_px(last_corners_);
       const cv::Point2d motion =
           have_motion_ ? centroid(last_corners_) - centroid(previous_corners_)
                        : cv::Point2d(0, 0);
       const double margin =
-          std::max(24.0, 0.25 * side) + 0.5 * cv::norm(motion);
+          std::max(24.0, 0.15 * side) + 0.5 * cv::norm(motion);
       const double decimate = std::clamp(std::floor(side / 60), 2.0, 4.0);
       double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
       for (const cv::Point2d& corner : last_corners_) {
