@@ -151,10 +151,22 @@ class DetectionStage {
                                    static_cast<int>(y1 + margin) + 1));
       found = select(detector_.detect(image, roi, decimate), index);
     }
-    if (!found) found = select(detector_.detect(image), index);
+    if (!found) {
+      // A tag lost under a finger comes back at about the size it had: within
+      // a second it is searched for at its window's decimation (the whole
+      // frame at 3 takes about 45 % of the time at 2, as windows did).
+      double decimate = 0;  // the detector's own
+      if (options_.use_roi && have_last_ &&
+          token.frame.t - last_detection_t_ < 1.0) {
+        decimate =
+            std::clamp(std::floor(side_px(last_corners_) / 60), 2.0, 4.0);
+      }
+      found = select(detector_.detect(image, {}, decimate), index);
+    }
     if (found) {
       token.detected = true;
       token.detection = *found;
+      last_detection_t_ = token.frame.t;
       have_motion_ = recent;
       previous_corners_ = last_corners_;
       have_last_ = true;
@@ -242,6 +254,7 @@ class DetectionStage {
   double last_pose_t_ = 0;
   bool have_last_ = false;
   long last_frame_ = 0;
+  double last_detection_t_ = 0;
   std::array<cv::Point2d, 4> last_corners_;
   bool have_motion_ = false;  // previous_corners_ from the frame before
   std::array<cv::Point2d, 4> previous_corners_;
