@@ -332,6 +332,36 @@ TEST(Track, WindowSearchEqualsFullFrameDetection) {
   EXPECT_LE(worst, 0.05);
 }
 
+// Decoding ahead, windows, and a background worker change when each frame
+// is worked on, never what comes of it: one thread and three give the same
+// track, bit for bit.
+TEST(Track, SameTrackWhateverTheThreads) {
+  const auto dir = test::generated_session(
+      "track-roi",
+      "hybrid-direction --pushes 2 --duration-scale 0.3 --fps 10 --seed 24 "
+      "--distortion on");
+  const Session session = open_session(dir.string());
+  TrackOptions one;
+  one.jobs = 1;
+  TrackOptions three = one;
+  three.jobs = 3;
+  const Track a = track_video(session, one);
+  const Track b = track_video(session, three);
+  ASSERT_EQ(a.frames.size(), b.frames.size());
+  int detected = 0;
+  for (size_t i = 0; i < a.frames.size(); ++i) {
+    ASSERT_EQ(a.frames[i].detected, b.frames[i].detected) << "frame " << i;
+    if (!a.frames[i].detected) continue;
+    ++detected;
+    EXPECT_TRUE(a.frames[i].rotation == b.frames[i].rotation) << "frame " << i;
+    EXPECT_TRUE(a.frames[i].position_m == b.frames[i].position_m)
+        << "frame " << i;
+    EXPECT_EQ(a.frames[i].reproj_px, b.frames[i].reproj_px) << "frame " << i;
+  }
+  EXPECT_GT(detected, 100);
+  EXPECT_EQ(a.rejected, b.rejected);
+}
+
 TEST(Track, TagNeverSeenNamesIdSoughtAndIdsSeen) {
   const auto made = test::generated_session(
       "track-wrong-id",
