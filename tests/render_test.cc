@@ -96,7 +96,7 @@ class Detector {
   }
 
  private:
-  AprilTagFamily family_;
+  TagFamily family_;
   apriltag_detector_t* td_;
 };
 

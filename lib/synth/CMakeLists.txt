@@ -11,5 +11,5 @@ add_library(pushlab_synth
   truth_features.cc
 )
 target_link_libraries(pushlab_synth
-  PUBLIC pushlab_io Eigen3::Eigen opencv_core opencv_imgproc
+  PUBLIC pushlab_io pushlab_track Eigen3::Eigen opencv_core opencv_imgproc
   PRIVATE PkgConfig::APRILTAG PkgConfig::LIBAV opencv_calib3d opencv_videoio TBB::tbb spdlog::spdlog)

@@ -4,38 +4,14 @@
 #include <string>
 #include <vector>
 
-// libapriltag's family type, kept opaque so users of this header need not
-// include apriltag.h.
-struct apriltag_family;
+#include "track/tag_family.h"  // TagFamily, tag_family_names
 
 namespace pushlab {
 
-// Owns one libapriltag family instance (tag36h11_create() ...), e.g. to add to
-// a detector. Not copyable: libapriltag keeps decoder state in it.
-class AprilTagFamily {
- public:
-  // Throws std::invalid_argument for a family libapriltag does not have.
-  explicit AprilTagFamily(const std::string& name);
-  ~AprilTagFamily();
-  AprilTagFamily(const AprilTagFamily&) = delete;
-  AprilTagFamily& operator=(const AprilTagFamily&) = delete;
-
-  apriltag_family* get() const { return family_; }
-  const std::string& name() const { return name_; }
-  int code_count() const;
-
- private:
-  std::string name_;
-  apriltag_family* family_ = nullptr;
-  void (*destroy_)(apriltag_family*) = nullptr;
-};
-
-// Every family name libapriltag 3.3 knows.
-std::vector<std::string> tag_family_names();
-
-// The bit image of one tag, exactly as libapriltag's apriltag_to_image draws
-// it (row index = tag-frame y, column index = tag-frame x), plus which cells
-// are undefined (the corners of the circle families: show what is behind).
+// The bit image of one tag as the renderer paints it: the tracker's
+// TagTemplate, i.e. libapriltag's apriltag_to_image drawing (row index =
+// tag-frame y, column index = tag-frame x), with the cells it leaves
+// undefined (the corners of the circle families: show what is behind).
 //
 // Geometry: the quad libapriltag detects (and whose edge is the tag size of
 // estimate_tag_pose, i.e. `size_m` in session.yaml) spans `width_at_border`

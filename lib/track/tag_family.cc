@@ -65,6 +65,12 @@ TagFamily::~TagFamily() {
 
 int TagFamily::code_count() const { return static_cast<int>(family_->ncodes); }
 
+std::vector<std::string> tag_family_names() {
+  std::vector<std::string> names;
+  for (const FamilyEntry& entry : kFamilies) names.emplace_back(entry.name);
+  return names;
+}
+
 TagTemplate make_tag_template(const TagFamily& family, int id) {
   apriltag_family_t* f = family.get();
   if (id < 0 || id >= static_cast<int>(f->ncodes)) {
@@ -76,6 +82,7 @@ TagTemplate make_tag_template(const TagFamily& family, int id) {
   tmpl.total_width = f->total_width;
   tmpl.width_at_border = f->width_at_border;
   tmpl.border_start = (f->total_width - f->width_at_border) / 2;
+  tmpl.reversed_border = f->reversed_border;
   const int n = tmpl.total_width;
 
   // libapriltag's own drawing: bit order and orientation are by construction
@@ -91,7 +98,9 @@ TagTemplate make_tag_template(const TagFamily& family, int id) {
   std::free(im);
 
   // apriltag_to_image leaves undefined cells black: only the data bits and
-  // the two rings of the quad edge are known.
+  // the two rings of the quad edge are known (classic: the black ring is the
+  // quad's outer ring, the white one just outside; reversed: the other way
+  // round). The rest (the circle families' corners) is transparent.
   cv::Mat1b defined(n, n, uint8_t{0});
   const int b = tmpl.border_start;
   for (uint32_t i = 0; i < f->nbits; ++i) {

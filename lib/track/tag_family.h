@@ -31,6 +31,9 @@ class TagFamily {
   void (*destroy_)(apriltag_family*) = nullptr;
 };
 
+// Every family name libapriltag 3.3 knows.
+std::vector<std::string> tag_family_names();
+
 // The known image of one tag in its own frame, for photometric alignment.
 // cells(row, col): 0 black, 1 white, -1 undefined (circle family corners);
 // row = tag-frame y, col = tag-frame x (libapriltag's apriltag_to_image). The
@@ -40,6 +43,7 @@ struct TagTemplate {
   int total_width = 0;
   int width_at_border = 0;
   int border_start = 0;
+  bool reversed_border = false;  // white inside the black/white quad edge
   cv::Mat1s cells;
 
   // Cell edge in metres for a detected quad of edge size_m.
