@@ -5,7 +5,6 @@
 #include <sys/syscall.h>
 #include <tbb/parallel_pipeline.h>
 #include <tbb/task_arena.h>
-#include <tbb/task_scheduler_observer.h>
 #include <unistd.h>
 
 #include <Eigen/Geometry>
@@ -127,11 +126,10 @@ class DetectionStage {
       // The hand moves the tag a few pixels per frame, smoothly: the window
       // follows the last motion, and a lost window falls back to the full
       // frame. Its margin holds the white quiet zone (side / 8) and the
-      // prediction error; 0.25 sides instead of 0.15 cost 35 % more
-      // detection time (0.6 sides: 40 % of it). A big tag is found as well at a
-      // coarser decimation (its corners are refined at full resolution);
-      // coarser than side / 60 found half-occluded tags with corners 5-15 px
-      // off.
+      // prediction error; a margin of 0.25 sides took 40 % longer than 0.15.
+      // A big tag is found as well at a coarser decimation (its corners are
+      // refined at full resolution); coarser than side / 60 found
+      // half-occluded tags with corners 5-15 px off.
       const double side = side_px(last_corners_);
       const cv::Point2d motion =
           have_motion_ ? centroid(last_corners_) - centroid(previous_corners_)
@@ -331,28 +329,23 @@ TrackedFrame to_frame(const Frame& f, const Token& token, const Candidate& c,
   return out;
 }
 
-// One of the arena's TBB workers runs at the lowest priority (nice 19,
+// One TBB worker of the process runs at the lowest priority (nice 19,
 // which it keeps: an unprivileged thread cannot raise it again; extract has
 // no later parallel stage). The arena has one thread more than there are
 // cores besides decoding: the background one takes up what the decoding
 // thread leaves idle when it is ahead, and never slows it (a third thread
-// of equal weight on 2 cores would take a third of its core).
-class BackgroundWorker : public tbb::task_scheduler_observer {
- public:
-  explicit BackgroundWorker(tbb::task_arena& arena)
-      : tbb::task_scheduler_observer(arena) {
-    observe(true);
+// of equal weight on 2 cores would take a third of its core). Called by
+// the refinement stage: the first worker other than the caller to get
+// there is chosen. (A tbb::task_scheduler_observer did this at arena entry,
+// but oneTBB can keep its proxy referenced past the observer: a leak.)
+void run_in_background_once(std::thread::id caller) {
+  static std::atomic<bool> chosen{false};
+  if (chosen.load(std::memory_order_relaxed) ||
+      std::this_thread::get_id() == caller || chosen.exchange(true)) {
+    return;
   }
-  ~BackgroundWorker() override { observe(false); }
-  void on_scheduler_entry(bool is_worker) override {
-    if (is_worker && !niced_.exchange(true)) {
-      setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 19);
-    }
-  }
-
- private:
-  std::atomic<bool> niced_{false};
-};
+  setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 19);
+}
 
 }  // namespace
 
@@ -425,11 +418,12 @@ Track track_video(const Session& session, const TrackOptions& options,
 
   // The calling thread and jobs - 1 TBB workers detect and refine; with
   // the decoding thread that is one thread more than cores, and one worker
-  // runs in the background (BackgroundWorker): decoding, the serial stage,
-  // keeps its core, and that worker takes what decoding leaves idle when it
-  // is ahead (on 2 cores, without it, a core was idle 10-17 % of the run).
+  // runs in the background (run_in_background_once): decoding, the serial
+  // stage, keeps its core, and that worker takes what decoding leaves idle when
+  // it is ahead (on 2 cores, without it, a core was idle 10-17 % of the run).
   const int workers = jobs;
   const size_t tokens = static_cast<size_t>(2 * workers + 2);
+  const std::thread::id caller = std::this_thread::get_id();
   auto run = [&] {
     tbb::parallel_pipeline(
         tokens,
@@ -453,6 +447,7 @@ Track track_video(const Session& session, const TrackOptions& options,
             tbb::make_filter<Token*, Token*>(
                 tbb::filter_mode::parallel,
                 [&](Token* token) {
+                  if (jobs > 1) run_in_background_once(caller);
                   if (token->detected) {
                     solve_candidates(*token, session, refiner.get());
                   }
@@ -489,8 +484,6 @@ Track track_video(const Session& session, const TrackOptions& options,
   };
   try {
     tbb::task_arena arena(workers);
-    std::optional<BackgroundWorker> background;
-    if (jobs > 1) background.emplace(arena);
     arena.execute(run);
   } catch (const cv::Exception& e) {
     throw InputError(fmt::format("{}: {}", video, e.what()));
