@@ -299,11 +299,17 @@ TEST(Track, AccuracyAgainstTruth) {
 }
 
 // Window search and the number of threads are speed choices only.
-TEST(Track, WindowSearchEqualsFullFrameDetection) {
-  const auto dir = test::generated_session(
+// A short 10 fps session with lens distortion, shared by the tests that
+// compare one way of tracking with another.
+std::filesystem::path roi_session() {
+  return test::generated_session(
       "track-roi",
       "hybrid-direction --pushes 2 --duration-scale 0.3 --fps 10 --seed 24 "
       "--distortion on");
+}
+
+TEST(Track, WindowSearchEqualsFullFrameDetection) {
+  const auto dir = roi_session();
   const Session session = open_session(dir.string());
   TrackOptions roi;
   roi.jobs = 2;
@@ -336,10 +342,7 @@ TEST(Track, WindowSearchEqualsFullFrameDetection) {
 // is worked on, never what comes of it: one thread and three give the same
 // track, bit for bit.
 TEST(Track, SameTrackWhateverTheThreads) {
-  const auto dir = test::generated_session(
-      "track-roi",
-      "hybrid-direction --pushes 2 --duration-scale 0.3 --fps 10 --seed 24 "
-      "--distortion on");
+  const auto dir = roi_session();
   const Session session = open_session(dir.string());
   TrackOptions one;
   one.jobs = 1;
