@@ -23,6 +23,17 @@ if(PUSHLAB_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# cli/ and tests/ are glue (options, tables, JSON, assertions) whose compile
+# time, not run time, counts: -O3 doubles it against -O2, and under the
+# sanitizers -O3 triples it against -Og. lib/, where the time of a run goes,
+# keeps -O3 (-O2 under the sanitizers, a third less compile time).
+if(PUSHLAB_SANITIZE)
+  add_compile_options(-O2)
+  set(PUSHLAB_GLUE_OPTIMIZATION -Og)
+else()
+  set(PUSHLAB_GLUE_OPTIMIZATION -O2)
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d)
 find_package(yaml-cpp REQUIRED)

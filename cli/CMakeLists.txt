@@ -1,3 +1,6 @@
+# Glue code: see PUSHLAB_GLUE_OPTIMIZATION in the top CMakeLists.txt.
+add_compile_options(${PUSHLAB_GLUE_OPTIMIZATION})
+
 add_executable(pushlab
   main.cc
   batch_command.cc

@@ -1,3 +1,6 @@
+# Glue code: see PUSHLAB_GLUE_OPTIMIZATION in the top CMakeLists.txt.
+add_compile_options(${PUSHLAB_GLUE_OPTIMIZATION})
+
 include(GoogleTest)
 
 # One test executable per area; each test names the contract it checks.
