@@ -14,7 +14,6 @@
 #include <stdexcept>
 #include <vector>
 
-#include "synth/tag_pattern.h"
 #include "synth/tag_renderer.h"
 
 namespace pushlab {
@@ -150,41 +149,43 @@ double rotation_angle_deg(const cv::Matx33d& a, const cv::Matx33d& b) {
   return cv::norm(rv) * 180 / CV_PI;
 }
 
-TEST(TagPattern, MatchesLibapriltagGeometryForEveryFamily) {
-  const TagPattern p = make_tag_pattern("tag36h11", 0);
+// The template the renderer paints and the refinement aligns.
+TEST(TagTemplate, MatchesLibapriltagGeometryForEveryFamily) {
+  const TagTemplate p = make_tag_template(TagFamily("tag36h11"), 0);
   ASSERT_EQ(p.total_width, 10);
   ASSERT_EQ(p.width_at_border, 8);
   ASSERT_EQ(p.border_start, 1);
   EXPECT_DOUBLE_EQ(p.cell_size(0.04), 0.005);
   for (int i = 0; i < 10; ++i) {
     // White outer ring, black 8x8 border ring inside it.
-    EXPECT_EQ(p.cells(0, i), TagPattern::kWhite);
-    EXPECT_EQ(p.cells(9, i), TagPattern::kWhite);
-    EXPECT_EQ(p.cells(i, 0), TagPattern::kWhite);
+    EXPECT_EQ(p.cells(0, i), 1);
+    EXPECT_EQ(p.cells(9, i), 1);
+    EXPECT_EQ(p.cells(i, 0), 1);
     if (i >= 1 && i <= 8) {
-      EXPECT_EQ(p.cells(1, i), TagPattern::kBlack);
-      EXPECT_EQ(p.cells(8, i), TagPattern::kBlack);
-      EXPECT_EQ(p.cells(i, 8), TagPattern::kBlack);
+      EXPECT_EQ(p.cells(1, i), 0);
+      EXPECT_EQ(p.cells(8, i), 0);
+      EXPECT_EQ(p.cells(i, 8), 0);
     }
   }
   for (const std::string& name : tag_family_names()) {
-    const TagPattern q = make_tag_pattern(name, 1);
-    EXPECT_EQ(q.family, name);
+    const TagFamily family(name);
+    const TagTemplate q = make_tag_template(family, 1);
+    EXPECT_EQ(family.name(), name);
     EXPECT_EQ(q.cells.rows, q.total_width) << name;
     EXPECT_EQ(q.border_start * 2 + q.width_at_border, q.total_width) << name;
     // Only the circle families have transparent cells.
-    const bool has_undefined =
-        cv::countNonZero(q.cells == TagPattern::kUndefined) > 0;
+    const bool has_undefined = cv::countNonZero(q.cells == -1) > 0;
     EXPECT_EQ(has_undefined,
               name.rfind("tagCircle", 0) == 0 || name == "tagCustom48h12")
         << name;
   }
   EXPECT_EQ(tag_family_names().size(), 9u);
-  EXPECT_THROW(make_tag_pattern("tag36h12", 0), std::invalid_argument);
-  EXPECT_THROW(make_tag_pattern("tag36h11", 587), std::invalid_argument);
-  EXPECT_THROW(make_tag_pattern("tag36h11", -1), std::invalid_argument);
+  EXPECT_THROW(TagFamily("tag36h12"), std::invalid_argument);
+  const TagFamily tag36h11("tag36h11");
+  EXPECT_THROW(make_tag_template(tag36h11, 587), std::invalid_argument);
+  EXPECT_THROW(make_tag_template(tag36h11, -1), std::invalid_argument);
   try {
-    make_tag_pattern("DICT_APRILTAG_36h11", 0);
+    TagFamily unknown("DICT_APRILTAG_36h11");
     FAIL() << "no exception";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("DICT_APRILTAG_36h11"),

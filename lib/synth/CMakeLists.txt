@@ -5,7 +5,6 @@ add_library(pushlab_synth
   protocol.cc
   session_generator.cc
   table_only.cc
-  tag_pattern.cc
   tag_renderer.cc
   timeline.cc
   truth_features.cc

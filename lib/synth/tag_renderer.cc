@@ -56,8 +56,8 @@ class ValueNoise {
 // One plane of the scene: a tag with its surround (the object face, or the
 // paper a distractor is printed on).
 struct Layer {
-  cv::Matx33d hinv;  // normalised ray (x, y, 1) -> (a, b, 1) / depth
-  TagPattern pattern;
+  cv::Matx33d hinv;        // normalised ray (x, y, 1) -> (a, b, 1) / depth
+  TagTemplate pattern;     // the tracker's, so both see one tag
   double inv_cell = 1;     // cells per metre
   double cell_origin = 0;  // cell coordinate of the tag centre
   double surround_x0 = 0, surround_x1 = 0, surround_y0 = 0, surround_y1 = 0;
@@ -74,12 +74,12 @@ constexpr int kCodeShift = 20;
 
 // Region of the layer at plane point (a, b): kMiss, kSurround or cell + 1.
 inline int layer_region(const Layer& layer, double a, double b) {
-  const TagPattern& p = layer.pattern;
+  const TagTemplate& p = layer.pattern;
   const double u = a * layer.inv_cell + layer.cell_origin;
   const double v = b * layer.inv_cell + layer.cell_origin;
   if (u >= 0 && v >= 0 && u < p.total_width && v < p.total_width) {
     const int c = static_cast<int>(u), r = static_cast<int>(v);
-    if (p.cells(r, c) != TagPattern::kUndefined) {
+    if (p.cells(r, c) >= 0) {  // not a circle family's corner
       return r * p.total_width + c + 1;
     }
   }
@@ -110,9 +110,9 @@ inline float region_albedo(const SceneContext& ctx, const Layer& layer,
                                   b * layer.inv_texture_scale));
   }
   const int cell = region - 1;
-  const uint8_t value = layer.pattern.cells(cell / layer.pattern.total_width,
+  const int16_t value = layer.pattern.cells(cell / layer.pattern.total_width,
                                             cell % layer.pattern.total_width);
-  return value == TagPattern::kWhite ? ctx.tag_white : ctx.tag_black;
+  return value > 0 ? ctx.tag_white : ctx.tag_black;
 }
 
 inline float background_albedo(const SceneContext& ctx, double u, double v) {
@@ -243,7 +243,7 @@ cv::Mat1f TagRenderer::render_albedo(const TagScene& scene, cv::Mat1f* tag_mask,
 
   auto add_layer = [&](const TagPlacement& tag, bool object) {
     Layer layer;
-    layer.pattern = make_tag_pattern(tag.family, tag.id);
+    layer.pattern = make_tag_template(TagFamily(tag.family), tag.id);
     const double cell = layer.pattern.cell_size(tag.size_m);
     layer.inv_cell = 1 / cell;
     layer.cell_origin =
@@ -336,8 +336,8 @@ cv::Mat1f TagRenderer::render_albedo(const TagScene& scene, cv::Mat1f* tag_mask,
     // Object plane through the camera centre: nothing of it is visible. Keep
     // an empty layer so layers[0] stays the object.
     Layer layer;
-    layer.pattern =
-        make_tag_pattern(scene.object_tag.family, scene.object_tag.id);
+    layer.pattern = make_tag_template(TagFamily(scene.object_tag.family),
+                                      scene.object_tag.id);
     layer.hinv = cv::Matx33d::zeros();
     ctx.layers.push_back(std::move(layer));
   }

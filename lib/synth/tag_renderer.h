@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "io/camera_model.h"
-#include "synth/tag_pattern.h"
+#include "track/tag_family.h"
 
 namespace pushlab {
 

@@ -38,7 +38,9 @@ std::vector<std::string> tag_family_names();
 // cells(row, col): 0 black, 1 white, -1 undefined (circle family corners);
 // row = tag-frame y, col = tag-frame x (libapriltag's apriltag_to_image). The
 // detected quad (edge = tag size) spans cells [border_start, border_start +
-// width_at_border) on both axes.
+// width_at_border) on both axes: for tag36h11 the 8x8 black square inside
+// the 10x10 image whose outer ring is white. The renderer of synth paints
+// this same template.
 struct TagTemplate {
   int total_width = 0;
   int width_at_border = 0;
