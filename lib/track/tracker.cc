@@ -288,8 +288,6 @@ void solve_candidates(Token& token, const Session& session,
         corner_rms(camera, c.pose, token.detection.corners, size);
     token.candidates.push_back(c);
   }
-  token.frame.image.release();  // only poses travel further
-  token.frame.pixels_owner.reset();
 }
 
 // Index of the candidate to keep, given the previous kept rotation.
@@ -451,6 +449,8 @@ Track track_video(const Session& session, const TrackOptions& options,
                   if (token->detected) {
                     solve_candidates(*token, session, refiner.get());
                   }
+                  // Only poses travel further: the frame's buffer goes
+                  // back to the decoder.
                   token->frame.image.release();
                   token->frame.pixels_owner.reset();
                   return token;
