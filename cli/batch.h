@@ -1,6 +1,6 @@
 #pragma once
 
-// Shared by the files of `pushlab batch` and `pushlab merge` (cli.md): the
+// Shared by the files of `pushlab batch` and `pushlab merge` (docs/cli.md): the
 // sessions of an archive, how one is run, and the report made of them.
 
 #include <filesystem>

@@ -1,6 +1,6 @@
 // pushlab batch DIR... -o REPORT: every session of an archive through
 // extract and the analyses its experiment calls for, into one report
-// (cli.md "pushlab batch"). Sessions run in parallel as child pushlabs; a
+// (docs/cli.md "pushlab batch"). Sessions run in parallel as child pushlabs; a
 // failing session is reported and skipped, the exit code is then 1.
 
 #include <fmt/format.h>

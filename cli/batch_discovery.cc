@@ -1,5 +1,5 @@
 // Finding the sessions of an archive, naming them, and sharing them out
-// between the jobs of an array (cli.md "pushlab batch").
+// between the jobs of an array (docs/cli.md "pushlab batch").
 
 #include <fmt/format.h>
 

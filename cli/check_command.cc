@@ -1,6 +1,6 @@
 // pushlab check SESSION_OR_OUT [--session SESSION]: compares extracted
 // features with a generated session's truth/ and prints error statistics;
-// exit 1 when a tolerance is exceeded (cli.md).
+// exit 1 when a tolerance is exceeded (docs/cli.md).
 //
 // Which files: SESSION_OR_OUT is either an extract output directory (it has
 // pushes.csv; its session is --session, else the "session" option recorded

@@ -7,7 +7,7 @@
 
 namespace pushlab {
 
-// Options every subcommand shares (cli.md).
+// Options every subcommand shares (docs/cli.md).
 struct CommonOptions {
   int jobs = 0;  // 0: all cores
   bool quiet = false;

@@ -1,6 +1,6 @@
 // pushlab extract SESSION -o OUT: re-tracks the tag, computes the per-push
-// features of methods.md section 1 and writes track.csv, pushes.csv, the
-// figures and provenance.json (cli.md).
+// features of docs/methods.md section 1 and writes track.csv, pushes.csv, the
+// figures and provenance.json (docs/cli.md).
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>

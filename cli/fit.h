@@ -1,6 +1,6 @@
 #pragma once
 
-// Shared by the files of `pushlab fit` (cli.md): one fitted law as the
+// Shared by the files of `pushlab fit` (docs/cli.md): one fitted law as the
 // outputs and figures see it.
 
 #include <optional>
@@ -13,7 +13,7 @@
 
 namespace pushlab {
 
-// A derived quantity of a fit (methods.md 3): best alpha = phi, contact
+// A derived quantity of a fit (docs/methods.md 3): best alpha = phi, contact
 // distance P_l / A. ci_high is none when unbounded.
 struct DerivedQuantity {
   std::string name, unit, equation;

@@ -1,5 +1,5 @@
 // pushlab fit PUSHES.csv -o OUT: the laws of chapters 3 and 4 with their
-// uncertainty (cli.md "pushlab fit", methods.md sections 3 and 5): the
+// uncertainty (docs/cli.md "pushlab fit", docs/methods.md sections 3 and 5): the
 // distance laws, the direction law (with --model beside the hybrid model's
 // prediction), the stiffness law, the haptic map Tr_H and the manipulation
 // comparison of Table 4.2 (with --compare, a second manipulation's table).
@@ -230,7 +230,7 @@ FitResult direction_law(const PushTable& t, FitLoss loss, bool offset,
         "the amplitude's 95 % interval includes 0: the phase (best alpha) "
         "is not identified by these pushes");
   }
-  // Derived (methods.md 3): the best push angle alpha = phi, and the
+  // Derived (docs/methods.md 3): the best push angle alpha = phi, and the
   // contact distance |b2 - b1| = P_l / A (A in rad); its interval maps A's
   // (the map is monotone), unbounded above when A's reaches 0.
   const FitParameter& a = r.fit.params[0];
@@ -297,7 +297,7 @@ FitResult haptic_map(const PushTable& t) {
   return r;
 }
 
-// The comparison law (Table 4.2, methods.md 5) of one manipulation table:
+// The comparison law (Table 4.2, docs/methods.md 5) of one manipulation table:
 // per sequence the push of the largest |delta| and trans_mm there, their
 // mean over sequences with a t interval. y names the manipulation (its
 // session), x the columns read.

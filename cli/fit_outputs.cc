@@ -1,4 +1,4 @@
-// The CSV and JSON files of `pushlab fit` (cli.md).
+// The CSV and JSON files of `pushlab fit` (docs/cli.md).
 
 #include <fmt/format.h>
 

@@ -1,6 +1,6 @@
 #pragma once
 
-// Shared by the files of `pushlab learn` (cli.md, methods.md 6).
+// Shared by the files of `pushlab learn` (docs/cli.md, docs/methods.md 6).
 
 #include <string>
 #include <vector>

@@ -2,7 +2,7 @@
 // simulator by episodic REINFORCE (Algorithm 2, Table 5.1) and/or episodic
 // natural actor-critic (Algorithm 3, Table 5.2) with the episode reward of
 // Eq. 5.36 for visual-only (k = [1, 0]) and/or visual-haptic (k = [1, k_H])
-// rewards (methods.md 6), --runs independent runs per combination.
+// rewards (docs/methods.md 6), --runs independent runs per combination.
 //
 // Run i of every combination uses the seed of (--seed, i): the same initial
 // policy and random stream for visual and visual-haptic rewards (a paired

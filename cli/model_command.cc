@@ -1,5 +1,5 @@
 // pushlab model MODEL.yaml [-o OUT]: the analytic calculator of chapter 3
-// (methods.md 4). Prints the predictions of the single support, hybrid
+// (docs/methods.md 4). Prints the predictions of the single support, hybrid
 // support, error-transfer, virtual-frame and enhanced models, each with its
 // equation number; with -o also OUT/model.json and OUT/model.csv.
 

@@ -1,6 +1,6 @@
 #pragma once
 
-// Shared by the files of `pushlab reward-map` (cli.md): what the outputs
+// Shared by the files of `pushlab reward-map` (docs/cli.md): what the outputs
 // and figures of one map need besides the map itself.
 
 #include <string>
@@ -24,10 +24,10 @@ const char* left_out_reason(RewardKind kind);
 const char* reward_symbol(RewardKind kind);
 
 // reward_grid.csv: theta_deg,alpha_deg,n,r_h,r_h_sd,r_v,r_v_sd,r_total,
-// r_total_sd (cli.md), then n_h,n_v,n_total: how many of the cell's n
+// r_total_sd (docs/cli.md), then n_h,n_v,n_total: how many of the cell's n
 // pushes each mean is over.
 std::string reward_grid_csv(const RewardMap& map);
-// best.json: per reward grid / subgrid / local_maxima (cli.md), plus the
+// best.json: per reward grid / subgrid / local_maxima (docs/cli.md), plus the
 // settings and the counts of pushes used and left out.
 std::string best_json(const RewardMap& map, const MapContext& context);
 // sensitivity.csv: one row per pK' member with its best cells and whether

@@ -1,6 +1,6 @@
 // pushlab reward-map PUSHES.csv -o OUT: haptic, visual and combined rewards
-// over the push directions (methods.md section 2), their maxima and
-// sub-grid optimum, the rotation axes and the covariance diagram (cli.md).
+// over the push directions (docs/methods.md section 2), their maxima and
+// sub-grid optimum, the rotation axes and the covariance diagram (docs/cli.md).
 //
 // Several push distances: --distance picks one; without it every distance
 // gets its own map in OUT/distance_<P_l>mm/ (the same file names as a
@@ -306,7 +306,7 @@ std::function<int()> setup_reward_map_command(CLI::App& sub) {
       ->required();
   sub.add_option("-o,--out", a->out, "Output directory")->required();
   sub.add_option("--manipulation", a->manipulation,
-                 "yaw or pitch: the thesis settings (methods.md 2) for "
+                 "yaw or pitch: the thesis settings (docs/methods.md 2) for "
                  "anything not given")
       ->check(CLI::IsMember({"yaw", "pitch"}));
   sub.add_option("--pk-ref", a->pk_ref,

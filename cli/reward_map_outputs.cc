@@ -1,4 +1,4 @@
-// The CSV and JSON files of `pushlab reward-map` (cli.md).
+// The CSV and JSON files of `pushlab reward-map` (docs/cli.md).
 
 #include <fmt/format.h>
 

@@ -1,5 +1,5 @@
 // pushlab simulate train PUSHES.csv -o OUT: the RBFN manipulation simulator
-// of section 5.2 (methods.md 6) -> simulator.json, rbfn_mse.csv, figures.
+// of section 5.2 (docs/methods.md 6) -> simulator.json, rbfn_mse.csv, figures.
 // pushlab simulate eval SIMULATOR.json THETA ALPHA P_L: its four outputs.
 
 #include <fmt/format.h>
@@ -126,7 +126,7 @@ std::function<int()> setup_simulate_command(CLI::App& sub) {
   train
       ->add_option("--manipulation", t->manipulation,
                    "yaw or pitch: the expected axis V_r' of the visual "
-                   "reward (methods.md 2); the density experiment is yaw")
+                   "reward (docs/methods.md 2); the density experiment is yaw")
       ->check(CLI::IsMember({"yaw", "pitch"}));
   train
       ->add_option("--visual-kernels", t->visual_kernels,

@@ -84,7 +84,7 @@ int run_synth(SynthArgs& a) {
 std::function<int()> setup_synth_command(CLI::App& sub) {
   auto a = std::make_shared<SynthArgs>();
   sub.add_option("experiment", a->synth.experiment,
-                 "Experiment type of session-format.md")
+                 "Experiment type of docs/session-format.md")
       ->required()
       ->check(CLI::IsMember(experiment_types()));
   sub.add_option("-o,--out", a->out, "Session directory to write")->required();

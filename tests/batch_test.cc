@@ -245,7 +245,7 @@ TEST(Batch, BrokenSessionIsReportedAndTheOthersCompleteCorrectly) {
               1e-6);
   EXPECT_LT(num(md, "delta_slope_ci_low"), num(md, "delta_slope"));
   EXPECT_GT(num(md, "delta_slope_ci_high"), num(md, "delta_slope"));
-  // The generator's law, delta = 0.61 P_l - 0.36 (methods.md 3).
+  // The generator's law, delta = 0.61 P_l - 0.36 (docs/methods.md 3).
   EXPECT_NEAR(num(md, "delta_slope"), 0.61, 0.61 * 0.1);
 
   const auto& hd = s.rows.at("lab-a__hd");

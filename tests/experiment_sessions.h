@@ -1,5 +1,5 @@
 #pragma once
-// One generated session of every experiment type of session-format.md at
+// One generated session of every experiment type of docs/session-format.md at
 // the thesis geometry (pushlab synth defaults: 640x480, 40 mm tag ~24 cm
 // away), with the forms a lab may record (distortion, AVI, image frames
 // with irregular times, ROS layouts), made once and shared by the

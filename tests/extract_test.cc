@@ -1,4 +1,4 @@
-// pushlab extract and pushlab check (cli.md): outputs, provenance, exit
+// pushlab extract and pushlab check (docs/cli.md): outputs, provenance, exit
 // codes, and check's verdict on faithful and corrupted extractions.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// lib/features: the visual features of methods.md section 1 on hand-made
+// lib/features: the visual features of docs/methods.md section 1 on hand-made
 // tracks (closed forms), then every feature of generated sessions against
 // the generator's independent truth/pushes.csv.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// pushlab fit (issue 5, cli.md): the laws recovered from generated tables,
+// pushlab fit (issue 5, docs/cli.md): the laws recovered from generated tables,
 // the output files and their names, degenerate tables as exit-2 errors,
 // missing cells left out and counted, deterministic bytes.
 

@@ -1,5 +1,5 @@
 // lib/haptic: the PDC value at an instant, the baseline and pk1..pk4
-// (methods.md section 1, "Haptic signal" and "pk features"), by hand.
+// (docs/methods.md section 1, "Haptic signal" and "pk features"), by hand.
 #include <gtest/gtest.h>
 
 #include "haptic/haptic_features.h"

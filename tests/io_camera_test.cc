@@ -1,4 +1,4 @@
-// camera.yaml in both forms (session-format.md, "camera.yaml").
+// camera.yaml in both forms (docs/session-format.md, "camera.yaml").
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// session.yaml reader and writer (session-format.md, "session.yaml").
+// session.yaml reader and writer (docs/session-format.md, "session.yaml").
 
 #include <gtest/gtest.h>
 

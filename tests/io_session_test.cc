@@ -1,6 +1,6 @@
 // Whole sessions through the real binary: `pushlab info` accepts a valid
 // session and exits 2 naming file, line or key and what was expected for
-// each malformed one (cli.md, session-format.md).
+// each malformed one (docs/cli.md, docs/session-format.md).
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// lib/learn and `pushlab simulate` / `pushlab learn` (issue 7, methods.md 6).
+// lib/learn and `pushlab simulate` / `pushlab learn` (issue 7, docs/methods.md 6).
 
 #include <gtest/gtest.h>
 

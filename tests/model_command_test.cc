@@ -1,4 +1,4 @@
-// pushlab model (issue 5, methods.md 4): every equation's value computed
+// pushlab model (issue 5, docs/methods.md 4): every equation's value computed
 // here by hand from the thesis's printed formula, bad model files as exit-2
 // errors naming the file and key, undefined quantities left empty.
 

@@ -1,4 +1,4 @@
-// pushlab reward-map (cli.md, issue 4): rewards of a hand-made table against
+// pushlab reward-map (docs/cli.md, issue 4): rewards of a hand-made table against
 // values worked out by hand, missing features left out and counted, exit 2
 // for bad input, deterministic bytes, one map per distance, and on
 // generated sessions (table-only and one extracted) the best combined cell
@@ -260,7 +260,7 @@ TEST(RewardMap, OneMapPerDistanceUnlessOneIsPicked) {
   EXPECT_GE(read_csv((dir / "all" / "correlation.csv").string())
                 .column("distance_mm"),
             0);
-  // --distance: exactly the single-map names of cli.md.
+  // --distance: exactly the single-map names of docs/cli.md.
   const auto one = reward_map(dir / "pushes.csv", dir / "one",
                               std::string(kHandOptions) + " --distance 8");
   ASSERT_EQ(one.exit_code, 0) << one.output;
@@ -271,7 +271,7 @@ TEST(RewardMap, OneMapPerDistanceUnlessOneIsPicked) {
 
 // ---- generated sessions -------------------------------------------------
 
-// R_total of methods.md section 2 with the thesis settings, written out
+// R_total of docs/methods.md section 2 with the thesis settings, written out
 // here independently of lib/rewards.
 double true_total(const std::string& manipulation, double pk1, double pk2,
                   double pk4, const Eigen::Vector3d& vr) {

@@ -1,5 +1,5 @@
 // lib/rewards, lib/stats and the display surface of lib/report on cases
-// worked out by hand: the rewards of methods.md section 2, grid maxima, the
+// worked out by hand: the rewards of docs/methods.md section 2, grid maxima, the
 // sub-grid quadratic fit, Pearson r and covariance.
 #include <gtest/gtest.h>
 

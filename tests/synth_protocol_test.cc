@@ -1,5 +1,5 @@
 // The generator follows the thesis: protocols of chapter 4 / section 5.2.2
-// and the laws of methods.md sections 2-3, checked against closed forms.
+// and the laws of docs/methods.md sections 2-3, checked against closed forms.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -83,7 +83,7 @@ TEST(Laws, DirectionLawOfSection461) {
   }
 }
 
-// The rewards of methods.md section 2, computed here from the law values.
+// The rewards of docs/methods.md section 2, computed here from the law values.
 double haptic_reward(const LawValues& v, std::array<double, 3> ref,
                      std::array<double, 3> w) {
   const double a = (v.pk1 - ref[0]) / w[0], b = (v.pk2 - ref[1]) / w[1],

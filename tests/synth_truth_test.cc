@@ -1,4 +1,4 @@
-// truth/pushes.csv holds the features of methods.md section 1 computed from
+// truth/pushes.csv holds the features of docs/methods.md section 1 computed from
 // the noise-free signals. With --noise 0 the session's own biotac.csv and
 // truth/poses.csv are those signals: this test recomputes every feature from
 // them with its own code and compares.

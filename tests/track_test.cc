@@ -123,7 +123,7 @@ FrameErrors frame_errors(const Track& track, const Truth& truth) {
   return e;
 }
 
-// methods.md §1: reference = rotation average over [-0.5, 0] s, V_r = v(t*)
+// docs/methods.md §1: reference = rotation average over [-0.5, 0] s, V_r = v(t*)
 // with t* the largest precision-weighted rotation in the window.
 struct PushVisual {
   bool ok = false;

@@ -10,7 +10,7 @@
 
 namespace pushlab {
 
-// One finger's PDC on the session clock (methods.md section 1, "Haptic
+// One finger's PDC on the session clock (docs/methods.md section 1, "Haptic
 // signal"): the BioTac clock offset is applied once, here.
 struct PdcSignal {
   std::vector<double> t;    // session clock, strictly increasing

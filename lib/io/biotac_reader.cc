@@ -1,4 +1,4 @@
-// biotac.csv, native or `rostopic echo -p` form (session-format.md).
+// biotac.csv, native or `rostopic echo -p` form (docs/session-format.md).
 //
 // Native: header `t,<finger>_pdc,...`; every column is numeric; `<finger>_pdc`
 // columns go to BiotacLog::pdc, all others to BiotacLog::extra.

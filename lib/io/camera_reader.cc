@@ -1,4 +1,4 @@
-// camera.yaml in either of its two forms (session-format.md):
+// camera.yaml in either of its two forms (docs/session-format.md):
 //  * OpenCV FileStorage YAML, recognised by its first line "%YAML:1.0" (or
 //    "%YAML 1.0"), read with cv::FileStorage;
 //  * ROS camera_info YAML (camera_calibration), read with yaml-cpp.

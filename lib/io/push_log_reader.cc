@@ -1,4 +1,4 @@
-// pushes.csv (session-format.md): required push_id, t_start, theta_deg,
+// pushes.csv (docs/session-format.md): required push_id, t_start, theta_deg,
 // alpha_deg, distance_mm; optional sequence (default 0), repeat (integer,
 // empty = none), label (text), spring_disp_mm (number, empty = none). Every
 // other column is carried as text, in file order.

@@ -5,7 +5,7 @@
 
 namespace pushlab {
 
-// The columns of `pushlab extract`'s pushes.csv (cli.md), before the
+// The columns of `pushlab extract`'s pushes.csv (docs/cli.md), before the
 // carried-through push-log columns. Downstream commands find them by name.
 inline const std::vector<std::string>& push_table_columns() {
   static const std::vector<std::string> columns{

@@ -9,7 +9,7 @@
 
 namespace pushlab {
 
-// One row of a pushes.csv (extract's output, cli.md) as the analysis
+// One row of a pushes.csv (extract's output, docs/cli.md) as the analysis
 // commands read it: the commanded push and its features. A feature that is
 // empty, or whose flag (haptic_ok / visual_ok) is 0, is missing, never zero.
 struct PushRow {

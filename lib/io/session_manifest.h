@@ -7,7 +7,7 @@
 
 namespace pushlab {
 
-// session.yaml (session-format.md, version 1). Paths are as written in the
+// session.yaml (docs/session-format.md, version 1). Paths are as written in the
 // manifest, relative to the session directory.
 struct SessionManifest {
   int format_version = 1;

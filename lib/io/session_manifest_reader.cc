@@ -1,4 +1,4 @@
-// Strict reader of session.yaml (session-format.md, version 1).
+// Strict reader of session.yaml (docs/session-format.md, version 1).
 //
 // Required: pushlab_session (= 1), experiment, manipulation, push_finger,
 // tag.id, tag.size_m, video.file. Everything else has a default:

@@ -1,5 +1,5 @@
 // Writes session.yaml with every key explicit, in the order of
-// session-format.md. Numbers use the shortest text that reads back to the
+// docs/session-format.md. Numbers use the shortest text that reads back to the
 // same double, so writing and reading again gives the same manifest.
 // video.timestamps is the only key left out when unset (no value means none).
 

@@ -16,7 +16,7 @@ struct EpisodeSettings {
   double k_haptic = 0;       // visual-only 0, visual-haptic 0.01
   double final_weight = 10;  // r_end = 10 r_V(x_H)
   double start_sd_mm = 0.1;  // x_0 ~ N(0, sd^2 I): "randomly around (0,0,0)"
-  // r_stepH: R_H of Eq. 4.2 (methods.md 2, the default), or the push force
+  // r_stepH: R_H of Eq. 4.2 (docs/methods.md 2, the default), or the push force
   // pk1 itself (the reading of the thesis's footnote 9, "efficiently refers
   // to the large push force"), offered for comparison.
   bool haptic_force = false;

@@ -49,7 +49,7 @@ struct Simulator {
 };
 
 struct SimulatorTrainOptions {
-  int visual_kernels = 45;  // methods.md 6
+  int visual_kernels = 45;  // docs/methods.md 6
   int haptic_kernels = 50;
   double sigma = 1;
   uint64_t seed = 1;
@@ -80,7 +80,7 @@ struct SimulatorTraining {
   std::array<NetworkReport, kSimulatorNetworks> reports;
 };
 
-// Trains the four networks (methods.md 6) on a pushes.csv. Throws
+// Trains the four networks (docs/methods.md 6) on a pushes.csv. Throws
 // InputError naming the file when a network has fewer than 2 pushes.
 SimulatorTraining train_simulator(const PushTable& table,
                                   const SimulatorTrainOptions& options);

@@ -6,7 +6,7 @@
 
 namespace pushlab {
 
-// One fitted parameter with its uncertainty (methods.md section 3).
+// One fitted parameter with its uncertainty (docs/methods.md section 3).
 struct FitParameter {
   std::string name;
   double value = 0;

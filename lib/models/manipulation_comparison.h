@@ -1,6 +1,6 @@
 #pragma once
 
-// The manipulation comparison of Table 4.2 (section 4.9, methods.md 5):
+// The manipulation comparison of Table 4.2 (section 4.9, docs/methods.md 5):
 // the largest rotation a manipulation reaches, the object's position error
 // there and the error per degree, for each of the repeated manipulations
 // (sequences) of a session and as their mean.

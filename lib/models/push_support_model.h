@@ -1,6 +1,6 @@
 #pragma once
 
-// The analytic push-and-support models of thesis chapter 3 (methods.md 4):
+// The analytic push-and-support models of thesis chapter 3 (docs/methods.md 4):
 // single support (3.23-3.28), hybrid support (3.34-3.51), error transfer
 // (3.57-3.65), virtual frame (2.1, 2.2) and the enhanced model (3.67,
 // 3.68). Lengths in mm, angles in degrees, stiffnesses in N/mm, forces in

@@ -23,7 +23,7 @@ struct GridPoint {
 };
 
 // Cells larger than every one of their (up to 8) neighbours present
-// (methods.md section 2); a tie with a neighbour is no maximum. In x, then y
+// (docs/methods.md section 2); a tie with a neighbour is no maximum. In x, then y
 // order.
 std::vector<GridPoint> local_maxima(const GridValues& grid);
 

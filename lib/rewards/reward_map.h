@@ -18,7 +18,7 @@ enum class RewardKind { kHaptic = 0, kVisual = 1, kCombined = 2 };
 constexpr std::array<RewardKind, 3> kRewardKinds{
     RewardKind::kHaptic, RewardKind::kVisual, RewardKind::kCombined};
 inline int index_of(RewardKind k) { return static_cast<int>(k); }
-// "haptic", "visual", "combined": the keys of best.json (cli.md).
+// "haptic", "visual", "combined": the keys of best.json (docs/cli.md).
 const char* reward_key(RewardKind kind);
 
 // One push direction (theta, alpha) of the grid: the pushes commanded there
@@ -37,7 +37,7 @@ struct RewardOptimum {
   std::vector<GridPoint> local_maxima;
 };
 
-// The reward map of one push distance (methods.md section 2).
+// The reward map of one push distance (docs/methods.md section 2).
 struct RewardMap {
   double distance_mm = 0;
   RewardSettings settings;

@@ -8,7 +8,7 @@ namespace pushlab {
 
 using Vec3 = std::array<double, 3>;
 
-// Everything the rewards of methods.md section 2 depend on.
+// Everything the rewards of docs/methods.md section 2 depend on.
 struct RewardSettings {
   Vec3 pk_ref{};      // pK' = [pk1', pk2', pk4'] (the thesis's "pk3" is pk4)
   Vec3 pk_weights{};  // w_Euc, all > 0

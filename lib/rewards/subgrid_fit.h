@@ -6,7 +6,7 @@
 
 namespace pushlab {
 
-// A sub-grid estimate of the best direction (methods.md section 2): a
+// A sub-grid estimate of the best direction (docs/methods.md section 2): a
 // quadratic q(x, y) = c0 + c1 x + c2 y + c3 x^2 + c4 xy + c5 y^2 fitted by
 // least squares to the cell values of the 3x3 neighbourhood of a cell, and
 // the maximum of q over that neighbourhood's box (the vertex when it lies

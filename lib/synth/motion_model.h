@@ -8,7 +8,7 @@
 namespace pushlab {
 
 // What one push does, drawn from the laws of the thesis's reported results
-// (methods.md sections 2-3) with push-to-push variation. Everything the
+// (docs/methods.md sections 2-3) with push-to-push variation. Everything the
 // session generator needs to make the signals of that push.
 struct PushOutcome {
   // Object rotation at the end of the forward push (rad, object frame) and

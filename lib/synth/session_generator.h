@@ -8,7 +8,7 @@
 
 namespace pushlab {
 
-// Options of `pushlab synth` (cli.md) plus the forms a real lab may record
+// Options of `pushlab synth` (docs/cli.md) plus the forms a real lab may record
 // in, so that every reader path can be exercised by generated sessions.
 struct SynthOptions {
   std::string experiment;

@@ -7,7 +7,7 @@
 
 namespace pushlab {
 
-// The generator's own implementation of methods.md section 1, applied to the
+// The generator's own implementation of docs/methods.md section 1, applied to the
 // noise-free signals it synthesised. It is deliberately independent of the
 // extraction code (lib/haptic, lib/features) that it is used to test.
 struct TruthSignals {
