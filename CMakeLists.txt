@@ -12,27 +12,8 @@ endif()
 option(PUSHLAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PUSHLAB_TESTS "Build the GoogleTest suite" ON)
 
-add_compile_options(-Wall -Wextra)
-if(PUSHLAB_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
-                      -fno-sanitize-recover=undefined)
-  # With the instrumentation GCC 12 reports maybe-uninitialized inside
-  # libstdc++'s <regex> (std::function moved in _State): false positives in
-  # a system header that the Release build does not show.
-  add_compile_options(-Wno-maybe-uninitialized)
-  add_link_options(-fsanitize=address,undefined)
-endif()
-
-# cli/ and tests/ are glue (options, tables, JSON, assertions) whose compile
-# time, not run time, counts: -O3 doubles it against -O2, and under the
-# sanitizers -O3 triples it against -Og. lib/, where the time of a run goes,
-# keeps -O3 (-O2 under the sanitizers, a third less compile time).
-if(PUSHLAB_SANITIZE)
-  add_compile_options(-O2)
-  set(PUSHLAB_GLUE_OPTIMIZATION -Og)
-else()
-  set(PUSHLAB_GLUE_OPTIMIZATION -O2)
-endif()
+include(GNUInstallDirs)
+include(cmake/pushlab_targets.cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d)
@@ -44,8 +25,8 @@ find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(OpenSSL REQUIRED)
+find_package(apriltag REQUIRED CONFIG)
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(APRILTAG REQUIRED IMPORTED_TARGET apriltag)
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil)
 # PLplot's CMake package config is broken on Debian; pkg-config works.
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)
@@ -58,7 +39,15 @@ execute_process(COMMAND git rev-parse --short=12 HEAD
 if(NOT PUSHLAB_GIT_REVISION)
   set(PUSHLAB_GIT_REVISION "unknown")
 endif()
-configure_file(lib/version.h.in ${CMAKE_BINARY_DIR}/generated/pushlab/version.h)
+configure_file(lib/version.h.in ${PROJECT_BINARY_DIR}/generated/pushlab/version.h)
+
+# Headers are included as "pushlab/STAGE/file.h": in the build tree through
+# this link to lib/, once installed from include/pushlab/.
+set(PUSHLAB_INCLUDE_DIR ${PROJECT_BINARY_DIR}/include)
+file(MAKE_DIRECTORY ${PUSHLAB_INCLUDE_DIR})
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/lib ${PUSHLAB_INCLUDE_DIR}/pushlab SYMBOLIC)
+install(FILES ${PROJECT_BINARY_DIR}/generated/pushlab/version.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pushlab)
 
 add_subdirectory(lib/io)
 add_subdirectory(lib/track)
@@ -72,6 +61,19 @@ add_subdirectory(lib/learn)
 add_subdirectory(lib/report)
 add_subdirectory(cli)
 add_subdirectory(scripts/bench)
+
+# find_package(pushlab) for programs of one's own (docs/library.md).
+include(CMakePackageConfigHelpers)
+install(EXPORT pushlabTargets NAMESPACE pushlab::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pushlab)
+configure_package_config_file(cmake/pushlabConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/pushlabConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pushlab)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/pushlabConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/pushlabConfig.cmake
+              ${PROJECT_BINARY_DIR}/pushlabConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pushlab)
 
 if(PUSHLAB_TESTS)
   enable_testing()

@@ -1,6 +1,3 @@
-# Glue code: see PUSHLAB_GLUE_OPTIMIZATION in the top CMakeLists.txt.
-add_compile_options(${PUSHLAB_GLUE_OPTIMIZATION})
-
 add_executable(pushlab
   main.cc
   batch_command.cc
@@ -27,10 +24,12 @@ add_executable(pushlab
   simulate_command.cc
   simulate_plots.cc
   synth_command.cc
+  usage_error.cc
 )
 target_include_directories(pushlab PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pushlab PRIVATE pushlab_io pushlab_synth pushlab_track
-                      pushlab_haptic pushlab_features pushlab_rewards pushlab_models
-                      pushlab_learn
-                      pushlab_report CLI11::CLI11
-                      spdlog::spdlog fmt::fmt TBB::tbb)
+pushlab_target_options(pushlab GLUE)
+target_link_libraries(pushlab PRIVATE
+  pushlab::io pushlab::synth pushlab::track pushlab::haptic pushlab::features
+  pushlab::rewards pushlab::models pushlab::learn pushlab::report
+  CLI11::CLI11 spdlog::spdlog fmt::fmt TBB::tbb)
+install(TARGETS pushlab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -15,12 +15,13 @@
 
 #include "batch.h"
 #include "command.h"
-#include "io/child_process.h"
-#include "io/input_error.h"
-#include "io/output_dir.h"
-#include "io/progress.h"
-#include "io/provenance.h"
-#include "io/sha256.h"
+#include "pushlab/io/child_process.h"
+#include "pushlab/io/input_error.h"
+#include "pushlab/io/output_dir.h"
+#include "pushlab/io/progress.h"
+#include "pushlab/io/provenance.h"
+#include "pushlab/io/sha256.h"
+#include "usage_error.h"
 
 namespace fs = std::filesystem;
 

@@ -10,7 +10,8 @@
 #include <set>
 
 #include "batch.h"
-#include "io/input_error.h"
+#include "pushlab/io/input_error.h"
+#include "usage_error.h"
 
 namespace fs = std::filesystem;
 

@@ -10,7 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "batch.h"
-#include "io/csv_writer.h"
+#include "pushlab/io/csv_writer.h"
 #include "pushlab/version.h"
 
 namespace fs = std::filesystem;

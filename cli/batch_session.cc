@@ -13,11 +13,11 @@
 
 #include "batch.h"
 #include "extract.h"
-#include "io/child_process.h"
-#include "io/input_error.h"
-#include "io/output_dir.h"
-#include "io/session.h"
-#include "io/sha256.h"
+#include "pushlab/io/child_process.h"
+#include "pushlab/io/input_error.h"
+#include "pushlab/io/output_dir.h"
+#include "pushlab/io/session.h"
+#include "pushlab/io/sha256.h"
 #include "pushlab/version.h"
 
 namespace fs = std::filesystem;

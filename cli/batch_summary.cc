@@ -10,10 +10,10 @@
 #include <sstream>
 
 #include "batch.h"
-#include "io/csv_reader.h"
-#include "io/csv_writer.h"
-#include "io/input_error.h"
-#include "io/output_dir.h"
+#include "pushlab/io/csv_reader.h"
+#include "pushlab/io/csv_writer.h"
+#include "pushlab/io/input_error.h"
+#include "pushlab/io/output_dir.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;

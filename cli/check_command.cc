@@ -21,9 +21,10 @@
 
 #include "command.h"
 #include "extract.h"
-#include "features/rotation.h"
-#include "io/csv_reader.h"
-#include "io/input_error.h"
+#include "pushlab/features/rotation.h"
+#include "pushlab/io/csv_reader.h"
+#include "pushlab/io/input_error.h"
+#include "usage_error.h"
 
 namespace fs = std::filesystem;
 

@@ -4,10 +4,10 @@
 #include <vector>
 
 #include "command.h"
-#include "features/push_features.h"
-#include "io/session.h"
-#include "track/track.h"
-#include "track/tracker.h"
+#include "pushlab/features/push_features.h"
+#include "pushlab/io/session.h"
+#include "pushlab/track/track.h"
+#include "pushlab/track/tracker.h"
 
 namespace pushlab {
 

@@ -11,12 +11,12 @@
 #include "command.h"
 #include "extract.h"
 #include "extract_plots.h"
-#include "features/push_features.h"
-#include "io/input_error.h"
-#include "io/output_dir.h"
-#include "io/progress.h"
-#include "io/provenance.h"
-#include "io/session.h"
+#include "pushlab/features/push_features.h"
+#include "pushlab/io/input_error.h"
+#include "pushlab/io/output_dir.h"
+#include "pushlab/io/progress.h"
+#include "pushlab/io/provenance.h"
+#include "pushlab/io/session.h"
 
 namespace fs = std::filesystem;
 

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <limits>
 
-#include "features/rotation.h"
-#include "haptic/haptic_features.h"
-#include "report/plot.h"
+#include "pushlab/features/rotation.h"
+#include "pushlab/haptic/haptic_features.h"
+#include "pushlab/report/plot.h"
 
 namespace pushlab {
 namespace {

@@ -2,9 +2,9 @@
 
 #include <string>
 
-#include "features/push_features.h"
-#include "io/session.h"
-#include "track/track.h"
+#include "pushlab/features/push_features.h"
+#include "pushlab/io/session.h"
+#include "pushlab/track/track.h"
 
 namespace pushlab {
 

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "models/bootstrap.h"
-#include "models/law_fit.h"
-#include "models/manipulation_comparison.h"
+#include "pushlab/models/bootstrap.h"
+#include "pushlab/models/law_fit.h"
+#include "pushlab/models/manipulation_comparison.h"
 
 namespace pushlab {
 

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fit.h"
-#include "io/csv_writer.h"
+#include "pushlab/io/csv_writer.h"
 
 namespace pushlab {
 namespace {

@@ -8,9 +8,9 @@
 #include <limits>
 
 #include "fit.h"
-#include "models/direction_fit.h"
-#include "models/linear_law.h"
-#include "report/plot.h"
+#include "pushlab/models/direction_fit.h"
+#include "pushlab/models/linear_law.h"
+#include "pushlab/report/plot.h"
 
 namespace pushlab {
 namespace {

@@ -9,7 +9,7 @@
 #include <set>
 
 #include "command.h"
-#include "io/session.h"
+#include "pushlab/io/session.h"
 
 namespace fs = std::filesystem;
 

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "learn/learning_curve.h"
-#include "learn/reinforce.h"
+#include "pushlab/learn/learning_curve.h"
+#include "pushlab/learn/reinforce.h"
 
 namespace pushlab {
 

@@ -19,15 +19,16 @@
 #include <memory>
 
 #include "command.h"
-#include "io/input_error.h"
-#include "io/output_dir.h"
-#include "io/progress.h"
-#include "io/provenance.h"
+#include "pushlab/io/input_error.h"
+#include "pushlab/io/output_dir.h"
+#include "pushlab/io/progress.h"
+#include "pushlab/io/provenance.h"
 #include "learn.h"
-#include "learn/enac.h"
-#include "learn/rng.h"
-#include "learn/simulator_json.h"
-#include "stats/student_t.h"
+#include "pushlab/learn/enac.h"
+#include "pushlab/learn/rng.h"
+#include "pushlab/learn/simulator_json.h"
+#include "pushlab/stats/student_t.h"
+#include "usage_error.h"
 
 namespace pushlab {
 namespace {

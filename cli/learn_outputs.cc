@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "io/csv_writer.h"
+#include "pushlab/io/csv_writer.h"
 #include "learn.h"
-#include "stats/student_t.h"
+#include "pushlab/stats/student_t.h"
 
 namespace pushlab {
 namespace {

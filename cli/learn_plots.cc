@@ -10,7 +10,7 @@
 #include <limits>
 
 #include "learn.h"
-#include "report/plot.h"
+#include "pushlab/report/plot.h"
 
 namespace pushlab {
 namespace {

@@ -6,8 +6,10 @@
 #include <thread>
 
 #include "command.h"
-#include "io/input_error.h"
+#include "pushlab/io/input_error.h"
+#include "pushlab/io/output_dir.h"
 #include "pushlab/version.h"
+#include "usage_error.h"
 
 namespace pushlab {
 namespace {
@@ -78,6 +80,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "pushlab: error: %s\n", e.what());
     return 2;
   } catch (const UsageError& e) {
+    std::fprintf(stderr, "pushlab: error: %s\n", e.what());
+    return 2;
+  } catch (const SettingError& e) {
+    std::fprintf(stderr, "pushlab: error: %s\n",
+                 e.describe(option_for_field).c_str());
+    return 2;
+  } catch (const OutputError& e) {
     std::fprintf(stderr, "pushlab: error: %s\n", e.what());
     return 2;
   } catch (const std::bad_alloc&) {

@@ -11,9 +11,10 @@
 
 #include "batch.h"
 #include "command.h"
-#include "io/input_error.h"
-#include "io/output_dir.h"
-#include "io/provenance.h"
+#include "pushlab/io/input_error.h"
+#include "pushlab/io/output_dir.h"
+#include "pushlab/io/provenance.h"
+#include "usage_error.h"
 
 namespace fs = std::filesystem;
 

@@ -10,10 +10,10 @@
 #include <nlohmann/json.hpp>
 
 #include "command.h"
-#include "io/csv_writer.h"
-#include "io/output_dir.h"
-#include "io/provenance.h"
-#include "models/push_support_model.h"
+#include "pushlab/io/csv_writer.h"
+#include "pushlab/io/output_dir.h"
+#include "pushlab/io/provenance.h"
+#include "pushlab/models/push_support_model.h"
 
 namespace pushlab {
 namespace {

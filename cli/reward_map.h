@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "io/push_table_reader.h"
-#include "rewards/reward_map.h"
-#include "rewards/sensitivity.h"
+#include "pushlab/io/push_table_reader.h"
+#include "pushlab/rewards/reward_map.h"
+#include "pushlab/rewards/sensitivity.h"
 
 namespace pushlab {
 

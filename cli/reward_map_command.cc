@@ -19,14 +19,15 @@
 #include <set>
 
 #include "command.h"
-#include "io/csv_reader.h"
-#include "io/input_error.h"
-#include "io/output_dir.h"
-#include "io/provenance.h"
-#include "io/push_table_reader.h"
+#include "pushlab/io/csv_reader.h"
+#include "pushlab/io/input_error.h"
+#include "pushlab/io/output_dir.h"
+#include "pushlab/io/provenance.h"
+#include "pushlab/io/push_table_reader.h"
 #include "reward_map.h"
-#include "rewards/reward_map.h"
-#include "rewards/sensitivity.h"
+#include "pushlab/rewards/reward_map.h"
+#include "pushlab/rewards/sensitivity.h"
+#include "usage_error.h"
 
 namespace fs = std::filesystem;
 

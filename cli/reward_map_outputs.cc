@@ -7,9 +7,9 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
-#include "io/csv_writer.h"
+#include "pushlab/io/csv_writer.h"
 #include "reward_map.h"
-#include "stats/correlation.h"
+#include "pushlab/stats/correlation.h"
 
 namespace pushlab {
 namespace {

@@ -7,9 +7,9 @@
 #include <cmath>
 #include <limits>
 
-#include "report/plot.h"
-#include "report/scatter_matrix.h"
-#include "report/surface.h"
+#include "pushlab/report/plot.h"
+#include "pushlab/report/scatter_matrix.h"
+#include "pushlab/report/surface.h"
 #include "reward_map.h"
 
 namespace pushlab {

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "learn/simulator.h"
+#include "pushlab/learn/simulator.h"
 
 namespace pushlab {
 

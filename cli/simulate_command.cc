@@ -10,13 +10,14 @@
 #include <nlohmann/json.hpp>
 
 #include "command.h"
-#include "io/csv_writer.h"
-#include "io/input_error.h"
-#include "io/output_dir.h"
-#include "io/provenance.h"
-#include "io/push_table_reader.h"
-#include "learn/simulator_json.h"
+#include "pushlab/io/csv_writer.h"
+#include "pushlab/io/input_error.h"
+#include "pushlab/io/output_dir.h"
+#include "pushlab/io/provenance.h"
+#include "pushlab/io/push_table_reader.h"
+#include "pushlab/learn/simulator_json.h"
 #include "simulate.h"
+#include "usage_error.h"
 
 namespace pushlab {
 namespace {

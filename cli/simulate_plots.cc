@@ -7,9 +7,9 @@
 #include <limits>
 #include <numbers>
 
-#include "io/csv_writer.h"
-#include "learn/push_environment.h"
-#include "report/plot.h"
+#include "pushlab/io/csv_writer.h"
+#include "pushlab/learn/push_environment.h"
+#include "pushlab/report/plot.h"
 #include "simulate.h"
 
 namespace pushlab {

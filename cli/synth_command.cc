@@ -5,11 +5,12 @@
 #include <memory>
 
 #include "command.h"
-#include "io/input_error.h"
-#include "io/output_dir.h"
-#include "io/provenance.h"
-#include "io/session_manifest.h"
-#include "synth/session_generator.h"
+#include "pushlab/io/input_error.h"
+#include "pushlab/io/output_dir.h"
+#include "pushlab/io/provenance.h"
+#include "pushlab/io/session_manifest.h"
+#include "pushlab/synth/session_generator.h"
+#include "usage_error.h"
 
 namespace pushlab {
 namespace {

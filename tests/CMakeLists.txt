@@ -1,24 +1,18 @@
-# Glue code: see PUSHLAB_GLUE_OPTIMIZATION in the top CMakeLists.txt.
-add_compile_options(${PUSHLAB_GLUE_OPTIMIZATION})
-
 include(GoogleTest)
 
 # One test executable per area; each test names the contract it checks.
 function(pushlab_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE GTest::gtest_main ${PUSHLAB_TEST_LIBS})
-  target_compile_definitions(${name} PRIVATE
-    PUSHLAB_BINARY="$<TARGET_FILE:pushlab>"
-    PUSHLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    PUSHLAB_TEST_TMP="${PROJECT_BINARY_DIR}/test-tmp")
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  pushlab_target_options(${name} GLUE)
   add_dependencies(${name} pushlab)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
                        PROPERTIES TIMEOUT 900)
 endfunction()
 
 set(PUSHLAB_TEST_LIBS pushlab_io pushlab_synth pushlab_track pushlab_haptic pushlab_features
-    pushlab_report PkgConfig::APRILTAG
+    pushlab_report apriltag::apriltag
     opencv_calib3d opencv_videoio Eigen3::Eigen)
 
 # Each area keeps its list of tests in its own file.

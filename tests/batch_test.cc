@@ -11,7 +11,7 @@
 #include <regex>
 #include <set>
 
-#include "io/csv_reader.h"
+#include "pushlab/io/csv_reader.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;

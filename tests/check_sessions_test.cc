@@ -8,7 +8,7 @@
 #include <cstdio>
 
 #include "experiment_sessions.h"
-#include "io/csv_reader.h"
+#include "pushlab/io/csv_reader.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;

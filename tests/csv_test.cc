@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
-#include "io/csv_reader.h"
-#include "io/csv_writer.h"
-#include "io/input_error.h"
+#include "pushlab/io/csv_reader.h"
+#include "pushlab/io/csv_writer.h"
+#include "pushlab/io/input_error.h"
 
 namespace pushlab {
 namespace {

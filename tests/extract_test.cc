@@ -5,13 +5,13 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 
-#include "features/push_features.h"
-#include "features/rotation.h"
-#include "io/csv_reader.h"
-#include "io/csv_writer.h"
-#include "io/push_table.h"
-#include "io/session.h"
-#include "io/sha256.h"
+#include "pushlab/features/push_features.h"
+#include "pushlab/features/rotation.h"
+#include "pushlab/io/csv_reader.h"
+#include "pushlab/io/csv_writer.h"
+#include "pushlab/io/push_table.h"
+#include "pushlab/io/session.h"
+#include "pushlab/io/sha256.h"
 #include "test_support.h"
 #include "truth_track.h"
 

@@ -7,11 +7,11 @@
 #include <algorithm>
 #include <cmath>
 
-#include "features/push_features.h"
-#include "features/rotation.h"
-#include "io/csv_reader.h"
-#include "io/push_table.h"
-#include "io/session.h"
+#include "pushlab/features/push_features.h"
+#include "pushlab/features/rotation.h"
+#include "pushlab/io/csv_reader.h"
+#include "pushlab/io/push_table.h"
+#include "pushlab/io/session.h"
 #include "test_support.h"
 #include "truth_track.h"
 

@@ -2,9 +2,9 @@
 // (docs/methods.md section 1, "Haptic signal" and "pk features"), by hand.
 #include <gtest/gtest.h>
 
-#include "haptic/haptic_features.h"
-#include "io/biotac_log.h"
-#include "io/input_error.h"
+#include "pushlab/haptic/haptic_features.h"
+#include "pushlab/io/biotac_log.h"
+#include "pushlab/io/input_error.h"
 
 namespace pushlab {
 namespace {

@@ -4,9 +4,9 @@
 
 #include <sstream>
 
-#include "io/biotac_log.h"
-#include "io/input_error.h"
-#include "io/push_log.h"
+#include "pushlab/io/biotac_log.h"
+#include "pushlab/io/input_error.h"
+#include "pushlab/io/push_log.h"
 #include "io_test_session.h"
 
 namespace pushlab {

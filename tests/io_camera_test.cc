@@ -2,8 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include "io/camera_model.h"
-#include "io/input_error.h"
+#include "pushlab/io/camera_model.h"
+#include "pushlab/io/input_error.h"
 #include "io_test_session.h"
 
 namespace pushlab {

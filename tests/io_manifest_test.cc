@@ -2,8 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include "io/input_error.h"
-#include "io/session_manifest.h"
+#include "pushlab/io/input_error.h"
+#include "pushlab/io/session_manifest.h"
 #include "io_test_session.h"
 
 namespace pushlab {

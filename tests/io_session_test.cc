@@ -7,9 +7,9 @@
 #include <cstring>
 #include <functional>
 
-#include "io/input_error.h"
-#include "io/session.h"
-#include "io/video_source.h"
+#include "pushlab/io/input_error.h"
+#include "pushlab/io/session.h"
+#include "pushlab/io/video_source.h"
 #include "io_test_session.h"
 
 namespace pushlab {

@@ -15,15 +15,16 @@
 #include <sstream>
 #include <string>
 
-#include "io/camera_model.h"
-#include "io/session_manifest.h"
+#include "pushlab/io/camera_model.h"
+#include "pushlab/io/session_manifest.h"
+#include "test_support.h"
 
 namespace pushlab::testing {
 
 namespace fs = std::filesystem;
 
 inline fs::path test_dir(const std::string& name) {
-  const fs::path dir = fs::path(PUSHLAB_TEST_TMP) / "io" / name;
+  const fs::path dir = pushlab::test::test_tmp() / "io" / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -144,12 +145,12 @@ struct RunResult {
 
 inline RunResult run_pushlab(const std::string& args) {
   static int counter = 0;
-  const fs::path base = fs::path(PUSHLAB_TEST_TMP) / "io" / "runs";
+  const fs::path base = pushlab::test::test_tmp() / "io" / "runs";
   fs::create_directories(base);
   const std::string stem = (base / ("run" + std::to_string(::getpid()) + "_" +
                                     std::to_string(counter++)))
                                .string();
-  const std::string command = std::string("'") + PUSHLAB_BINARY + "' " + args +
+  const std::string command = "'" + pushlab::test::pushlab() + "' " + args +
                               " >'" + stem + ".out' 2>'" + stem + ".err'";
   const int status = std::system(command.c_str());
   RunResult r;

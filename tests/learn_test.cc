@@ -9,16 +9,16 @@
 #include <numbers>
 #include <random>
 
-#include "io/push_table_reader.h"
-#include "learn/enac.h"
-#include "learn/kmeans.h"
-#include "learn/learning_curve.h"
-#include "learn/policy_gradient.h"
-#include "learn/push_environment.h"
-#include "learn/rbfn.h"
-#include "learn/reinforce.h"
-#include "learn/simulator.h"
-#include "learn/simulator_json.h"
+#include "pushlab/io/push_table_reader.h"
+#include "pushlab/learn/enac.h"
+#include "pushlab/learn/kmeans.h"
+#include "pushlab/learn/learning_curve.h"
+#include "pushlab/learn/policy_gradient.h"
+#include "pushlab/learn/push_environment.h"
+#include "pushlab/learn/rbfn.h"
+#include "pushlab/learn/reinforce.h"
+#include "pushlab/learn/simulator.h"
+#include "pushlab/learn/simulator_json.h"
 #include "test_support.h"
 
 namespace pushlab {

@@ -8,11 +8,11 @@
 #include <random>
 #include <sstream>
 
-#include "models/bootstrap.h"
-#include "models/direction_fit.h"
-#include "models/linear_law.h"
-#include "stats/linear_regression.h"
-#include "stats/student_t.h"
+#include "pushlab/models/bootstrap.h"
+#include "pushlab/models/direction_fit.h"
+#include "pushlab/models/linear_law.h"
+#include "pushlab/stats/linear_regression.h"
+#include "pushlab/stats/student_t.h"
 #include "test_support.h"
 
 namespace pushlab {

@@ -9,7 +9,7 @@
 #include <random>
 #include <tuple>
 
-#include "synth/tag_renderer.h"
+#include "pushlab/synth/tag_renderer.h"
 
 namespace {
 

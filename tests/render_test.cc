@@ -14,7 +14,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "synth/tag_renderer.h"
+#include "pushlab/synth/tag_renderer.h"
 
 namespace pushlab {
 namespace {

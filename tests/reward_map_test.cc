@@ -12,10 +12,10 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
-#include "io/csv_reader.h"
-#include "synth/motion_model.h"
-#include "synth/session_generator.h"
-#include "synth/timeline.h"
+#include "pushlab/io/csv_reader.h"
+#include "pushlab/synth/motion_model.h"
+#include "pushlab/synth/session_generator.h"
+#include "pushlab/synth/timeline.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;

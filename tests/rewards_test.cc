@@ -6,16 +6,16 @@
 #include <cmath>
 #include <limits>
 
-#include "io/input_error.h"
-#include "report/surface.h"
-#include "rewards/grid_maxima.h"
-#include "rewards/push_rewards.h"
-#include "rewards/reward_map.h"
-#include "rewards/reward_settings.h"
-#include "rewards/sensitivity.h"
-#include "rewards/subgrid_fit.h"
-#include "stats/correlation.h"
-#include "stats/summary.h"
+#include "pushlab/io/input_error.h"
+#include "pushlab/report/surface.h"
+#include "pushlab/rewards/grid_maxima.h"
+#include "pushlab/rewards/push_rewards.h"
+#include "pushlab/rewards/reward_map.h"
+#include "pushlab/rewards/reward_settings.h"
+#include "pushlab/rewards/sensitivity.h"
+#include "pushlab/rewards/subgrid_fit.h"
+#include "pushlab/stats/correlation.h"
+#include "pushlab/stats/summary.h"
 
 namespace pushlab {
 namespace {
@@ -75,7 +75,7 @@ TEST(Rewards, MissingFeaturesGiveMissingRewardsNeverZero) {
 TEST(Rewards, SettingsNeedManipulationOrEveryOption) {
   RewardOverrides given;
   given.pk_ref = Vec3{1, 2, 3};
-  EXPECT_THROW(resolve_reward_settings(given), UsageError);
+  EXPECT_THROW(resolve_reward_settings(given), SettingError);
   given.pk_weights = Vec3{1, 1, 1};
   given.axis = Vec3{0, 3, 4};
   given.w_h = 1;
@@ -84,7 +84,7 @@ TEST(Rewards, SettingsNeedManipulationOrEveryOption) {
   EXPECT_DOUBLE_EQ(s.axis[1], 0.6);  // normalised
   EXPECT_DOUBLE_EQ(s.axis[2], 0.8);
   given.pk_weights = Vec3{1, 0, 1};
-  EXPECT_THROW(resolve_reward_settings(given), UsageError);
+  EXPECT_THROW(resolve_reward_settings(given), SettingError);
   RewardOverrides partial;
   partial.manipulation = "pitch";
   partial.w_v = 3;

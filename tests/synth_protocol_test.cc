@@ -5,10 +5,10 @@
 #include <cmath>
 #include <map>
 
-#include "synth/biotac_model.h"
-#include "synth/motion_model.h"
-#include "synth/protocol.h"
-#include "synth/timeline.h"
+#include "pushlab/synth/biotac_model.h"
+#include "pushlab/synth/motion_model.h"
+#include "pushlab/synth/protocol.h"
+#include "pushlab/synth/timeline.h"
 
 namespace pushlab {
 namespace {

@@ -13,9 +13,9 @@
 #include <opencv2/videoio.hpp>
 
 #include "experiment_sessions.h"
-#include "io/camera_model.h"
-#include "io/csv_reader.h"
-#include "io/session_manifest.h"
+#include "pushlab/io/camera_model.h"
+#include "pushlab/io/csv_reader.h"
+#include "pushlab/io/session_manifest.h"
 #include "test_support.h"
 
 namespace pushlab {

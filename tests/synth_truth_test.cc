@@ -9,7 +9,7 @@
 #include <cmath>
 #include <map>
 
-#include "io/csv_reader.h"
+#include "pushlab/io/csv_reader.h"
 #include "test_support.h"
 
 namespace pushlab {

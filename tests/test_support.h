@@ -39,10 +39,17 @@ inline RunResult run(const std::string& command) {
   return r;
 }
 
-inline std::string pushlab() { return PUSHLAB_BINARY; }
+// The build tree this test binary belongs to (BUILD/tests/NAME): found at
+// run time, so that a test's object file does not depend on where the tree
+// is and a compiler cache serves every checkout.
+inline std::filesystem::path build_dir() {
+  return std::filesystem::canonical("/proc/self/exe").parent_path().parent_path();
+}
+
+inline std::string pushlab() { return (build_dir() / "cli" / "pushlab").string(); }
 
 inline std::filesystem::path test_tmp() {
-  std::filesystem::path p = PUSHLAB_TEST_TMP;
+  std::filesystem::path p = build_dir() / "test-tmp";
   std::filesystem::create_directories(p);
   return p;
 }

@@ -6,7 +6,7 @@
 
 #include <Eigen/Geometry>
 
-#include "track/excursions.h"
+#include "pushlab/track/excursions.h"
 
 namespace pushlab {
 namespace {

@@ -11,12 +11,12 @@
 #include <cstdio>
 #include <regex>
 
-#include "io/csv_reader.h"
-#include "io/input_error.h"
-#include "io/session.h"
+#include "pushlab/io/csv_reader.h"
+#include "pushlab/io/input_error.h"
+#include "pushlab/io/session.h"
 #include "test_support.h"
-#include "track/temporal_smoothing.h"
-#include "track/tracker.h"
+#include "pushlab/track/temporal_smoothing.h"
+#include "pushlab/track/tracker.h"
 
 namespace pushlab {
 namespace {

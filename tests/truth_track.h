@@ -5,8 +5,8 @@
 #include <Eigen/Geometry>
 #include <filesystem>
 
-#include "io/csv_reader.h"
-#include "track/track.h"
+#include "pushlab/io/csv_reader.h"
+#include "pushlab/track/track.h"
 
 namespace pushlab::test {
 

@@ -1,6 +1,6 @@
 # Depends on lib/track only through track.h (the Track data type); the
 # tracker itself (pushlab_track) is not linked.
-add_library(pushlab_features
+pushlab_library(features
   push_features.cc
   rotation.cc
 )

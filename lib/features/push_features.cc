@@ -1,12 +1,12 @@
-#include "features/push_features.h"
+#include "pushlab/features/push_features.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "features/rotation.h"
-#include "io/csv_writer.h"
-#include "io/push_table.h"
+#include "pushlab/features/rotation.h"
+#include "pushlab/io/csv_writer.h"
+#include "pushlab/io/push_table.h"
 
 namespace pushlab {
 namespace {

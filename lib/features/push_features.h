@@ -5,11 +5,11 @@
 #include <string>
 #include <vector>
 
-#include "haptic/haptic_features.h"
-#include "io/push_log.h"
-#include "io/session.h"
-#include "io/session_manifest.h"
-#include "track/track.h"
+#include "pushlab/haptic/haptic_features.h"
+#include "pushlab/io/push_log.h"
+#include "pushlab/io/session.h"
+#include "pushlab/io/session_manifest.h"
+#include "pushlab/track/track.h"
 
 namespace pushlab {
 

@@ -1,4 +1,4 @@
-#include "features/rotation.h"
+#include "pushlab/features/rotation.h"
 
 #include <Eigen/Geometry>
 #include <Eigen/SVD>

@@ -1,10 +1,10 @@
-#include "haptic/haptic_features.h"
+#include "pushlab/haptic/haptic_features.h"
 
 #include <fmt/format.h>
 
 #include <algorithm>
 
-#include "io/input_error.h"
+#include "pushlab/io/input_error.h"
 
 namespace pushlab {
 

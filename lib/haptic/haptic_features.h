@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "io/biotac_log.h"
-#include "io/session_manifest.h"
+#include "pushlab/io/biotac_log.h"
+#include "pushlab/io/session_manifest.h"
 
 namespace pushlab {
 

@@ -1,4 +1,4 @@
-add_library(pushlab_io
+pushlab_library(io
   biotac_reader.cc
   camera_reader.cc
   camera_writer.cc
@@ -19,8 +19,6 @@ add_library(pushlab_io
   sha256.cc
   video_source.cc
 )
-target_include_directories(pushlab_io PUBLIC
-  ${PROJECT_SOURCE_DIR}/lib ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(pushlab_io
   PUBLIC opencv_core opencv_imgcodecs opencv_videoio opencv_imgproc
          nlohmann_json::nlohmann_json fmt::fmt

@@ -34,10 +34,10 @@
 #include <regex>
 #include <sstream>
 
-#include "io/biotac_log.h"
-#include "io/csv_reader.h"
-#include "io/input_error.h"
-#include "io/session_manifest.h"
+#include "pushlab/io/biotac_log.h"
+#include "pushlab/io/csv_reader.h"
+#include "pushlab/io/input_error.h"
+#include "pushlab/io/session_manifest.h"
 
 namespace pushlab {
 namespace {

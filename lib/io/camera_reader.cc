@@ -16,10 +16,10 @@
 #include <opencv2/core/persistence.hpp>
 #include <sstream>
 
-#include "io/camera_model.h"
-#include "io/csv_reader.h"
-#include "io/input_error.h"
-#include "io/yaml_reader.h"
+#include "pushlab/io/camera_model.h"
+#include "pushlab/io/csv_reader.h"
+#include "pushlab/io/input_error.h"
+#include "pushlab/io/yaml_reader.h"
 
 namespace pushlab {
 namespace {

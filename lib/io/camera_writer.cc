@@ -9,8 +9,8 @@
 #include <opencv2/core/persistence.hpp>
 #include <stdexcept>
 
-#include "io/camera_model.h"
-#include "io/output_dir.h"
+#include "pushlab/io/camera_model.h"
+#include "pushlab/io/output_dir.h"
 
 namespace pushlab {
 namespace {

@@ -1,4 +1,4 @@
-#include "io/child_process.h"
+#include "pushlab/io/child_process.h"
 
 #include <fcntl.h>
 #include <spawn.h>

@@ -1,4 +1,4 @@
-#include "io/csv_reader.h"
+#include "pushlab/io/csv_reader.h"
 
 #include <fmt/format.h>
 
@@ -8,7 +8,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "io/input_error.h"
+#include "pushlab/io/input_error.h"
 
 namespace pushlab {
 namespace {

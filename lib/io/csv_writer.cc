@@ -1,4 +1,4 @@
-#include "io/csv_writer.h"
+#include "pushlab/io/csv_writer.h"
 
 #include <fmt/format.h>
 

@@ -1,4 +1,4 @@
-#include "io/luma_decoder.h"
+#include "pushlab/io/luma_decoder.h"
 
 extern "C" {
 #include <libavcodec/avcodec.h>

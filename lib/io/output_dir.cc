@@ -1,12 +1,10 @@
-#include "io/output_dir.h"
+#include "pushlab/io/output_dir.h"
 
 #include <fmt/format.h>
 #include <unistd.h>
 
 #include <fstream>
 #include <system_error>
-
-#include "io/input_error.h"
 
 namespace fs = std::filesystem;
 
@@ -16,14 +14,14 @@ OutputDir::OutputDir(const fs::path& dir) : dir_(dir) {
   std::error_code ec;
   fs::create_directories(dir_, ec);
   if (ec || !fs::is_directory(dir_)) {
-    throw UsageError(fmt::format("{}: cannot create output directory ({})",
+    throw OutputError(fmt::format("{}: cannot create output directory ({})",
                                  dir_.string(), ec.message()));
   }
   staging_ = dir_ / fmt::format(".pushlab-staging-{}", ::getpid());
   fs::remove_all(staging_, ec);
   fs::create_directories(staging_, ec);
   if (ec) {
-    throw UsageError(fmt::format("{}: cannot write into output directory ({})",
+    throw OutputError(fmt::format("{}: cannot write into output directory ({})",
                                  dir_.string(), ec.message()));
   }
 }

@@ -1,10 +1,19 @@
 #pragma once
 
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace pushlab {
+
+// An output directory that cannot be created or written into: the path
+// given for it is at fault, not the inputs.
+class OutputError : public std::runtime_error {
+ public:
+  explicit OutputError(const std::string& message)
+      : std::runtime_error(message) {}
+};
 
 // An output directory written transactionally: files go to a staging folder
 // inside it and replace the existing ones only on commit(), so a failed

@@ -1,4 +1,4 @@
-#include "io/progress.h"
+#include "pushlab/io/progress.h"
 
 #include <fmt/format.h>
 #include <unistd.h>

@@ -1,8 +1,8 @@
-#include "io/provenance.h"
+#include "pushlab/io/provenance.h"
 
 #include <filesystem>
 
-#include "io/sha256.h"
+#include "pushlab/io/sha256.h"
 #include "pushlab/version.h"
 
 namespace pushlab {

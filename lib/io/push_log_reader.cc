@@ -8,9 +8,9 @@
 #include <algorithm>
 #include <map>
 
-#include "io/csv_reader.h"
-#include "io/input_error.h"
-#include "io/push_log.h"
+#include "pushlab/io/csv_reader.h"
+#include "pushlab/io/input_error.h"
+#include "pushlab/io/push_log.h"
 
 namespace pushlab {
 

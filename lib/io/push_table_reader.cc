@@ -1,11 +1,11 @@
-#include "io/push_table_reader.h"
+#include "pushlab/io/push_table_reader.h"
 
 #include <fmt/format.h>
 
 #include <filesystem>
 #include <set>
 
-#include "io/input_error.h"
+#include "pushlab/io/input_error.h"
 
 namespace pushlab {
 namespace {

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "io/csv_reader.h"
+#include "pushlab/io/csv_reader.h"
 
 namespace pushlab {
 

@@ -1,4 +1,4 @@
-#include "io/read_ahead.h"
+#include "pushlab/io/read_ahead.h"
 
 #include <algorithm>
 

@@ -6,7 +6,7 @@
 #include <mutex>
 #include <thread>
 
-#include "io/video_source.h"
+#include "pushlab/io/video_source.h"
 
 namespace pushlab {
 

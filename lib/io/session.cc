@@ -1,12 +1,12 @@
-#include "io/session.h"
+#include "pushlab/io/session.h"
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <filesystem>
 
-#include "io/input_error.h"
-#include "io/video_source.h"
+#include "pushlab/io/input_error.h"
+#include "pushlab/io/video_source.h"
 
 namespace fs = std::filesystem;
 

@@ -4,10 +4,10 @@
 #include <string>
 #include <vector>
 
-#include "io/biotac_log.h"
-#include "io/camera_model.h"
-#include "io/push_log.h"
-#include "io/session_manifest.h"
+#include "pushlab/io/biotac_log.h"
+#include "pushlab/io/camera_model.h"
+#include "pushlab/io/push_log.h"
+#include "pushlab/io/session_manifest.h"
 
 namespace pushlab {
 

@@ -25,10 +25,10 @@
 #include <filesystem>
 #include <set>
 
-#include "io/csv_reader.h"
-#include "io/input_error.h"
-#include "io/session_manifest.h"
-#include "io/yaml_error.h"
+#include "pushlab/io/csv_reader.h"
+#include "pushlab/io/input_error.h"
+#include "pushlab/io/session_manifest.h"
+#include "pushlab/io/yaml_error.h"
 
 namespace fs = std::filesystem;
 

@@ -6,9 +6,9 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
-#include "io/input_error.h"
-#include "io/output_dir.h"
-#include "io/session_manifest.h"
+#include "pushlab/io/input_error.h"
+#include "pushlab/io/output_dir.h"
+#include "pushlab/io/session_manifest.h"
 
 namespace pushlab {
 namespace {

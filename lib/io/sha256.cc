@@ -1,4 +1,4 @@
-#include "io/sha256.h"
+#include "pushlab/io/sha256.h"
 
 #include <openssl/evp.h>
 
@@ -6,7 +6,7 @@
 #include <memory>
 #include <vector>
 
-#include "io/input_error.h"
+#include "pushlab/io/input_error.h"
 
 namespace pushlab {
 namespace {

@@ -1,4 +1,4 @@
-#include "io/video_source.h"
+#include "pushlab/io/video_source.h"
 
 #include <fmt/format.h>
 
@@ -10,9 +10,9 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "io/csv_reader.h"
-#include "io/input_error.h"
-#include "io/luma_decoder.h"
+#include "pushlab/io/csv_reader.h"
+#include "pushlab/io/input_error.h"
+#include "pushlab/io/luma_decoder.h"
 
 namespace fs = std::filesystem;
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "io/session_manifest.h"
+#include "pushlab/io/session_manifest.h"
 
 namespace pushlab {
 

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "io/input_error.h"
+#include "pushlab/io/input_error.h"
 
 namespace pushlab {
 

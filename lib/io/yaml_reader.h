@@ -10,8 +10,8 @@
 #include <cmath>
 #include <string>
 
-#include "io/csv_reader.h"
-#include "io/yaml_error.h"
+#include "pushlab/io/csv_reader.h"
+#include "pushlab/io/yaml_error.h"
 
 namespace pushlab {
 

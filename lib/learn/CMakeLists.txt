@@ -1,7 +1,7 @@
 # Chapter 5 (issue 7): the RBFN manipulation simulator trained on a density
 # push table, the episode environment of Eq. 5.36 and the two policy-gradient
 # learners (episodic REINFORCE, episodic natural actor-critic).
-add_library(pushlab_learn
+pushlab_library(learn
   enac.cc
   kmeans.cc
   learning_curve.cc
@@ -12,7 +12,6 @@ add_library(pushlab_learn
   simulator.cc
   simulator_json.cc
 )
-target_include_directories(pushlab_learn PUBLIC ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(pushlab_learn
   PUBLIC pushlab_io pushlab_rewards pushlab_stats Eigen3::Eigen
   PRIVATE nlohmann_json::nlohmann_json fmt::fmt)

@@ -1,11 +1,11 @@
-#include "learn/enac.h"
+#include "pushlab/learn/enac.h"
 
 #include <cmath>
 #include <limits>
 
-#include "learn/episode.h"
-#include "learn/policy_gradient.h"
-#include "learn/rng.h"
+#include "pushlab/learn/episode.h"
+#include "pushlab/learn/policy_gradient.h"
+#include "pushlab/learn/rng.h"
 
 namespace pushlab {
 

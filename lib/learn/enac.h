@@ -3,7 +3,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 
-#include "learn/reinforce.h"
+#include "pushlab/learn/reinforce.h"
 
 namespace pushlab {
 

@@ -7,8 +7,8 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "learn/push_environment.h"
-#include "learn/rng.h"
+#include "pushlab/learn/push_environment.h"
+#include "pushlab/learn/rng.h"
 
 namespace pushlab {
 

@@ -1,9 +1,9 @@
-#include "learn/kmeans.h"
+#include "pushlab/learn/kmeans.h"
 
 #include <limits>
 #include <stdexcept>
 
-#include "learn/rng.h"
+#include "pushlab/learn/rng.h"
 
 namespace pushlab {
 namespace {

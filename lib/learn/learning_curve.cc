@@ -1,4 +1,4 @@
-#include "learn/learning_curve.h"
+#include "pushlab/learn/learning_curve.h"
 
 #include <algorithm>
 #include <cmath>

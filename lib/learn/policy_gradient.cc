@@ -1,4 +1,4 @@
-#include "learn/policy_gradient.h"
+#include "pushlab/learn/policy_gradient.h"
 
 #include <Eigen/Dense>
 

@@ -1,10 +1,10 @@
-#include "learn/push_environment.h"
+#include "pushlab/learn/push_environment.h"
 
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 
-#include "rewards/push_rewards.h"
+#include "pushlab/rewards/push_rewards.h"
 
 namespace pushlab {
 

@@ -3,7 +3,7 @@
 #include <Eigen/Core>
 #include <array>
 
-#include "learn/simulator.h"
+#include "pushlab/learn/simulator.h"
 
 namespace pushlab {
 

@@ -1,9 +1,9 @@
-#include "learn/rbfn.h"
+#include "pushlab/learn/rbfn.h"
 
 #include <Eigen/QR>
 #include <algorithm>
 
-#include "learn/kmeans.h"
+#include "pushlab/learn/kmeans.h"
 
 namespace pushlab {
 

@@ -1,7 +1,7 @@
-#include "learn/reinforce.h"
+#include "pushlab/learn/reinforce.h"
 
-#include "learn/episode.h"
-#include "learn/rng.h"
+#include "pushlab/learn/episode.h"
+#include "pushlab/learn/rng.h"
 
 namespace pushlab {
 namespace {

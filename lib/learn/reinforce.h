@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "learn/push_environment.h"
+#include "pushlab/learn/push_environment.h"
 
 namespace pushlab {
 

@@ -1,4 +1,4 @@
-#include "learn/simulator.h"
+#include "pushlab/learn/simulator.h"
 
 #include <fmt/format.h>
 
@@ -6,9 +6,9 @@
 #include <cmath>
 #include <numeric>
 
-#include "io/input_error.h"
-#include "learn/rng.h"
-#include "rewards/push_rewards.h"
+#include "pushlab/io/input_error.h"
+#include "pushlab/learn/rng.h"
+#include "pushlab/rewards/push_rewards.h"
 
 namespace pushlab {
 

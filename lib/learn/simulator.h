@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "io/push_table_reader.h"
-#include "learn/rbfn.h"
-#include "rewards/reward_settings.h"
+#include "pushlab/io/push_table_reader.h"
+#include "pushlab/learn/rbfn.h"
+#include "pushlab/rewards/reward_settings.h"
 
 namespace pushlab {
 

@@ -1,4 +1,4 @@
-#include "learn/simulator_json.h"
+#include "pushlab/learn/simulator_json.h"
 
 #include <fmt/format.h>
 
@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "io/input_error.h"
+#include "pushlab/io/input_error.h"
 
 namespace pushlab {
 namespace {

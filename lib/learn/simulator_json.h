@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "learn/simulator.h"
+#include "pushlab/learn/simulator.h"
 
 namespace pushlab {
 

@@ -2,7 +2,7 @@
 # straight-line laws and linear maps by least squares, the direction law
 # with Ceres, the manipulation comparison, and the analytic
 # push-and-support models of chapter 3 (pushlab model).
-add_library(pushlab_models
+pushlab_library(models
   bootstrap.cc
   direction_fit.cc
   linear_law.cc

@@ -1,11 +1,11 @@
-#include "models/bootstrap.h"
+#include "pushlab/models/bootstrap.h"
 
 #include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
 
-#include "stats/summary.h"
+#include "pushlab/stats/summary.h"
 
 namespace pushlab {
 namespace {

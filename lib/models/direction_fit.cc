@@ -1,4 +1,4 @@
-#include "models/direction_fit.h"
+#include "pushlab/models/direction_fit.h"
 
 #include <ceres/ceres.h>
 
@@ -8,8 +8,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "stats/linear_regression.h"
-#include "stats/student_t.h"
+#include "pushlab/stats/linear_regression.h"
+#include "pushlab/stats/student_t.h"
 
 namespace pushlab {
 namespace {

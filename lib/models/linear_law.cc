@@ -1,10 +1,10 @@
-#include "models/linear_law.h"
+#include "pushlab/models/linear_law.h"
 
 #include <cmath>
 #include <map>
 #include <stdexcept>
 
-#include "stats/linear_regression.h"
+#include "pushlab/stats/linear_regression.h"
 
 namespace pushlab {
 namespace {

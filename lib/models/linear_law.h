@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "models/law_fit.h"
+#include "pushlab/models/law_fit.h"
 
 namespace pushlab {
 

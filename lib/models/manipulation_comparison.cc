@@ -1,12 +1,12 @@
-#include "models/manipulation_comparison.h"
+#include "pushlab/models/manipulation_comparison.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
-#include "stats/student_t.h"
-#include "stats/summary.h"
+#include "pushlab/stats/student_t.h"
+#include "pushlab/stats/summary.h"
 
 namespace pushlab {
 namespace {

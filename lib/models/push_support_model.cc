@@ -1,4 +1,4 @@
-#include "models/push_support_model.h"
+#include "pushlab/models/push_support_model.h"
 
 #include <fmt/format.h>
 

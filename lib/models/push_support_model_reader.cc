@@ -9,10 +9,10 @@
 #include <cmath>
 #include <set>
 
-#include "io/csv_reader.h"
-#include "io/input_error.h"
-#include "io/yaml_reader.h"
-#include "models/push_support_model.h"
+#include "pushlab/io/csv_reader.h"
+#include "pushlab/io/input_error.h"
+#include "pushlab/io/yaml_reader.h"
+#include "pushlab/models/push_support_model.h"
 
 namespace pushlab {
 namespace {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "report/plot.h"
+#include "pushlab/report/plot.h"
 
 namespace pushlab {
 

@@ -1,4 +1,4 @@
-#include "report/plot.h"
+#include "pushlab/report/plot.h"
 
 #include <plplot/plstream.h>
 
@@ -9,7 +9,7 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
-#include "report/plot_style.h"
+#include "pushlab/report/plot_style.h"
 
 namespace pushlab {
 

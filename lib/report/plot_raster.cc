@@ -8,8 +8,8 @@
 #include <limits>
 #include <stdexcept>
 
-#include "report/plot.h"
-#include "report/plot_style.h"
+#include "pushlab/report/plot.h"
+#include "pushlab/report/plot_style.h"
 
 namespace pushlab {
 

@@ -1,4 +1,4 @@
-#include "report/scatter_matrix.h"
+#include "pushlab/report/scatter_matrix.h"
 
 #include <fmt/format.h>
 
@@ -6,8 +6,8 @@
 #include <cmath>
 #include <limits>
 
-#include "report/plot.h"
-#include "stats/correlation.h"
+#include "pushlab/report/plot.h"
+#include "pushlab/stats/correlation.h"
 
 namespace pushlab {
 namespace {

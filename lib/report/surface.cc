@@ -1,4 +1,4 @@
-#include "report/surface.h"
+#include "pushlab/report/surface.h"
 
 #include <Eigen/Dense>
 #include <algorithm>

@@ -1,7 +1,7 @@
 # Rewards over push directions (docs/methods.md section 2): per-push R_H, R_V,
 # R_total, the (theta, alpha) grid of cell means, maxima, the sub-grid
 # optimum and the pK' sensitivity family.
-add_library(pushlab_rewards
+pushlab_library(rewards
   grid_maxima.cc
   push_rewards.cc
   reward_map.cc

@@ -1,4 +1,4 @@
-#include "rewards/grid_maxima.h"
+#include "pushlab/rewards/grid_maxima.h"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "rewards/push_rewards.h"
+#include "pushlab/rewards/push_rewards.h"
 
 #include <cmath>
 

@@ -2,8 +2,8 @@
 
 #include <optional>
 
-#include "io/push_table_reader.h"
-#include "rewards/reward_settings.h"
+#include "pushlab/io/push_table_reader.h"
+#include "pushlab/rewards/reward_settings.h"
 
 namespace pushlab {
 

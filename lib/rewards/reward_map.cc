@@ -1,4 +1,4 @@
-#include "rewards/reward_map.h"
+#include "pushlab/rewards/reward_map.h"
 
 #include <algorithm>
 #include <cmath>

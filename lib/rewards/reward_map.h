@@ -5,12 +5,12 @@
 #include <string>
 #include <vector>
 
-#include "io/push_table_reader.h"
-#include "rewards/grid_maxima.h"
-#include "rewards/push_rewards.h"
-#include "rewards/reward_settings.h"
-#include "rewards/subgrid_fit.h"
-#include "stats/summary.h"
+#include "pushlab/io/push_table_reader.h"
+#include "pushlab/rewards/grid_maxima.h"
+#include "pushlab/rewards/push_rewards.h"
+#include "pushlab/rewards/reward_settings.h"
+#include "pushlab/rewards/subgrid_fit.h"
+#include "pushlab/stats/summary.h"
 
 namespace pushlab {
 

@@ -1,4 +1,4 @@
-#include "rewards/reward_settings.h"
+#include "pushlab/rewards/reward_settings.h"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <vector>
 
-#include "io/input_error.h"
+#include "pushlab/io/input_error.h"
 
 namespace pushlab {
 
@@ -28,8 +28,9 @@ RewardSettings thesis_reward_settings(const std::string& manipulation) {
     s.w_h = 1;
     s.w_v = 20;
   } else {
-    throw UsageError(fmt::format(
-        "--manipulation: expected yaw or pitch, got '{}'", manipulation));
+    throw SettingError::of(
+        "manipulation",
+        fmt::format("expected yaw or pitch, got '{}'", manipulation));
   }
   return s;
 }
@@ -39,17 +40,20 @@ RewardSettings resolve_reward_settings(const RewardOverrides& given) {
   if (!given.manipulation.empty()) {
     s = thesis_reward_settings(given.manipulation);
   } else {
-    std::vector<std::string> missing;
-    if (!given.pk_ref) missing.push_back("--pk-ref");
-    if (!given.pk_weights) missing.push_back("--pk-weights");
-    if (!given.axis) missing.push_back("--axis");
-    if (!given.w_h) missing.push_back("--wh");
-    if (!given.w_v) missing.push_back("--wv");
-    if (!missing.empty()) {
-      throw UsageError(fmt::format(
-          "no --manipulation yaw|pitch to take the thesis settings from, and "
-          "{} not given",
-          fmt::join(missing, ", ")));
+    std::vector<std::string> fields = {"manipulation"};
+    if (!given.pk_ref) fields.push_back("pk_ref");
+    if (!given.pk_weights) fields.push_back("pk_weights");
+    if (!given.axis) fields.push_back("axis");
+    if (!given.w_h) fields.push_back("w_h");
+    if (!given.w_v) fields.push_back("w_v");
+    if (fields.size() > 1) {
+      std::vector<std::string> missing;
+      for (size_t i = 1; i < fields.size(); ++i)
+        missing.push_back(fmt::format("{{{}}}", i));
+      throw SettingError(
+          fields, fmt::format("no {{0}} yaw|pitch to take the thesis settings "
+                              "from, and {} not given",
+                              fmt::join(missing, ", ")));
     }
   }
   if (given.pk_ref) s.pk_ref = *given.pk_ref;
@@ -59,25 +63,27 @@ RewardSettings resolve_reward_settings(const RewardOverrides& given) {
   if (given.w_v) s.w_v = *given.w_v;
   for (double w : s.pk_weights) {
     if (!(w > 0) || !std::isfinite(w)) {
-      throw UsageError(fmt::format(
-          "--pk-weights: every weight must be a finite number > 0, got {}",
-          fmt::join(s.pk_weights, ",")));
+      throw SettingError::of(
+          "pk_weights",
+          fmt::format("every weight must be a finite number > 0, got {}",
+                      fmt::join(s.pk_weights, ",")));
     }
   }
   const double norm = std::sqrt(s.axis[0] * s.axis[0] + s.axis[1] * s.axis[1] +
                                 s.axis[2] * s.axis[2]);
   if (!(norm > 0) || !std::isfinite(norm)) {
-    throw UsageError(fmt::format("--axis: expected a non-zero vector, got {}",
-                                 fmt::join(s.axis, ",")));
+    throw SettingError::of(
+        "axis", fmt::format("expected a non-zero vector, got {}",
+                            fmt::join(s.axis, ",")));
   }
   for (double& a : s.axis) a /= norm;
   for (double v : {s.w_h, s.w_v}) {
     if (!std::isfinite(v))
-      throw UsageError("--wh/--wv: expected finite numbers");
+      throw SettingError({"w_h", "w_v"}, "{0}/{1}: expected finite numbers");
   }
   for (double v : s.pk_ref) {
     if (!std::isfinite(v))
-      throw UsageError("--pk-ref: expected finite numbers");
+      throw SettingError::of("pk_ref", "expected finite numbers");
   }
   return s;
 }

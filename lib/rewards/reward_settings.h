@@ -29,8 +29,8 @@ struct RewardOverrides {
   std::optional<double> w_h, w_v;
 };
 
-// Throws UsageError naming the option when a setting is neither given nor
-// implied by --manipulation, a weight is not > 0, or the axis is zero. A
+// Throws SettingError naming the fields when a setting is neither given nor
+// implied by `manipulation`, a weight is not > 0, or the axis is zero. A
 // given axis is normalised (V_r' is a unit vector in Eq. 4.3).
 RewardSettings resolve_reward_settings(const RewardOverrides& given);
 

@@ -1,4 +1,4 @@
-#include "rewards/sensitivity.h"
+#include "pushlab/rewards/sensitivity.h"
 
 #include <fmt/format.h>
 

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "rewards/reward_map.h"
+#include "pushlab/rewards/reward_map.h"
 
 namespace pushlab {
 

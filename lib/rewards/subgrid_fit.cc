@@ -1,4 +1,4 @@
-#include "rewards/subgrid_fit.h"
+#include "pushlab/rewards/subgrid_fit.h"
 
 #include <Eigen/Dense>
 #include <algorithm>

@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "rewards/grid_maxima.h"
+#include "pushlab/rewards/grid_maxima.h"
 
 namespace pushlab {
 

@@ -1,4 +1,4 @@
-#include "stats/correlation.h"
+#include "pushlab/stats/correlation.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,11 +1,11 @@
-#include "stats/linear_regression.h"
+#include "pushlab/stats/linear_regression.h"
 
 #include <Eigen/QR>
 #include <cmath>
 #include <limits>
 #include <string>
 
-#include "stats/student_t.h"
+#include "pushlab/stats/student_t.h"
 
 namespace pushlab {
 

@@ -1,4 +1,4 @@
-#include "stats/summary.h"
+#include "pushlab/stats/summary.h"
 
 #include <cmath>
 

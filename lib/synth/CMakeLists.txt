@@ -1,4 +1,4 @@
-add_library(pushlab_synth
+pushlab_library(synth
   biotac_model.cc
   h264_writer.cc
   motion_model.cc
@@ -11,4 +11,4 @@ add_library(pushlab_synth
 )
 target_link_libraries(pushlab_synth
   PUBLIC pushlab_io pushlab_track Eigen3::Eigen opencv_core opencv_imgproc
-  PRIVATE PkgConfig::APRILTAG PkgConfig::LIBAV opencv_calib3d opencv_videoio TBB::tbb spdlog::spdlog)
+  PRIVATE apriltag::apriltag PkgConfig::LIBAV opencv_calib3d opencv_videoio TBB::tbb spdlog::spdlog)

@@ -1,10 +1,10 @@
-#include "synth/biotac_model.h"
+#include "pushlab/synth/biotac_model.h"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-#include "synth/motion_model.h"
+#include "pushlab/synth/motion_model.h"
 
 namespace pushlab {
 

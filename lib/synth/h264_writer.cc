@@ -1,4 +1,4 @@
-#include "synth/h264_writer.h"
+#include "pushlab/synth/h264_writer.h"
 
 #include <fmt/format.h>
 

@@ -1,4 +1,4 @@
-#include "synth/motion_model.h"
+#include "pushlab/synth/motion_model.h"
 
 #include <algorithm>
 #include <cmath>

@@ -3,7 +3,7 @@
 #include <Eigen/Core>
 #include <random>
 
-#include "synth/protocol.h"
+#include "pushlab/synth/protocol.h"
 
 namespace pushlab {
 

@@ -1,8 +1,10 @@
-#include "synth/protocol.h"
+#include "pushlab/synth/protocol.h"
 
 #include <fmt/format.h>
 
 #include <stdexcept>
+
+#include "pushlab/io/input_error.h"
 
 namespace pushlab {
 namespace {
@@ -52,8 +54,8 @@ Protocol make_protocol(const std::string& experiment,
   p.experiment = experiment;
   const std::string& m = manipulation_arg;
   if (!m.empty() && m != "yaw" && m != "pitch") {
-    throw std::invalid_argument(
-        fmt::format("manipulation must be yaw or pitch, got '{}'", m));
+    throw SettingError::of("manipulation",
+                           fmt::format("expected yaw or pitch, got '{}'", m));
   }
   if (experiment == "repeatability") {
     // Section 4.3: 10 pushes per direction, 2 s wait after each.
@@ -144,7 +146,7 @@ Protocol make_protocol(const std::string& experiment,
       for (double alpha : {-15.0, 0.0, 15.0}) add(p, theta0 + dt, alpha, 6);
     }
   } else {
-    throw std::invalid_argument(fmt::format(
+    throw SettingError::of("experiment", fmt::format(
         "unknown experiment '{}': expected repeatability, multi-distance, "
         "multi-direction, density, hybrid-direction, hybrid-distance, "
         "robustness, enhanced, virtual-frame or other",

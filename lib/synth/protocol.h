@@ -35,7 +35,7 @@ struct Protocol {
 };
 
 // `manipulation` may be empty (the experiment's default, as in the thesis).
-// Throws std::invalid_argument for an unknown experiment.
+// Throws SettingError for an unknown experiment or manipulation.
 Protocol make_protocol(const std::string& experiment,
                        const std::string& manipulation);
 // Keeps only the first `max_pushes` pushes (0 keeps all): short test sessions.

@@ -1,4 +1,4 @@
-#include "synth/session_generator.h"
+#include "pushlab/synth/session_generator.h"
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -14,16 +14,16 @@
 #include <random>
 #include <thread>
 
-#include "io/camera_model.h"
-#include "io/csv_writer.h"
-#include "io/input_error.h"
-#include "io/progress.h"
-#include "io/session_manifest.h"
-#include "synth/h264_writer.h"
-#include "synth/protocol.h"
-#include "synth/tag_renderer.h"
-#include "synth/timeline.h"
-#include "synth/truth_features.h"
+#include "pushlab/io/camera_model.h"
+#include "pushlab/io/csv_writer.h"
+#include "pushlab/io/input_error.h"
+#include "pushlab/io/progress.h"
+#include "pushlab/io/session_manifest.h"
+#include "pushlab/synth/h264_writer.h"
+#include "pushlab/synth/protocol.h"
+#include "pushlab/synth/tag_renderer.h"
+#include "pushlab/synth/timeline.h"
+#include "pushlab/synth/truth_features.h"
 
 namespace pushlab {
 namespace {
@@ -35,30 +35,35 @@ const std::array<double, 3> kObjectOffset{0.0, 0.0, 0.02};  // box centre
 
 void check_synth_options(const SynthOptions& o) {
   if (o.width < 160 || o.height < 120 || o.width > 4096 || o.height > 4096) {
-    throw UsageError(fmt::format(
-        "--resolution: expected WxH between 160x120 and 4096x4096, got {}x{}",
-        o.width, o.height));
+    throw SettingError::of(
+        "resolution",
+        fmt::format("expected WxH between 160x120 and 4096x4096, got {}x{}",
+                    o.width, o.height));
   }
   if (!(o.fps >= 5 && o.fps <= 240)) {
-    throw UsageError(fmt::format("--fps: expected 5..240, got {}", o.fps));
+    throw SettingError::of("fps",
+                           fmt::format("expected 5..240, got {}", o.fps));
   }
   if (!(o.duration_scale >= 0.1 && o.duration_scale <= 2)) {
-    throw UsageError(fmt::format("--duration-scale: expected 0.1..2, got {}",
-                                 o.duration_scale));
+    throw SettingError::of(
+        "duration_scale",
+        fmt::format("expected 0.1..2, got {}", o.duration_scale));
   }
   if (!(o.noise >= 0 && o.noise <= 10) ||
       !(o.occlusion >= 0 && o.occlusion <= 10) ||
       !(o.variation >= 0 && o.variation <= 10)) {
-    throw UsageError("--noise, --occlusion and --variation: expected 0..10");
+    throw SettingError({"noise", "occlusion", "variation"},
+                       "{0}, {1} and {2}: expected 0..10");
   }
   if (o.video == "mp4" && (o.width % 2 || o.height % 2)) {
-    throw UsageError(fmt::format(
-        "--resolution: expected an even width and height (H.264), got {}x{}",
-        o.width, o.height));
+    throw SettingError::of(
+        "resolution",
+        fmt::format("expected an even width and height (H.264), got {}x{}",
+                    o.width, o.height));
   }
   if (o.tag_id < 0 || o.tag_id > 500) {
-    throw UsageError(
-        fmt::format("--tag-id: expected 0..500, got {}", o.tag_id));
+    throw SettingError::of("tag_id",
+                           fmt::format("expected 0..500, got {}", o.tag_id));
   }
 }
 
@@ -176,12 +181,7 @@ struct FrameJob {
 
 Protocol synth_protocol(const SynthOptions& o) {
   check_synth_options(o);
-  Protocol protocol;
-  try {
-    protocol = make_protocol(o.experiment, o.manipulation);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
-  }
+  Protocol protocol = make_protocol(o.experiment, o.manipulation);
   truncate_protocol(protocol, o.max_pushes);
   return protocol;
 }

@@ -3,8 +3,8 @@
 #include <cstdint>
 #include <string>
 
-#include "io/output_dir.h"
-#include "synth/protocol.h"
+#include "pushlab/io/output_dir.h"
+#include "pushlab/synth/protocol.h"
 
 namespace pushlab {
 
@@ -34,14 +34,14 @@ struct SynthOptions {
   bool progress = true;
 };
 
-// Throws UsageError naming the option for values out of range.
+// Throws SettingError naming the field for values out of range.
 void check_synth_options(const SynthOptions& options);
 
 // The experiment's protocol for these options (validated, cut to --pushes).
 Protocol synth_protocol(const SynthOptions& options);
 
 // Writes a generated session (session.yaml, camera.yaml, video, biotac.csv,
-// pushes.csv, truth/) into `out`. Throws UsageError for bad options.
+// pushes.csv, truth/) into `out`. Throws SettingError for bad options.
 void generate_session(const SynthOptions& options, OutputDir& out);
 
 // --table-only: a pushes.csv in the extract output format, features drawn

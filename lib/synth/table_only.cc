@@ -4,13 +4,13 @@
 #include <cmath>
 #include <random>
 
-#include "io/csv_writer.h"
-#include "io/input_error.h"
-#include "io/push_table.h"
-#include "synth/protocol.h"
-#include "synth/session_generator.h"
-#include "synth/timeline.h"
-#include "synth/truth_features.h"
+#include "pushlab/io/csv_writer.h"
+#include "pushlab/io/input_error.h"
+#include "pushlab/io/push_table.h"
+#include "pushlab/synth/protocol.h"
+#include "pushlab/synth/session_generator.h"
+#include "pushlab/synth/timeline.h"
+#include "pushlab/synth/truth_features.h"
 
 namespace pushlab {
 

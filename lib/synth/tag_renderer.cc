@@ -1,4 +1,4 @@
-#include "synth/tag_renderer.h"
+#include "pushlab/synth/tag_renderer.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>

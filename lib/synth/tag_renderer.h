@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "io/camera_model.h"
-#include "track/tag_family.h"
+#include "pushlab/io/camera_model.h"
+#include "pushlab/track/tag_family.h"
 
 namespace pushlab {
 

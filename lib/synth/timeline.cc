@@ -1,4 +1,4 @@
-#include "synth/timeline.h"
+#include "pushlab/synth/timeline.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>

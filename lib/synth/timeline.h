@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "synth/biotac_model.h"
-#include "synth/motion_model.h"
-#include "synth/protocol.h"
+#include "pushlab/synth/biotac_model.h"
+#include "pushlab/synth/motion_model.h"
+#include "pushlab/synth/protocol.h"
 
 namespace pushlab {
 

@@ -1,4 +1,4 @@
-#include "synth/truth_features.h"
+#include "pushlab/synth/truth_features.h"
 
 #include <Eigen/Geometry>
 #include <Eigen/SVD>

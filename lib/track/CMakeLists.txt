@@ -1,4 +1,4 @@
-add_library(pushlab_track
+pushlab_library(track
   excursions.cc
   normal_cdf.cc
   photometric_refinement.cc
@@ -10,5 +10,5 @@ add_library(pushlab_track
 )
 target_link_libraries(pushlab_track
   PUBLIC pushlab_io Eigen3::Eigen opencv_core
-  PRIVATE PkgConfig::APRILTAG opencv_imgproc opencv_calib3d Ceres::ceres
+  PRIVATE apriltag::apriltag opencv_imgproc opencv_calib3d Ceres::ceres
           TBB::tbb)

@@ -1,4 +1,4 @@
-#include "track/excursions.h"
+#include "pushlab/track/excursions.h"
 
 namespace pushlab {
 

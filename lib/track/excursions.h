@@ -2,8 +2,8 @@
 
 #include <vector>
 
-#include "track/temporal_smoothing.h"
-#include "track/track.h"
+#include "pushlab/track/temporal_smoothing.h"
+#include "pushlab/track/track.h"
 
 namespace pushlab {
 

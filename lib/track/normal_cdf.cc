@@ -1,4 +1,4 @@
-#include "track/normal_cdf.h"
+#include "pushlab/track/normal_cdf.h"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "track/photometric_refinement.h"
+#include "pushlab/track/photometric_refinement.h"
 
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
@@ -10,7 +10,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "track/normal_cdf.h"
+#include "pushlab/track/normal_cdf.h"
 
 namespace pushlab {
 namespace {

@@ -4,9 +4,9 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
-#include "io/camera_model.h"
-#include "track/tag_family.h"
-#include "track/tag_pose.h"
+#include "pushlab/io/camera_model.h"
+#include "pushlab/track/tag_family.h"
+#include "pushlab/track/tag_pose.h"
 
 namespace pushlab {
 

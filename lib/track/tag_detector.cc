@@ -1,4 +1,4 @@
-#include "track/tag_detector.h"
+#include "pushlab/track/tag_detector.h"
 
 #include <apriltag/apriltag.h>
 

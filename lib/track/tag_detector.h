@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "track/tag_family.h"
+#include "pushlab/track/tag_family.h"
 
 struct apriltag_detector;
 

@@ -1,4 +1,4 @@
-#include "track/tag_family.h"
+#include "pushlab/track/tag_family.h"
 
 #include <apriltag/apriltag.h>
 #include <apriltag/tag16h5.h>

@@ -1,4 +1,4 @@
-#include "track/tag_pose.h"
+#include "pushlab/track/tag_pose.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>

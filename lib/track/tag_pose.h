@@ -5,7 +5,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
-#include "io/camera_model.h"
+#include "pushlab/io/camera_model.h"
 
 namespace pushlab {
 

@@ -1,4 +1,4 @@
-#include "track/temporal_smoothing.h"
+#include "pushlab/track/temporal_smoothing.h"
 
 #include <Eigen/Dense>
 #include <Eigen/Geometry>

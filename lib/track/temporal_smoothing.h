@@ -2,7 +2,7 @@
 
 #include <vector>
 
-#include "track/track.h"
+#include "pushlab/track/track.h"
 
 namespace pushlab {
 

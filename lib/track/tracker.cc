@@ -1,4 +1,4 @@
-#include "track/tracker.h"
+#include "pushlab/track/tracker.h"
 
 #include <fmt/format.h>
 #include <sys/resource.h>
@@ -19,13 +19,13 @@
 #include <set>
 #include <thread>
 
-#include "io/input_error.h"
-#include "io/read_ahead.h"
-#include "io/video_source.h"
-#include "track/excursions.h"
-#include "track/photometric_refinement.h"
-#include "track/tag_detector.h"
-#include "track/tag_pose.h"
+#include "pushlab/io/input_error.h"
+#include "pushlab/io/read_ahead.h"
+#include "pushlab/io/video_source.h"
+#include "pushlab/track/excursions.h"
+#include "pushlab/track/photometric_refinement.h"
+#include "pushlab/track/tag_detector.h"
+#include "pushlab/track/tag_pose.h"
 
 namespace pushlab {
 namespace {

@@ -2,9 +2,9 @@
 
 #include <functional>
 
-#include "io/session.h"
-#include "track/temporal_smoothing.h"
-#include "track/track.h"
+#include "pushlab/io/session.h"
+#include "pushlab/track/temporal_smoothing.h"
+#include "pushlab/track/track.h"
 
 namespace pushlab {
 

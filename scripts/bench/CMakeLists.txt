@@ -1,3 +1,4 @@
 # Baselines that scripts/bench-* compare pushlab against.
 add_executable(naive_track naive_track.cc)
-target_link_libraries(naive_track PRIVATE ${OpenCV_LIBS} PkgConfig::APRILTAG)
+target_link_libraries(naive_track PRIVATE ${OpenCV_LIBS} apriltag::apriltag)
+pushlab_target_options(naive_track LIB)
