@@ -1,4 +1,8 @@
 pushlab_test(haptic_test haptic_test.cc)
-pushlab_test(features_test features_test.cc)
-pushlab_test(extract_test extract_test.cc)
-pushlab_test(check_sessions_test check_sessions_test.cc)
+pushlab_test(features_test features_test.cc SESSIONS "SessionFeatures.*")
+pushlab_test(extract_test extract_test.cc LABEL sessions)
+# The accuracy sweep over every experiment type; the image-directory session
+# of the enhanced experiment stays in the sessions tier.
+pushlab_test(check_sessions_test check_sessions_test.cc
+  SESSIONS "Sessions/ExtractEveryExperiment.*/enhanced"
+  SLOW "Sessions/ExtractEveryExperiment.*-Sessions/ExtractEveryExperiment.*/enhanced")

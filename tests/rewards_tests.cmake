@@ -1,4 +1,4 @@
 # lib/rewards, lib/stats and pushlab reward-map (issue 4).
 pushlab_test(rewards_test rewards_test.cc)
 target_link_libraries(rewards_test PRIVATE pushlab_rewards pushlab_stats)
-pushlab_test(reward_map_test reward_map_test.cc)
+pushlab_test(reward_map_test reward_map_test.cc SESSIONS "RewardMapSessions.*")
