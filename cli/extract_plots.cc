@@ -9,11 +9,11 @@
 #include "pushlab/features/rotation.h"
 #include "pushlab/haptic/haptic_features.h"
 #include "pushlab/report/plot.h"
+#include "pushlab/stats/angles.h"
 
 namespace pushlab {
 namespace {
 
-constexpr double kDeg = 180.0 / M_PI;
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
 const Color kWindow{120, 120, 120, 0.13};
@@ -28,7 +28,8 @@ void angle_series(const Track& track, const Eigen::Matrix3d& reference,
     t.push_back(f.t - t_offset);
     Eigen::Vector3d a = Eigen::Vector3d::Constant(kNan);
     if (f.detected) {
-      a = tait_bryan_zyx_angles(reference.transpose() * f.rotation) * kDeg;
+      a = tait_bryan_zyx_angles(reference.transpose() * f.rotation) *
+          kDegPerRad;
     }
     for (int k = 0; k < 3; ++k) angles[k].push_back(a[k]);
   }

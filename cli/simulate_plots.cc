@@ -10,6 +10,7 @@
 #include "pushlab/io/csv_writer.h"
 #include "pushlab/learn/push_environment.h"
 #include "pushlab/report/plot.h"
+#include "pushlab/stats/angles.h"
 #include "simulate.h"
 
 namespace pushlab {
@@ -137,7 +138,6 @@ void plot_visual_cartesian(const std::string& png_path,
                            const SimulatorTraining& t,
                            const std::string& session) {
   const Simulator& sim = t.simulator;
-  constexpr double kDeg = std::numbers::pi / 180;
   constexpr double kSlice = 6;  // Fig. 5.5 shows the 6 mm slice
   std::vector<double> angles;
   for (double a = -60; a <= 60 + 1e-9; a += 15) angles.push_back(a);
@@ -174,8 +174,8 @@ void plot_visual_cartesian(const std::string& png_path,
     for (double al : angles) {
       const double v =
           sim.evaluate(kVisualNet, sim.standardise(th, al, kSlice));
-      const Eigen::Vector3d d =
-          PushEnvironment::direction(Eigen::Vector2d(th * kDeg, al * kDeg));
+      const Eigen::Vector3d d = PushEnvironment::direction(
+          Eigen::Vector2d(th * kRadPerDeg, al * kRadPerDeg));
       const Eigen::Vector3d tip = 100 * std::max(v, 0.0) * d;
       reach = std::max(reach, tip.cwiseAbs().maxCoeff());
       Arrow3 arrow;
@@ -199,8 +199,8 @@ void plot_visual_cartesian(const std::string& png_path,
     for (double th : angles)
       for (double al : angles) {
         const double v = sim.evaluate(kVisualNet, sim.standardise(th, al, d));
-        const Eigen::Vector3d u =
-            PushEnvironment::direction(Eigen::Vector2d(th * kDeg, al * kDeg));
+        const Eigen::Vector3d u = PushEnvironment::direction(
+            Eigen::Vector2d(th * kRadPerDeg, al * kRadPerDeg));
         Arrow3 arrow;
         const Eigen::Vector3d from = (d - 1) * u, to = d * u;
         arrow.from = {from[0], from[1], from[2]};

@@ -7,11 +7,10 @@
 #include "pushlab/features/rotation.h"
 #include "pushlab/io/csv_writer.h"
 #include "pushlab/io/push_table.h"
+#include "pushlab/stats/angles.h"
 
 namespace pushlab {
 namespace {
-
-constexpr double kDeg = 180.0 / M_PI;
 
 double median(std::vector<double> values) {
   const size_t mid = values.size() / 2;
@@ -134,12 +133,12 @@ VisualFeatures compute_visual_features(const Track& track, double t0,
   }
   v.visual_ok = true;
   v.rotation_vector = best_v;
-  v.rot_deg = best_v.norm() * kDeg;
-  v.delta_deg = best_v.dot(expected_axis) * kDeg;
+  v.rot_deg = best_v.norm() * kDegPerRad;
+  v.delta_deg = best_v.dot(expected_axis) * kDegPerRad;
   const Eigen::Vector3d tb = tait_bryan_zyx_angles(best_r);
-  v.yaw_deg = tb[0] * kDeg;
-  v.pitch_deg = tb[1] * kDeg;
-  v.roll_deg = tb[2] * kDeg;
+  v.yaw_deg = tb[0] * kDegPerRad;
+  v.pitch_deg = tb[1] * kDegPerRad;
+  v.roll_deg = tb[2] * kDegPerRad;
   v.trans_mm = trans;
 
   // Has the object come back? The last tracked pose up to the return instant.
@@ -151,7 +150,7 @@ VisualFeatures compute_visual_features(const Track& track, double t0,
       const TrackedFrame& f = track.frames[i - 1];
       if (!f.detected) continue;
       v.return_deg =
-          rotation_vector(v.r_ref.transpose() * f.rotation).norm() * kDeg;
+          rotation_vector(v.r_ref.transpose() * f.rotation).norm() * kDegPerRad;
       break;
     }
   }

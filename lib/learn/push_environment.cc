@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "pushlab/rewards/push_rewards.h"
+#include "pushlab/stats/angles.h"
 
 namespace pushlab {
 
@@ -19,10 +20,9 @@ PushEnvironment::PushEnvironment(const Simulator& simulator,
 }
 
 Eigen::Vector3d PushEnvironment::push_command(const Eigen::Vector3d& x) {
-  constexpr double kDeg = 180 / std::numbers::pi;
   const double planar = std::hypot(x[0], x[1]);
-  return {std::atan2(x[1], x[0]) * kDeg, std::atan2(x[2], planar) * kDeg,
-          x.norm()};
+  return {std::atan2(x[1], x[0]) * kDegPerRad,
+          std::atan2(x[2], planar) * kDegPerRad, x.norm()};
 }
 
 Eigen::Vector3d PushEnvironment::direction(const Eigen::Vector2d& u) {

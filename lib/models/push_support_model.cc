@@ -4,10 +4,10 @@
 
 #include <cmath>
 
+#include "pushlab/stats/angles.h"
+
 namespace pushlab {
 namespace {
-
-constexpr double kDeg = 180.0 / M_PI;
 
 // A denominator this close to zero (relative to its terms) is taken as
 // zero: the quantity is undefined for these contacts, not a huge number.
@@ -38,7 +38,7 @@ double contact_distance(const PushSupportInput& in) {
 
 void single_support(const PushSupportInput& in, Builder& b) {
   const SingleSupportInput& s = *in.single_support;
-  const double theta = s.theta_deg / kDeg;
+  const double theta = s.theta_deg / kDegPerRad;
   const double ksn = s.support_normal_n_per_mm,
                kst = s.support_tangent_n_per_mm;
   const double kdn = s.contact_normal_n_per_mm;
@@ -66,7 +66,7 @@ void single_support(const PushSupportInput& in, Builder& b) {
   b.add("single_support", "critical_angle_deg", "3.28",
         std::atan((1.0 / kdn) * (kst / ksn) * (cd / crr) * (ksn + kdn) /
                   (l * l * kst + cd)) *
-            kDeg,
+            kDegPerRad,
         "deg",
         "delta_c = atan(1/K_d^n K_s^t/K_s^n C_d/C_rr (K_s^n + K_d^n) / "
         "(L^2 K_s^t + C_d))");
@@ -79,7 +79,7 @@ double hybrid(const PushSupportInput& in, Builder& b) {
   const double a2 = in.fixed_mm[0], b2 = in.fixed_mm[1];
   const double a3 = in.spring_mm[0];
   const double ks = in.spring_n_per_mm, k2 = in.fixed_y_n_per_mm;
-  const double alpha = in.alpha_deg / kDeg;
+  const double alpha = in.alpha_deg / kDegPerRad;
   const double sa = std::sin(alpha), ca = std::cos(alpha);
   const double sp = in.distance_mm;
   const double a12 = a1 - a2, b12 = b1 - b2, a32 = a3 - a2;
@@ -108,10 +108,10 @@ double hybrid(const PushSupportInput& in, Builder& b) {
         "f1 / f3 = (a2 - a3) / (a1 sin a - b1 cos a - a2 sin a + b2 cos a)");
 
   const double delta = ca * sp / l12;
-  b.add("hybrid", "delta_from_sp_deg", "3.49", delta * kDeg, "deg",
+  b.add("hybrid", "delta_from_sp_deg", "3.49", delta * kDegPerRad, "deg",
         "delta = cos(alpha) / sqrt((a2 - a1)^2 + (b2 - b1)^2) S_p");
-  b.add("hybrid", "direction_amplitude_deg", "3.49", sp / l12 * kDeg, "deg",
-        "A of delta(alpha) = A cos(alpha - phi): S_p / |C1 C2|");
+  b.add("hybrid", "direction_amplitude_deg", "3.49", sp / l12 * kDegPerRad,
+        "deg", "A of delta(alpha) = A cos(alpha - phi): S_p / |C1 C2|");
   b.add("hybrid", "direction_phase_deg", "3.49", 0.0, "deg",
         "phi of delta(alpha) = A cos(alpha - phi): 0 (alpha from x_1)");
 
@@ -123,11 +123,13 @@ double hybrid(const PushSupportInput& in, Builder& b) {
   if (!a32_zero)
     per_f1 = sa / (a32 * k2) + d * (k2 - ks) / (a32 * a32 * k2 * ks);
   b.add("hybrid", "delta_per_f3_deg_per_n", "3.44",
-        per_f3 ? std::optional<double>(*per_f3 * kDeg) : std::nullopt, "deg/N",
+        per_f3 ? std::optional<double>(*per_f3 * kDegPerRad) : std::nullopt,
+        "deg/N",
         "delta / f3 = sin a / ((a3 - a2) K2) [(a2 - a3) / ((a1 - a2) sin a - "
         "(b1 - b2) cos a) - (K2 - Ks) / (sin a Ks)]");
   b.add("hybrid", "delta_per_f1_deg_per_n", "3.45",
-        per_f1 ? std::optional<double>(*per_f1 * kDeg) : std::nullopt, "deg/N",
+        per_f1 ? std::optional<double>(*per_f1 * kDegPerRad) : std::nullopt,
+        "deg/N",
         "delta / f1 = sin a / ((a3 - a2) K2) + ((a1 - a2) sin a - (b1 - b2) "
         "cos a)(K2 - Ks) / ((a3 - a2)^2 K2 Ks)");
 
@@ -152,8 +154,8 @@ double hybrid(const PushSupportInput& in, Builder& b) {
   b.add("hybrid", "f3_n", "3.34", f3, "N",
         "spring support force f3 = f1 / (f1/f3)");
   std::optional<double> from_f3, from_f1, spring_disp, fixed_disp;
-  if (per_f3 && f3) from_f3 = *per_f3 * *f3 * kDeg;
-  if (per_f1 && f1) from_f1 = *per_f1 * *f1 * kDeg;
+  if (per_f3 && f3) from_f3 = *per_f3 * *f3 * kDegPerRad;
+  if (per_f1 && f1) from_f1 = *per_f1 * *f1 * kDegPerRad;
   if (f3) spring_disp = -*f3 / ks;
   if (f1 && f3) fixed_disp = -(sa * *f1 + *f3) / k2;
   b.add("hybrid", "delta_from_f3_deg", "3.44", from_f3, "deg",
@@ -177,7 +179,7 @@ void error_transfer(const PushSupportInput& in, Builder& b) {
   // gives its size: the clockwise case of Fig. 3.8.
   const double sx = e.push_mm[0], sy = e.push_mm[1] + e.fixed_y_mm;
   const double rot = std::sqrt(sx * sx + sy * sy) / l12;
-  b.add("error_transfer", "rotation_deg", "3.65", rot * kDeg, "deg",
+  b.add("error_transfer", "rotation_deg", "3.65", rot * kDegPerRad, "deg",
         "sqrt((s1x^2 + (s1y + s2y)^2) / ((a2 - a1)^2 + (b2 - b1)^2))");
   b.add("error_transfer", "spring_dx_mm", "3.65", (b2 - b3) * rot, "mm",
         "dS_C3 x = (b2 - b3) rotation");
@@ -224,7 +226,7 @@ void enhanced(const PushSupportInput& in, double delta, Builder& b) {
   // fixed support, [b2, -a2] delta (3.61).
   const double a2 = in.fixed_mm[0], b2 = in.fixed_mm[1];
   const double sx = b2 * delta, sy = -a2 * delta;
-  const double alpha = in.alpha_deg / kDeg;
+  const double alpha = in.alpha_deg / kDegPerRad;
   const double px = in.distance_mm * std::cos(alpha);
   const double py = in.distance_mm * std::sin(alpha);
   b.add("enhanced", "s_o2_x_mm", "3.61", sx, "mm", "S_O2 x = b2 delta");
@@ -237,7 +239,8 @@ void enhanced(const PushSupportInput& in, double delta, Builder& b) {
   b.add("enhanced", "push_length_mm", "3.68", std::hypot(px - sx, py - sy),
         "mm", "|P_1'|");
   b.add("enhanced", "push_angle_deg", "3.68",
-        std::atan2(py - sy, px - sx) * kDeg, "deg", "direction of P_1' to x_1");
+        std::atan2(py - sy, px - sx) * kDegPerRad, "deg",
+        "direction of P_1' to x_1");
   std::optional<double> fraction;
   if (in.distance_mm > 0) fraction = std::hypot(sx, sy) / in.distance_mm;
   b.add("enhanced", "correction_fraction", "3.67", fraction, "1",
@@ -280,7 +283,7 @@ DirectionPrediction hybrid_direction_law(const PushSupportInput& in,
                                          double distance_mm) {
   DirectionPrediction p;
   p.contact_distance_mm = contact_distance(in);
-  p.amplitude_deg = distance_mm / p.contact_distance_mm * kDeg;
+  p.amplitude_deg = distance_mm / p.contact_distance_mm * kDegPerRad;
   p.phase_deg = 0;
   return p;
 }

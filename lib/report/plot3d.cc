@@ -9,6 +9,7 @@
 
 #include "pushlab/report/plot.h"
 #include "pushlab/report/plot_style.h"
+#include "pushlab/stats/angles.h"
 
 namespace pushlab {
 namespace {
@@ -71,8 +72,8 @@ void Figure::draw3d(int index, const Panel3D& panel) {
   // In normalised box units, where plw3d's projection is a rotation: the
   // direction towards the viewer (from its cxx..cyz coefficients) and each
   // axis' scale.
-  const double az = panel.azimuth_deg * M_PI / 180,
-               alt = panel.altitude_deg * M_PI / 180;
+  const double az = panel.azimuth_deg * kRadPerDeg,
+               alt = panel.altitude_deg * kRadPerDeg;
   const V3 viewer{-std::sin(az) * std::cos(alt), -std::cos(az) * std::cos(alt),
                   std::sin(alt)};
   V3 scale;

@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pushlab/stats/angles.h"
+
 namespace pushlab {
 namespace {
-
-constexpr double kDeg = M_PI / 180.0;
 
 double gauss2(double dx, double dy, double sx, double sy) {
   return std::exp(-0.5 * (dx * dx / (sx * sx) + dy * dy / (sy * sy)));
@@ -31,16 +31,17 @@ LawValues yaw_laws(const Protocol& p, double theta, double alpha, double pl) {
     // section 4.6.1 (A = 5.1 deg at theta = -30, P_l = 8 mm) and the distance
     // law delta = 0.61 P_l - 0.36 at P_d = (0, 0) (section 4.4). h peaks at
     // theta = -30 (the best direction of section 4.5) with h(0) = 1.
-    const double a_dist = (0.61 * pl - 0.36) / std::cos(12.6 * kDeg);
-    const double h_peak = 5.1 / ((0.61 * 8 - 0.36) / std::cos(12.6 * kDeg));
+    const double a_dist = (0.61 * pl - 0.36) / std::cos(12.6 * kRadPerDeg);
+    const double h_peak =
+        5.1 / ((0.61 * 8 - 0.36) / std::cos(12.6 * kRadPerDeg));
     const double h =
         h_peak * std::exp(-std::log(h_peak) * std::fabs(theta + 30.0) / 30.0);
-    v.delta_deg = a_dist * h * std::cos((alpha - 12.6) * kDeg);
+    v.delta_deg = a_dist * h * std::cos((alpha - 12.6) * kRadPerDeg);
     // Position error grows linearly with the push: 1.2 mm at 10 mm (4.6.2).
     v.trans_mm = 0.12 * pl * (1.0 + 0.004 * std::fabs(theta + 30.0));
   }
   // Axes spread in a plane (Fig. 4.25): the roll part grows with theta.
-  const double beta = 0.5 * (theta + 30.0) * kDeg;
+  const double beta = 0.5 * (theta + 30.0) * kRadPerDeg;
   v.axis = Eigen::Vector3d(std::tan(beta), 0.0, -1.0).normalized();
 
   const double pk1_lin = 3.79 * pl - 10.75;
@@ -68,7 +69,7 @@ LawValues pitch_laws(const Protocol&, double theta, double alpha, double pl) {
   // (105, 15) (Fig. 4.18c).
   const double s = pl / 4.0;
   v.pk1 = s * (40.0 + 0.25 * (alpha + 22.5) +
-               3.0 * std::sin((theta - 90) * kDeg * 2));
+               3.0 * std::sin((theta - 90) * kRadPerDeg * 2));
   const double bump = std::max(gauss2(theta - 90, alpha + 30, 15, 18),
                                0.8 * gauss2(theta - 105, alpha - 15, 15, 18));
   v.pk2 = s * (-20.0 + 16.0 * (1.0 - bump));
@@ -126,11 +127,11 @@ PushOutcome draw_push_outcome(const Protocol& protocol, const PlannedPush& push,
   axis.normalize();
   // delta is the projection on the expected axis: |V_r| = delta / cos.
   const double along = std::max(axis.dot(expected), 0.2);
-  out.rotation_vector = axis * (delta * kDeg / along);
+  out.rotation_vector = axis * (delta * kRadPerDeg / along);
 
   // Translation of the object centre, mostly in the face plane.
   const double psi =
-      (push.theta_deg + 20.0) * kDeg + 0.2 * variation * normal(rng);
+      (push.theta_deg + 20.0) * kRadPerDeg + 0.2 * variation * normal(rng);
   const double trans = law.trans_mm * (1.0 + 0.05 * variation * normal(rng));
   out.translation_mm =
       trans * Eigen::Vector3d(std::cos(psi), std::sin(psi), 0.25).normalized();
@@ -154,7 +155,7 @@ PushOutcome draw_push_outcome(const Protocol& protocol, const PlannedPush& push,
     // The object does not come back: 1.5-3 deg left about the push axis.
     const double residual_deg = 1.5 + 1.5 * uniform(rng);
     out.residual_rotation =
-        out.rotation_vector.normalized() * residual_deg * kDeg;
+        out.rotation_vector.normalized() * residual_deg * kRadPerDeg;
     out.residual_translation_mm = 0.3 * out.translation_mm;
   }
 

@@ -7,6 +7,7 @@
 #include "pushlab/io/csv_writer.h"
 #include "pushlab/io/input_error.h"
 #include "pushlab/io/push_table.h"
+#include "pushlab/stats/angles.h"
 #include "pushlab/synth/protocol.h"
 #include "pushlab/synth/session_generator.h"
 #include "pushlab/synth/timeline.h"
@@ -33,7 +34,6 @@ void generate_table(const SynthOptions& o, OutputDir& out) {
   header.insert(header.end(), {"repeat", "label"});
   if (has_spring) header.push_back("spring_disp_mm");
   CsvWriter w(header);
-  constexpr double kDeg = 180.0 / M_PI;
   for (const auto& p : timeline.pushes()) {
     const PushOutcome& r = p.outcome;
     // What extraction would measure: the features of the drawn push plus
@@ -49,7 +49,8 @@ void generate_table(const SynthOptions& o, OutputDir& out) {
                           0.004 * normal(measurement_rng),
                           0.0005 * normal(measurement_rng)) *
           n;
-    const Eigen::Vector3d tb = tait_bryan_zyx(rotation_from_vector(vr)) * kDeg;
+    const Eigen::Vector3d tb =
+        tait_bryan_zyx(rotation_from_vector(vr)) * kDegPerRad;
     const double trans =
         r.translation_mm.norm() + 0.05 * n * normal(measurement_rng);
     w.cell(session)
@@ -66,8 +67,8 @@ void generate_table(const SynthOptions& o, OutputDir& out) {
         .cell(vr.x())
         .cell(vr.y())
         .cell(vr.z())
-        .cell(vr.norm() * kDeg)
-        .cell(vr.dot(axis) * kDeg)
+        .cell(vr.norm() * kDegPerRad)
+        .cell(vr.dot(axis) * kDegPerRad)
         .cell(tb[0])
         .cell(tb[1])
         .cell(tb[2])

@@ -4,10 +4,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pushlab/stats/angles.h"
+
 namespace pushlab {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 constexpr double kLeadIn = 2.0;      // s of rest before the first push
 constexpr double kSettle = 1.5;      // s after each window before the next push
 constexpr double kRegrasp = 3.0;     // s between sequences (release, grasp)
@@ -48,7 +49,7 @@ Timeline::Timeline(const Protocol& protocol, double duration_scale,
     const Eigen::Vector3d tilt(2.5 + 1.0 * normal(rng),
                                -2.0 + 1.0 * normal(rng),
                                12.0 + 4.0 * normal(rng));
-    g.rotation = rotation_from_vector(tilt * kDeg);
+    g.rotation = rotation_from_vector(tilt * kRadPerDeg);
     g.position_m = Eigen::Vector3d(0.004 + 0.002 * normal(rng),
                                    -0.003 + 0.002 * normal(rng),
                                    0.26 + 0.003 * normal(rng));
@@ -210,7 +211,7 @@ Eigen::Vector3d Timeline::poke_rotation(double t) const {
   Eigen::Vector3d v = Eigen::Vector3d::Zero();
   for (const Poke& poke : pokes_) {
     // A quick negative yaw, back within half a second (Figs. 4.37, 4.39).
-    v.z() += 3.0 * kDeg * pulse((t - poke.t) / kPokeLength);
+    v.z() += 3.0 * kRadPerDeg * pulse((t - poke.t) / kPokeLength);
   }
   return v;
 }

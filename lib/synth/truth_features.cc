@@ -5,10 +5,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pushlab/stats/angles.h"
+
 namespace pushlab {
 namespace {
-
-constexpr double kRadToDeg = 180.0 / M_PI;
 
 // PDC at instant t: mean of the samples within +-25 ms, else the linear
 // interpolation of the two neighbours; missing across a gap over 100 ms.
@@ -128,9 +128,9 @@ TruthFeatures compute_truth_features(const TruthSignals& s, double t0,
   }
   if (best < 0) return f;
   f.vr = v_best;
-  f.rot_deg = v_best.norm() * kRadToDeg;
-  f.delta_deg = v_best.dot(expected_axis.normalized()) * kRadToDeg;
-  const Eigen::Vector3d tb = tait_bryan_zyx(r_best) * kRadToDeg;
+  f.rot_deg = v_best.norm() * kDegPerRad;
+  f.delta_deg = v_best.dot(expected_axis.normalized()) * kDegPerRad;
+  const Eigen::Vector3d tb = tait_bryan_zyx(r_best) * kDegPerRad;
   f.yaw_deg = tb[0];
   f.pitch_deg = tb[1];
   f.roll_deg = tb[2];
