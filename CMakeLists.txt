@@ -50,6 +50,7 @@ install(FILES ${PROJECT_BINARY_DIR}/generated/pushlab/version.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pushlab)
 
 add_subdirectory(lib/io)
+add_subdirectory(lib/tag)
 add_subdirectory(lib/track)
 add_subdirectory(lib/synth)
 add_subdirectory(lib/haptic)

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "pushlab/track/tag_family.h"
+#include "pushlab/tag/tag_family.h"
 
 struct apriltag_detector;
 
