@@ -15,6 +15,8 @@
 #include <vector>
 
 #include "pushlab/synth/tag_renderer.h"
+#include "pushlab/tag/tag_family.h"
+#include "pushlab/track/tag_family.h"
 
 namespace pushlab {
 namespace {

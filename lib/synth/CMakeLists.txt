@@ -10,5 +10,5 @@ pushlab_library(synth
   truth_features.cc
 )
 target_link_libraries(pushlab_synth
-  PUBLIC pushlab_io pushlab_track Eigen3::Eigen opencv_core opencv_imgproc
-  PRIVATE apriltag::apriltag PkgConfig::LIBAV opencv_calib3d opencv_videoio TBB::tbb spdlog::spdlog)
+  PUBLIC pushlab_io Eigen3::Eigen opencv_core opencv_imgproc
+  PRIVATE pushlab_tag PkgConfig::LIBAV opencv_calib3d opencv_videoio TBB::tbb spdlog::spdlog)

@@ -8,7 +8,6 @@
 #include <vector>
 
 #include "pushlab/io/camera_model.h"
-#include "pushlab/track/tag_family.h"
 
 namespace pushlab {
 
