@@ -90,13 +90,13 @@ double corner_rms(const CameraModel& camera, const TagPose& pose,
   return std::sqrt(sum / 4);
 }
 
-cv::Point2d centroid(const std::array<cv::Point2d, 4>& c) {
-  return 0.25 * (c[0] + c[1] + c[2] + c[3]);
+cv::Point2d centroid(const std::array<cv::Point2d, 4>& corners) {
+  return 0.25 * (corners[0] + corners[1] + corners[2] + corners[3]);
 }
 
-double side_px(const std::array<cv::Point2d, 4>& c) {
+double side_px(const std::array<cv::Point2d, 4>& corners) {
   double s = 0;
-  for (int i = 0; i < 4; ++i) s += cv::norm(c[i] - c[(i + 1) % 4]);
+  for (int i = 0; i < 4; ++i) s += cv::norm(corners[i] - corners[(i + 1) % 4]);
   return s / 4;
 }
 
@@ -291,8 +291,9 @@ void solve_candidates(Token& token, const Session& session,
 }
 
 // Index of the candidate to keep, given the previous kept rotation.
-size_t choose(const std::vector<Candidate>& c,
+size_t choose(const std::vector<Candidate>& candidates,
               const Eigen::Matrix3d* previous) {
+  const std::vector<Candidate>& c = candidates;
   if (c.size() < 2) return 0;
   if (c[0].refined && !c[1].refined) return 0;  // continuity chose already
   const bool refined = c[0].refined && c[1].refined;
@@ -313,17 +314,19 @@ size_t choose(const std::vector<Candidate>& c,
   return 0;  // best corner reprojection
 }
 
-TrackedFrame to_frame(const Frame& f, const Token& token, const Candidate& c,
+TrackedFrame to_frame(const Frame& frame, const Token& token,
+                      const Candidate& candidate,
                       const Eigen::Vector3d& offset) {
   TrackedFrame out;
-  out.frame = f.index;
-  out.t = f.t;
+  out.frame = frame.index;
+  out.t = frame.t;
   out.detected = true;
-  out.rotation = c.pose.rotation;
-  out.position_m = c.pose.translation + c.pose.rotation * offset;
-  out.reproj_px = c.pose.reproj_px;
+  out.rotation = candidate.pose.rotation;
+  out.position_m =
+      candidate.pose.translation + candidate.pose.rotation * offset;
+  out.reproj_px = candidate.pose.reproj_px;
   out.margin = token.detection.margin;
-  out.rotation_sd_rad = c.covariance.diagonal().cwiseMax(0).cwiseSqrt();
+  out.rotation_sd_rad = candidate.covariance.diagonal().cwiseMax(0).cwiseSqrt();
   return out;
 }
 
@@ -359,67 +362,124 @@ int refinement_pixels(const TrackOptions& options, double fps) {
                     options.max_pixels);
 }
 
-Track track_video(const Session& session, const TrackOptions& options,
-                  const ProgressCallback& progress) {
-  const SessionManifest& m = session.manifest;
-  const Eigen::Vector3d offset(m.tag.object_offset_m[0],
-                               m.tag.object_offset_m[1],
-                               m.tag.object_offset_m[2]);
-  const int jobs =
-      options.jobs > 0
-          ? options.jobs
-          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+namespace {
+
+// One run of track_video: the video, the detection and refinement stages,
+// and the track they build frame by frame.
+class VideoTracker {
+ public:
+  VideoTracker(const Session& session, const TrackOptions& options,
+               const ProgressCallback& progress);
+  VideoTracker(const VideoTracker&) = delete;
+  VideoTracker& operator=(const VideoTracker&) = delete;
+
+  Track run();
+
+ private:
+  static int job_count(const TrackOptions& options);
+  static VideoSourceOptions video_options(int jobs);
+  void check_frame_size() const;
+  void make_stages();
+  void run_pipeline();
+  // The pipeline's stages after detection (DetectionStage).
+  Token* read_token(tbb::flow_control& control);
+  void refine_token(Token& token, std::thread::id caller) const;
+  void collect(std::unique_ptr<Token> token);
+  void finish_counts();
+  void check_detected() const;
+  void smooth();
+
+  const Session& session_;
+  const SessionManifest& manifest_;
+  const TrackOptions& options_;
+  const ProgressCallback& progress_;
+  const Eigen::Vector3d offset_;
+  const int jobs_;
+  VideoSource source_;
+  const std::string video_;
+  std::optional<ReadAhead> reader_;
+  std::unique_ptr<DetectionStage> detection_;
+  std::unique_ptr<PhotometricRefiner> refiner_;
+  Track track_;
+  // The alternative planar solution of each frame, for the second pass.
+  std::vector<std::optional<Candidate>> alternates_;
+  bool at_end_ = false;
+  std::optional<Eigen::Matrix3d> previous_;
+  double previous_t_ = 0;
+};
+
+VideoTracker::VideoTracker(const Session& session, const TrackOptions& options,
+                           const ProgressCallback& progress)
+    : session_(session),
+      manifest_(session.manifest),
+      options_(options),
+      progress_(progress),
+      offset_(manifest_.tag.object_offset_m[0],
+              manifest_.tag.object_offset_m[1],
+              manifest_.tag.object_offset_m[2]),
+      jobs_(job_count(options)),
+      source_(session.dir, manifest_, video_options(jobs_)),
+      video_(source_.path()) {
+  check_frame_size();
+  // About a second of video read ahead absorbs the frames where the tag is
+  // lost and the whole frame is searched (~20x a window's time). Decoding
+  // starts before the per-pixel rays of the refiner are computed.
+  constexpr size_t kReadAhead = 32;
+  if (jobs_ > 1) reader_.emplace(source_, kReadAhead);
+  make_stages();
+  track_.frames_expected = source_.frame_count_hint().value_or(0);
+}
+
+int VideoTracker::job_count(const TrackOptions& options) {
+  return options.jobs > 0
+             ? options.jobs
+             : std::max(1,
+                        static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+VideoSourceOptions VideoTracker::video_options(int jobs) {
   VideoSourceOptions video_options;
   // With two or more jobs, decoding (the one serial stage) has a thread of
   // its own (ReadAhead) and the arena's threads detect and refine. libav's
   // frame threading costs ~20 % more CPU for its synchronisation, so it is
   // left for machines with cores to spare.
   video_options.decoder_threads = 1 + jobs / 4;
-  VideoSource source(session.dir, m, video_options);
-  const std::string video = source.path();
-  if (source.width() != session.camera.width ||
-      source.height() != session.camera.height) {
+  return video_options;
+}
+
+void VideoTracker::check_frame_size() const {
+  if (source_.width() != session_.camera.width ||
+      source_.height() != session_.camera.height) {
     throw InputError(
         fmt::format("{}: frames are {}x{} but {} is calibrated for {}x{}",
-                    video, source.width(), source.height(), m.camera,
-                    session.camera.width, session.camera.height));
+                    video_, source_.width(), source_.height(), manifest_.camera,
+                    session_.camera.width, session_.camera.height));
   }
-  // About a second of video read ahead absorbs the frames where the tag is
-  // lost and the whole frame is searched (~20x a window's time). Decoding
-  // starts before the per-pixel rays of the refiner are computed.
-  constexpr size_t kReadAhead = 32;
-  std::optional<ReadAhead> reader;
-  if (jobs > 1) reader.emplace(source, kReadAhead);
-  std::unique_ptr<DetectionStage> detection;
-  std::unique_ptr<PhotometricRefiner> refiner;
+}
+
+void VideoTracker::make_stages() {
   try {
-    detection = std::make_unique<DetectionStage>(session, options);
-    if (options.refine) {
+    detection_ = std::make_unique<DetectionStage>(session_, options_);
+    if (options_.refine) {
       PhotometricOptions photometric;
-      photometric.max_pixels = refinement_pixels(options, m.video.fps);
-      refiner = std::make_unique<PhotometricRefiner>(
-          session.camera, make_tag_template(detection->family(), m.tag.id),
-          m.tag.size_m, photometric);
+      photometric.max_pixels = refinement_pixels(options_, manifest_.video.fps);
+      refiner_ = std::make_unique<PhotometricRefiner>(
+          session_.camera,
+          make_tag_template(detection_->family(), manifest_.tag.id),
+          manifest_.tag.size_m, photometric);
     }
   } catch (const std::invalid_argument& e) {
     throw InputError(
-        fmt::format("{}/session.yaml: key 'tag': {}", session.dir, e.what()));
+        fmt::format("{}/session.yaml: key 'tag': {}", session_.dir, e.what()));
   }
+}
 
-  Track track;
-  track.frames_expected = source.frame_count_hint().value_or(0);
-  // The alternative planar solution of each frame, for the second pass.
-  std::vector<std::optional<Candidate>> alternates;
-  bool at_end = false;
-  std::optional<Eigen::Matrix3d> previous;
-  double previous_t = 0;
-
-  // The calling thread and jobs - 1 TBB workers detect and refine; with
-  // the decoding thread that is one thread more than cores, and one worker
-  // runs in the background (run_in_background_once): decoding, the serial
-  // stage, keeps its core, and that worker takes what decoding leaves idle when
-  // it is ahead (on 2 cores, without it, a core was idle 10-17 % of the run).
-  const int workers = jobs;
+// The calling thread and jobs - 1 TBB workers detect and refine; with the
+// decoding thread that is one thread more than cores, and one worker runs in
+// the background (run_in_background_once): decoding, the serial stage, keeps
+// its core, and that worker takes what decoding leaves idle when it is ahead.
+void VideoTracker::run_pipeline() {
+  const int workers = jobs_;
   const size_t tokens = static_cast<size_t>(2 * workers + 2);
   const std::thread::id caller = std::this_thread::get_id();
   auto run = [&] {
@@ -427,120 +487,138 @@ Track track_video(const Session& session, const TrackOptions& options,
         tokens,
         tbb::make_filter<void, Token*>(
             tbb::filter_mode::serial_in_order,
-            [&](tbb::flow_control& fc) -> Token* {
-              auto token = std::make_unique<Token>();
-              if (at_end || !(reader ? reader->next(token->frame)
-                                     : source.read(token->frame))) {
-                at_end = true;
-                fc.stop();
-                return nullptr;
-              }
-              return token.release();
-            }) &
+            [&](tbb::flow_control& control) { return read_token(control); }) &
             tbb::make_filter<Token*, Token*>(tbb::filter_mode::serial_in_order,
                                              [&](Token* token) {
-                                               (*detection)(*token);
+                                               (*detection_)(*token);
                                                return token;
                                              }) &
-            tbb::make_filter<Token*, Token*>(
-                tbb::filter_mode::parallel,
-                [&](Token* token) {
-                  if (jobs > 1) run_in_background_once(caller);
-                  if (token->detected) {
-                    solve_candidates(*token, session, refiner.get());
-                  }
-                  // Only poses travel further: the frame's buffer goes
-                  // back to the decoder.
-                  token->frame.image.release();
-                  token->frame.pixels_owner.reset();
-                  return token;
-                }) &
+            tbb::make_filter<Token*, Token*>(tbb::filter_mode::parallel,
+                                             [&](Token* token) {
+                                               refine_token(*token, caller);
+                                               return token;
+                                             }) &
             tbb::make_filter<Token*, void>(
-                tbb::filter_mode::serial_in_order, [&](Token* raw) {
-                  std::unique_ptr<Token> token(raw);
-                  TrackedFrame f;
-                  f.frame = token->frame.index;
-                  f.t = token->frame.t;
-                  std::optional<Candidate> alternate;
-                  if (token->detected && !token->candidates.empty()) {
-                    const bool recent = previous && f.t - previous_t < 0.5;
-                    const size_t k = choose(token->candidates,
-                                            recent ? &*previous : nullptr);
-                    f = to_frame(token->frame, *token, token->candidates[k],
-                                 offset);
-                    if (token->candidates.size() > 1) {
-                      alternate = token->candidates[1 - k];
-                    }
-                    previous = f.rotation;
-                    previous_t = f.t;
-                  }
-                  track.frames.push_back(f);
-                  alternates.push_back(alternate);
-                  if (progress) {
-                    progress(static_cast<long>(track.frames.size()),
-                             track.frames_expected);
-                  }
-                }));
+                tbb::filter_mode::serial_in_order,
+                [&](Token* token) { collect(std::unique_ptr<Token>(token)); }));
   };
   try {
     tbb::task_arena arena(workers);
     arena.execute(run);
   } catch (const cv::Exception& e) {
-    throw InputError(fmt::format("{}: {}", video, e.what()));
+    throw InputError(fmt::format("{}: {}", video_, e.what()));
   }
+}
 
-  track.frames_read = source.frames_read();
-  track.broke_off = source.broke_off();
-  track.other_ids_seen = detection->other_ids();
-  track.rejected = detection->rejected();
-  if (track.broke_off) {
-    track.warnings.push_back(
-        fmt::format("{}: decoding stopped after {} of {} frames", video,
-                    track.frames_read, track.frames_expected));
+Token* VideoTracker::read_token(tbb::flow_control& control) {
+  auto token = std::make_unique<Token>();
+  if (at_end_ ||
+      !(reader_ ? reader_->next(token->frame) : source_.read(token->frame))) {
+    at_end_ = true;
+    control.stop();
+    return nullptr;
   }
+  return token.release();
+}
+
+// Parallel: called on several threads at once.
+void VideoTracker::refine_token(Token& token, std::thread::id caller) const {
+  if (jobs_ > 1) run_in_background_once(caller);
+  if (token.detected) solve_candidates(token, session_, refiner_.get());
+  // Only poses travel further: the frame's buffer goes back to the decoder.
+  token.frame.image.release();
+  token.frame.pixels_owner.reset();
+}
+
+void VideoTracker::collect(std::unique_ptr<Token> token) {
+  TrackedFrame f;
+  f.frame = token->frame.index;
+  f.t = token->frame.t;
+  std::optional<Candidate> alternate;
+  if (token->detected && !token->candidates.empty()) {
+    const bool recent = previous_ && f.t - previous_t_ < 0.5;
+    const size_t k = choose(token->candidates, recent ? &*previous_ : nullptr);
+    f = to_frame(token->frame, *token, token->candidates[k], offset_);
+    if (token->candidates.size() > 1) alternate = token->candidates[1 - k];
+    previous_ = f.rotation;
+    previous_t_ = f.t;
+  }
+  track_.frames.push_back(f);
+  alternates_.push_back(alternate);
+  if (progress_) {
+    progress_(static_cast<long>(track_.frames.size()), track_.frames_expected);
+  }
+}
+
+void VideoTracker::finish_counts() {
+  track_.frames_read = source_.frames_read();
+  track_.broke_off = source_.broke_off();
+  track_.other_ids_seen = detection_->other_ids();
+  track_.rejected = detection_->rejected();
+  if (track_.broke_off) {
+    track_.warnings.push_back(
+        fmt::format("{}: decoding stopped after {} of {} frames", video_,
+                    track_.frames_read, track_.frames_expected));
+  }
+}
+
+void VideoTracker::check_detected() const {
   const long detected =
-      std::count_if(track.frames.begin(), track.frames.end(),
-                    [](const TrackedFrame& f) { return f.detected; });
-  if (detected == 0) {
-    std::string seen;
-    for (int id : track.other_ids_seen) {
-      seen += (seen.empty() ? "" : ", ") + std::to_string(id);
-    }
-    throw InputError(fmt::format(
-        "{}: tag {} id {} (tag.id in session.yaml) not found in any of {} "
-        "frames; ids seen: {}",
-        video, m.tag.family, m.tag.id, track.frames_read,
-        seen.empty() ? "none" : seen));
+      std::count_if(track_.frames.begin(), track_.frames.end(),
+                    [](const TrackedFrame& frame) { return frame.detected; });
+  if (detected != 0) return;
+  std::string seen;
+  for (int id : track_.other_ids_seen) {
+    seen += (seen.empty() ? "" : ", ") + std::to_string(id);
   }
+  throw InputError(fmt::format(
+      "{}: tag {} id {} (tag.id in session.yaml) not found in any of {} "
+      "frames; ids seen: {}",
+      video_, manifest_.tag.family, manifest_.tag.id, track_.frames_read,
+      seen.empty() ? "none" : seen));
+}
 
-  // Before smoothing, which would keep an excursion as a segment of its own.
-  track.rejected += reject_excursions(track.frames, options.smoothing);
-  if (options.smooth) {
-    std::vector<TrackedFrame> measured = track.frames;
-    smooth_track(track.frames, options.smoothing);
-    // The planar solution consistent with the smoothed track, then smooth
-    // again: a single flipped frame cannot survive its neighbours.
-    bool swapped = false;
-    for (size_t i = 0; i < measured.size(); ++i) {
-      if (!alternates[i] || !measured[i].detected) continue;
-      const Candidate& alt = *alternates[i];
-      if (rotation_angle(alt.pose.rotation, track.frames[i].rotation) <
-          rotation_angle(measured[i].rotation, track.frames[i].rotation)) {
-        TrackedFrame f = measured[i];
-        f.rotation = alt.pose.rotation;
-        f.position_m = alt.pose.translation + alt.pose.rotation * offset;
-        f.reproj_px = alt.pose.reproj_px;
-        f.rotation_sd_rad = alt.covariance.diagonal().cwiseMax(0).cwiseSqrt();
-        measured[i] = f;
-        swapped = true;
-      }
-    }
-    if (swapped) {
-      track.frames = measured;
-      smooth_track(track.frames, options.smoothing);
+// Smooths, takes the planar solution consistent with the smoothed track,
+// then smooths again: a single flipped frame cannot survive its neighbours.
+void VideoTracker::smooth() {
+  std::vector<TrackedFrame> measured = track_.frames;
+  smooth_track(track_.frames, options_.smoothing);
+  bool swapped = false;
+  for (size_t i = 0; i < measured.size(); ++i) {
+    if (!alternates_[i] || !measured[i].detected) continue;
+    const Candidate& alt = *alternates_[i];
+    if (rotation_angle(alt.pose.rotation, track_.frames[i].rotation) <
+        rotation_angle(measured[i].rotation, track_.frames[i].rotation)) {
+      TrackedFrame f = measured[i];
+      f.rotation = alt.pose.rotation;
+      f.position_m = alt.pose.translation + alt.pose.rotation * offset_;
+      f.reproj_px = alt.pose.reproj_px;
+      f.rotation_sd_rad = alt.covariance.diagonal().cwiseMax(0).cwiseSqrt();
+      measured[i] = f;
+      swapped = true;
     }
   }
-  return track;
+  if (swapped) {
+    track_.frames = measured;
+    smooth_track(track_.frames, options_.smoothing);
+  }
+}
+
+Track VideoTracker::run() {
+  run_pipeline();
+  finish_counts();
+  check_detected();
+  // Before smoothing, which would keep an excursion as a segment of its own.
+  track_.rejected += reject_excursions(track_.frames, options_.smoothing);
+  if (options_.smooth) smooth();
+  return std::move(track_);
+}
+
+}  // namespace
+
+Track track_video(const Session& session, const TrackOptions& options,
+                  const ProgressCallback& progress) {
+  return VideoTracker(session, options, progress).run();
 }
 
 }  // namespace pushlab
