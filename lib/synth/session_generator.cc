@@ -8,6 +8,8 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <memory>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
@@ -33,37 +35,38 @@ const std::array<double, 3> kObjectOffset{0.0, 0.0, 0.02};  // box centre
 
 }  // namespace
 
-void check_synth_options(const SynthOptions& o) {
-  if (o.width < 160 || o.height < 120 || o.width > 4096 || o.height > 4096) {
+void check_synth_options(const SynthOptions& options) {
+  if (options.width < 160 || options.height < 120 || options.width > 4096 ||
+      options.height > 4096) {
     throw SettingError::of(
         "resolution",
         fmt::format("expected WxH between 160x120 and 4096x4096, got {}x{}",
-                    o.width, o.height));
+                    options.width, options.height));
   }
-  if (!(o.fps >= 5 && o.fps <= 240)) {
+  if (!(options.fps >= 5 && options.fps <= 240)) {
     throw SettingError::of("fps",
-                           fmt::format("expected 5..240, got {}", o.fps));
+                           fmt::format("expected 5..240, got {}", options.fps));
   }
-  if (!(o.duration_scale >= 0.1 && o.duration_scale <= 2)) {
+  if (!(options.duration_scale >= 0.1 && options.duration_scale <= 2)) {
     throw SettingError::of(
         "duration_scale",
-        fmt::format("expected 0.1..2, got {}", o.duration_scale));
+        fmt::format("expected 0.1..2, got {}", options.duration_scale));
   }
-  if (!(o.noise >= 0 && o.noise <= 10) ||
-      !(o.occlusion >= 0 && o.occlusion <= 10) ||
-      !(o.variation >= 0 && o.variation <= 10)) {
+  if (!(options.noise >= 0 && options.noise <= 10) ||
+      !(options.occlusion >= 0 && options.occlusion <= 10) ||
+      !(options.variation >= 0 && options.variation <= 10)) {
     throw SettingError({"noise", "occlusion", "variation"},
                        "{0}, {1} and {2}: expected 0..10");
   }
-  if (o.video == "mp4" && (o.width % 2 || o.height % 2)) {
+  if (options.video == "mp4" && (options.width % 2 || options.height % 2)) {
     throw SettingError::of(
         "resolution",
         fmt::format("expected an even width and height (H.264), got {}x{}",
-                    o.width, o.height));
+                    options.width, options.height));
   }
-  if (o.tag_id < 0 || o.tag_id > 500) {
-    throw SettingError::of("tag_id",
-                           fmt::format("expected 0..500, got {}", o.tag_id));
+  if (options.tag_id < 0 || options.tag_id > 500) {
+    throw SettingError::of(
+        "tag_id", fmt::format("expected 0..500, got {}", options.tag_id));
   }
 }
 
@@ -71,16 +74,16 @@ namespace {
 
 // The thesis's webcam: 640x480 with a ~56 deg horizontal field of view; other
 // resolutions keep the same field of view along the width.
-CameraModel make_camera(const SynthOptions& o, std::mt19937_64& rng) {
+CameraModel make_camera(const SynthOptions& options, std::mt19937_64& rng) {
   CameraModel camera;
-  camera.width = o.width;
-  camera.height = o.height;
-  const double f = 0.94 * o.width;
+  camera.width = options.width;
+  camera.height = options.height;
+  const double f = 0.94 * options.width;
   camera.camera_matrix =
-      cv::Matx33d(f, 0, 0.5 * o.width - 0.006 * o.width, 0, f,
-                  0.5 * o.height + 0.006 * o.height, 0, 0, 1);
-  bool distorted = o.distortion == "on";
-  if (o.distortion == "auto") distorted = (rng() % 2) == 1;
+      cv::Matx33d(f, 0, 0.5 * options.width - 0.006 * options.width, 0, f,
+                  0.5 * options.height + 0.006 * options.height, 0, 0, 1);
+  bool distorted = options.distortion == "on";
+  if (options.distortion == "auto") distorted = (rng() % 2) == 1;
   if (distorted) {
     camera.distortion = {-0.11, 0.06, 0.0008, -0.0005, -0.01};
   } else {
@@ -89,12 +92,12 @@ CameraModel make_camera(const SynthOptions& o, std::mt19937_64& rng) {
   return camera;
 }
 
-std::vector<double> frame_times(const SynthOptions& o, double duration,
+std::vector<double> frame_times(const SynthOptions& options, double duration,
                                 std::mt19937_64& rng) {
   std::vector<double> t;
-  const double dt = 1.0 / o.fps;
-  if (!o.irregular_timestamps) {
-    const long n = static_cast<long>(std::floor(duration * o.fps));
+  const double dt = 1.0 / options.fps;
+  if (!options.irregular_timestamps) {
+    const long n = static_cast<long>(std::floor(duration * options.fps));
     for (long i = 0; i < n; ++i) t.push_back(i * dt);
     return t;
   }
@@ -137,7 +140,9 @@ std::vector<double> biotac_times(double duration, double noise,
   return t;
 }
 
-cv::Vec3d to_cv(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+cv::Vec3d to_cv(const Eigen::Vector3d& vector) {
+  return {vector.x(), vector.y(), vector.z()};
+}
 
 // Fingers seen from below, and now and then one over the tag.
 struct OcclusionEvent {
@@ -162,8 +167,8 @@ std::vector<OcclusionEvent> occlusion_events(double duration, double level,
   return events;
 }
 
-cv::Point2d project(const CameraModel& camera, const Eigen::Vector3d& p) {
-  std::vector<cv::Point3d> in{{p.x(), p.y(), p.z()}};
+cv::Point2d project(const CameraModel& camera, const Eigen::Vector3d& point) {
+  std::vector<cv::Point3d> in{{point.x(), point.y(), point.z()}};
   std::vector<cv::Point2d> out;
   cv::projectPoints(in, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0),
                     camera.camera_matrix, camera.distortion, out);
@@ -177,51 +182,32 @@ struct FrameJob {
   RenderedFrame frame;
 };
 
-}  // namespace
-
-Protocol synth_protocol(const SynthOptions& o) {
-  check_synth_options(o);
-  Protocol protocol = make_protocol(o.experiment, o.manipulation);
-  truncate_protocol(protocol, o.max_pushes);
-  return protocol;
-}
-
-void generate_session(const SynthOptions& o, OutputDir& out) {
-  const Protocol protocol = synth_protocol(o);
-  std::mt19937_64 rng(o.seed);
-  const double k = o.duration_scale;
-  const Timeline timeline(protocol, k, o.variation, rng);
-  const CameraModel camera = make_camera(o, rng);
-  const double duration = timeline.duration();
-  const std::vector<double> frame_t = frame_times(o, duration, rng);
-  const std::vector<double> biotac_t = biotac_times(duration, o.noise, rng);
-  const auto events = occlusion_events(duration, o.occlusion, rng);
-  const Eigen::Vector3d offset(kObjectOffset[0], kObjectOffset[1],
-                               kObjectOffset[2]);
-
-  // --- session.yaml and camera.yaml
+SessionManifest make_manifest(const SynthOptions& options,
+                              const Protocol& protocol,
+                              const CameraModel& camera) {
+  const double k = options.duration_scale;
   SessionManifest m;
-  m.name =
-      fmt::format("{}-{}-s{}", o.experiment, protocol.manipulation, o.seed);
-  m.experiment = o.experiment;
+  m.name = fmt::format("{}-{}-s{}", options.experiment, protocol.manipulation,
+                       options.seed);
+  m.experiment = options.experiment;
   m.manipulation = protocol.manipulation;
   m.support_model = protocol.support_model;
   m.push_finger = protocol.push_finger;
   m.expected_axis = {protocol.expected_axis[0], protocol.expected_axis[1],
                      protocol.expected_axis[2]};
   m.camera = "camera.yaml";
-  m.video.file = o.video == "frames" ? "frames"
-                 : o.video == "avi"  ? "video.avi"
-                                     : "video.mp4";
-  if (o.irregular_timestamps) m.video.timestamps = "video_timestamps.csv";
-  m.video.fps = o.fps;
+  m.video.file = options.video == "frames" ? "frames"
+                 : options.video == "avi"  ? "video.avi"
+                                           : "video.mp4";
+  if (options.irregular_timestamps) m.video.timestamps = "video_timestamps.csv";
+  m.video.fps = options.fps;
   m.video.start_time = 0.0;
   m.tag.family = "tag36h11";
-  m.tag.id = o.tag_id;
-  m.tag.size_m = o.tag_size_m;
+  m.tag.id = options.tag_id;
+  m.tag.size_m = options.tag_size_m;
   m.tag.object_offset_m = kObjectOffset;
   m.biotac.file = "biotac.csv";
-  m.biotac.clock_offset_s = o.clock_offset_s;
+  m.biotac.clock_offset_s = options.clock_offset_s;
   m.biotac.fingers = {"ff", "mf", "rf", "lf", "th"};
   m.pushes = "pushes.csv";
   m.timing.baseline_s = {-0.3, 0.0};
@@ -230,14 +216,12 @@ void generate_session(const SynthOptions& o, OutputDir& out) {
   m.notes_yaml = fmt::format(
       "generated_by: pushlab synth\nseed: {}\nduration_scale: {}\n"
       "camera_distortion: {}\n",
-      o.seed, k, camera.distortion[0] != 0 ? "on" : "off");
-  write_session_manifest(out.path("session.yaml").string(), m);
-  write_camera_model(
-      out.path("camera.yaml").string(), camera,
-      o.camera_form == "ros" ? CameraFileForm::kRos : CameraFileForm::kOpenCv);
+      options.seed, k, camera.distortion[0] != 0 ? "on" : "off");
+  return m;
+}
 
-  // --- pushes.csv (the command log)
-  const bool has_spring = !protocol.spring_finger.empty();
+// pushes.csv: the command log.
+std::string push_log(const Timeline& timeline, bool has_spring) {
   std::vector<std::string> push_header{"push_id",   "t_start",     "theta_deg",
                                        "alpha_deg", "distance_mm", "sequence",
                                        "repeat",    "label"};
@@ -257,183 +241,350 @@ void generate_session(const SynthOptions& o, OutputDir& out) {
     }
     pushes_csv.end_row();
   }
-  out.write_text("pushes.csv", pushes_csv.text());
+  return pushes_csv.text();
+}
 
-  // --- biotac.csv: integer PDC with sensor noise, on the BioTac clock
-  std::normal_distribution<double> pdc_noise(0.0, 0.6 * o.noise);
-  const std::vector<std::string> fingers{"th", "ff", "mf", "rf", "lf"};
+const std::vector<std::string> kNativeFingers{"th", "ff", "mf", "rf", "lf"};
+
+// The noise-free PDC of every finger at the BioTac times.
+std::map<std::string, std::vector<double>> clean_pdc(
+    const Timeline& timeline, const std::vector<double>& biotac_t) {
   std::map<std::string, std::vector<double>> clean;
-  for (const auto& f : fingers) {
+  for (const auto& f : kNativeFingers) {
     auto& v = clean[f];
     v.reserve(biotac_t.size());
     for (double t : biotac_t) v.push_back(timeline.pdc(f, t));
   }
-  if (o.biotac_form == "ros") {
-    // rostopic echo -p of sr_robot_msgs/BiotacAll, the oldest layout
-    // (pac0, pac1, pdc, tac, tdc, electrodes[19]), tactiles in ff mf rf lf th.
-    std::vector<std::string> header{"%time", "field.header.seq",
-                                    "field.header.stamp",
-                                    "field.header.frame_id"};
-    for (int t = 0; t < 5; ++t) {
-      for (const char* s : {"pac0", "pac1", "pdc", "tac", "tdc"}) {
-        header.push_back(fmt::format("field.tactiles{}.{}", t, s));
-      }
-      for (int e = 0; e < 19; ++e) {
-        header.push_back(fmt::format("field.tactiles{}.electrodes{}", t, e));
-      }
-    }
-    CsvWriter w(header);
-    for (size_t j = 0; j < biotac_t.size(); ++j) {
-      const auto ns = static_cast<long long>(
-          std::llround((biotac_t[j] - o.clock_offset_s + 1.7e9) * 1e9));
-      w.cell(ns).cell(static_cast<long long>(j)).cell(ns).cell("rh_palm");
-      for (const auto& f : m.biotac.fingers) {
-        w.cell(2048LL)
-            .cell(2047LL)
-            .cell(static_cast<long long>(
-                std::lround(clean[f][j] + pdc_noise(rng))))
-            .cell(2040LL)
-            .cell(2800LL);
-        for (int e = 0; e < 19; ++e)
-          w.cell(static_cast<long long>(3000 + 10 * e));
-      }
-      w.end_row();
-    }
-    out.write_text("biotac.csv", w.text());
-    // The ROS clock starts at an epoch: say so in the manifest.
-    m.biotac.clock_offset_s = o.clock_offset_s - 1.7e9;
-    write_session_manifest(out.path("session.yaml").string(), m);
-  } else {
-    std::vector<std::string> header{"t"};
-    for (const auto& f : fingers) header.push_back(f + "_pdc");
-    CsvWriter w(header);
-    for (size_t j = 0; j < biotac_t.size(); ++j) {
-      w.cell(biotac_t[j] - o.clock_offset_s);
-      for (const auto& f : fingers) {
-        // PDC is an integer count; a noise-free log stays unquantised so
-        // that tests can recompute truth/ from the session's own files.
-        if (o.noise > 0) {
-          w.cell(static_cast<long long>(
-              std::lround(clean[f][j] + pdc_noise(rng))));
-        } else {
-          w.cell(clean[f][j]);
-        }
-      }
-      w.end_row();
-    }
-    out.write_text("biotac.csv", w.text());
-  }
+  return clean;
+}
 
-  // --- the video: every frame rendered from the noise-free pose
-  std::vector<Eigen::Matrix3d> frame_rotation(frame_t.size());
-  std::vector<Eigen::Vector3d> frame_position(frame_t.size());
-  for (size_t i = 0; i < frame_t.size(); ++i) {
-    timeline.object_pose(frame_t[i], frame_rotation[i], frame_position[i]);
+// rostopic echo -p of sr_robot_msgs/BiotacAll, the oldest layout
+// (pac0, pac1, pdc, tac, tdc, electrodes[19]), tactiles in ff mf rf lf th.
+std::string ros_biotac_csv(const SynthOptions& options,
+                           const std::vector<double>& biotac_t,
+                           std::map<std::string, std::vector<double>>& clean,
+                           const std::vector<std::string>& fingers,
+                           std::normal_distribution<double>& pdc_noise,
+                           std::mt19937_64& rng) {
+  std::vector<std::string> header{"%time", "field.header.seq",
+                                  "field.header.stamp",
+                                  "field.header.frame_id"};
+  for (int t = 0; t < 5; ++t) {
+    for (const char* s : {"pac0", "pac1", "pdc", "tac", "tdc"}) {
+      header.push_back(fmt::format("field.tactiles{}.{}", t, s));
+    }
+    for (int e = 0; e < 19; ++e) {
+      header.push_back(fmt::format("field.tactiles{}.electrodes{}", t, e));
+    }
   }
-  const TagRenderer renderer(camera);
+  CsvWriter w(header);
+  for (size_t j = 0; j < biotac_t.size(); ++j) {
+    const auto ns = static_cast<long long>(
+        std::llround((biotac_t[j] - options.clock_offset_s + 1.7e9) * 1e9));
+    w.cell(ns).cell(static_cast<long long>(j)).cell(ns).cell("rh_palm");
+    for (const auto& f : fingers) {
+      w.cell(2048LL)
+          .cell(2047LL)
+          .cell(
+              static_cast<long long>(std::lround(clean[f][j] + pdc_noise(rng))))
+          .cell(2040LL)
+          .cell(2800LL);
+      for (int e = 0; e < 19; ++e)
+        w.cell(static_cast<long long>(3000 + 10 * e));
+    }
+    w.end_row();
+  }
+  return w.text();
+}
+
+std::string native_biotac_csv(const SynthOptions& options,
+                              const std::vector<double>& biotac_t,
+                              std::map<std::string, std::vector<double>>& clean,
+                              std::normal_distribution<double>& pdc_noise,
+                              std::mt19937_64& rng) {
+  std::vector<std::string> header{"t"};
+  for (const auto& f : kNativeFingers) header.push_back(f + "_pdc");
+  CsvWriter w(header);
+  for (size_t j = 0; j < biotac_t.size(); ++j) {
+    w.cell(biotac_t[j] - options.clock_offset_s);
+    for (const auto& f : kNativeFingers) {
+      // PDC is an integer count; a noise-free log stays unquantised so
+      // that tests can recompute truth/ from the session's own files.
+      if (options.noise > 0) {
+        w.cell(
+            static_cast<long long>(std::lround(clean[f][j] + pdc_noise(rng))));
+      } else {
+        w.cell(clean[f][j]);
+      }
+    }
+    w.end_row();
+  }
+  return w.text();
+}
+
+// biotac.csv: integer PDC with sensor noise, on the BioTac clock. The ROS
+// clock starts at an epoch, which the manifest then says.
+void write_biotac(const SynthOptions& options,
+                  const std::vector<double>& biotac_t,
+                  std::map<std::string, std::vector<double>>& clean,
+                  SessionManifest& manifest, OutputDir& out,
+                  std::mt19937_64& rng) {
+  std::normal_distribution<double> pdc_noise(0.0, 0.6 * options.noise);
+  if (options.biotac_form == "ros") {
+    out.write_text("biotac.csv",
+                   ros_biotac_csv(options, biotac_t, clean,
+                                  manifest.biotac.fingers, pdc_noise, rng));
+    manifest.biotac.clock_offset_s = options.clock_offset_s - 1.7e9;
+    write_session_manifest(out.path("session.yaml").string(), manifest);
+  } else {
+    out.write_text("biotac.csv",
+                   native_biotac_csv(options, biotac_t, clean, pdc_noise, rng));
+  }
+}
+
+// The noise-free object pose of every frame.
+struct FramePoses {
+  std::vector<Eigen::Matrix3d> rotation;
+  std::vector<Eigen::Vector3d> position;
+};
+
+FramePoses frame_poses(const Timeline& timeline,
+                       const std::vector<double>& frame_t) {
+  FramePoses poses;
+  poses.rotation.resize(frame_t.size());
+  poses.position.resize(frame_t.size());
+  for (size_t i = 0; i < frame_t.size(); ++i) {
+    timeline.object_pose(frame_t[i], poses.rotation[i], poses.position[i]);
+  }
+  return poses;
+}
+
+// What every frame's scene shares: lighting, the distractor tag and seeds.
+struct SceneConstants {
+  double light_phase = 0;
+  cv::Vec2d gradient;
+  TagPlacement distractor;
+  uint64_t texture_seed = 0;
+  uint64_t noise_seed = 0;  // of the per-frame image noise
+};
+
+// The distractor tag, fixed in the lower left of the image.
+TagPlacement distractor_tag(const SynthOptions& options,
+                            const CameraModel& camera) {
+  TagPlacement distractor;
+  distractor.id = (options.tag_id + 5) % 500;
+  distractor.size_m = 0.03;
+  const double z = 0.32;
+  const double u = 0.13 * options.width, v = 0.80 * options.height;
+  distractor.tvec = cv::Vec3d((u - camera.cx()) * z / camera.fx(),
+                              (v - camera.cy()) * z / camera.fy(), z);
+  distractor.rvec = cv::Vec3d(0.05, -0.08, 0.6);
+  return distractor;
+}
+
+SceneConstants draw_scene_constants(const SynthOptions& options,
+                                    const CameraModel& camera,
+                                    std::mt19937_64& rng) {
+  SceneConstants constants;
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
-  const double light_phase = 2 * M_PI * uniform(rng);
+  constants.light_phase = 2 * M_PI * uniform(rng);
   const cv::Vec2d gradient(0.12 * (uniform(rng) - 0.5),
                            0.12 * (uniform(rng) - 0.5));
-  const double px = o.width / 640.0;  // finger sizes follow the resolution
-  TagPlacement distractor;
-  distractor.id = (o.tag_id + 5) % 500;
-  distractor.size_m = 0.03;
-  {
-    const double z = 0.32;
-    const double u = 0.13 * o.width, v = 0.80 * o.height;
-    distractor.tvec = cv::Vec3d((u - camera.cx()) * z / camera.fx(),
-                                (v - camera.cy()) * z / camera.fy(), z);
-    distractor.rvec = cv::Vec3d(0.05, -0.08, 0.6);
-  }
-  const uint64_t texture_seed = rng();
-  const uint64_t noise_seed = rng();
+  constants.gradient = gradient;
+  constants.distractor = distractor_tag(options, camera);
+  constants.texture_seed = rng();
+  constants.noise_seed = rng();
+  return constants;
+}
 
-  auto make_scene = [&](long i) {
-    FrameJob job;
-    job.index = i;
-    const double t = frame_t[i];
-    const Eigen::Matrix3d& r = frame_rotation[i];
-    const Eigen::Vector3d tag_centre = frame_position[i] - r * offset;
-    const Eigen::AngleAxisd aa(r);
-    job.scene.object_tag.family = "tag36h11";
-    job.scene.object_tag.id = o.tag_id;
-    job.scene.object_tag.size_m = o.tag_size_m;
-    job.scene.object_tag.rvec = to_cv(aa.axis() * aa.angle());
-    job.scene.object_tag.tvec = to_cv(tag_centre);
-    job.scene.face.size_m = {0.14, 0.05};
-    job.scene.texture_seed = texture_seed;
-    if (o.distractor) job.scene.distractors.push_back(distractor);
-    // Thumb on one long side of the box, index and ring on the other; the
-    // push finger follows its push.
-    const double progress = timeline.push_progress(t);
-    auto face_point = [&](double x, double y) {
-      return project(camera, tag_centre + r * Eigen::Vector3d(x, y, -0.004));
-    };
-    const cv::Point2d centre = face_point(0, 0);
-    struct Tip {
-      double x, y;
-      bool pusher;
-    };
-    const std::vector<Tip> tips{{0.0, 0.029, protocol.push_finger == "th"},
-                                {-0.035, -0.029, protocol.push_finger == "ff"},
-                                {0.035, -0.029, false}};
-    for (const Tip& tip : tips) {
-      const double shift = tip.pusher ? 0.004 * progress : 0.0;
-      const cv::Point2d a = face_point(tip.x + shift, tip.y * 1.05);
-      cv::Point2d dir = a - centre;
-      dir *= 1.0 / std::max(1e-9, std::hypot(dir.x, dir.y));
-      CapsuleOccluder c;
-      c.radius_px = 24 * px;
-      c.p0 = a + dir * (c.radius_px + 2 * px);
-      c.p1 = c.p0 + dir * (150 * px);
-      c.albedo = 0.5;
-      job.scene.capsules.push_back(c);
-    }
-    for (const auto& e : events) {
-      if (t < e.t_begin || t > e.t_end) continue;
-      const double f = std::sin(M_PI * (t - e.t_begin) / (e.t_end - e.t_begin));
-      const cv::Point2d dir(std::cos(e.angle), std::sin(e.angle));
-      const double half = 0.5 * o.tag_size_m * camera.fx() / tag_centre.z();
-      CapsuleOccluder c;
-      c.radius_px = 16 * px;
-      c.p0 = centre + dir * (half * (1.0 - e.depth * f) + c.radius_px);
-      c.p1 = c.p0 + dir * (200 * px);
-      c.albedo = 0.45;
-      job.scene.capsules.push_back(c);
-    }
-    job.photometry.gain =
-        1.0 + 0.08 * std::sin(2 * M_PI * t / 45.0 + light_phase);
-    job.photometry.gradient = gradient;
-    job.photometry.blur_sigma_px = 0.6 * px;
-    job.photometry.noise_sigma = 2.0 * o.noise;
-    return job;
+// Builds the scene of each frame from its noise-free pose.
+class SceneMaker {
+ public:
+  SceneMaker(const SynthOptions& options, const Protocol& protocol,
+             const Timeline& timeline, const CameraModel& camera,
+             const std::vector<double>& frame_t, const FramePoses& poses,
+             const std::vector<OcclusionEvent>& events,
+             const SceneConstants& constants)
+      : options_(options),
+        protocol_(protocol),
+        timeline_(timeline),
+        camera_(camera),
+        frame_t_(frame_t),
+        poses_(poses),
+        events_(events),
+        constants_(constants),
+        offset_(kObjectOffset[0], kObjectOffset[1], kObjectOffset[2]),
+        px_(options.width / 640.0) {}
+
+  FrameJob operator()(long index) const;
+
+ private:
+  // A point of the box face below the tag, in tag coordinates (x, y).
+  cv::Point2d face_point(const Eigen::Vector3d& tag_centre,
+                         const Eigen::Matrix3d& rotation, double x,
+                         double y) const {
+    return project(camera_,
+                   tag_centre + rotation * Eigen::Vector3d(x, y, -0.004));
+  }
+  void add_fingers(double t, const Eigen::Vector3d& tag_centre,
+                   const Eigen::Matrix3d& rotation, const cv::Point2d& centre,
+                   TagScene& scene) const;
+  void add_occlusions(double t, const Eigen::Vector3d& tag_centre,
+                      const cv::Point2d& centre, TagScene& scene) const;
+
+  const SynthOptions& options_;
+  const Protocol& protocol_;
+  const Timeline& timeline_;
+  const CameraModel& camera_;
+  const std::vector<double>& frame_t_;
+  const FramePoses& poses_;
+  const std::vector<OcclusionEvent>& events_;
+  const SceneConstants& constants_;
+  const Eigen::Vector3d offset_;  // tag centre to object origin
+  const double px_;               // finger sizes follow the resolution
+};
+
+FrameJob SceneMaker::operator()(long index) const {
+  FrameJob job;
+  job.index = index;
+  const double t = frame_t_[index];
+  const Eigen::Matrix3d& r = poses_.rotation[index];
+  const Eigen::Vector3d tag_centre = poses_.position[index] - r * offset_;
+  const Eigen::AngleAxisd aa(r);
+  job.scene.object_tag.family = "tag36h11";
+  job.scene.object_tag.id = options_.tag_id;
+  job.scene.object_tag.size_m = options_.tag_size_m;
+  job.scene.object_tag.rvec = to_cv(aa.axis() * aa.angle());
+  job.scene.object_tag.tvec = to_cv(tag_centre);
+  job.scene.face.size_m = {0.14, 0.05};
+  job.scene.texture_seed = constants_.texture_seed;
+  if (options_.distractor) {
+    job.scene.distractors.push_back(constants_.distractor);
+  }
+  const cv::Point2d centre = face_point(tag_centre, r, 0, 0);
+  add_fingers(t, tag_centre, r, centre, job.scene);
+  add_occlusions(t, tag_centre, centre, job.scene);
+  job.photometry.gain =
+      1.0 + 0.08 * std::sin(2 * M_PI * t / 45.0 + constants_.light_phase);
+  job.photometry.gradient = constants_.gradient;
+  job.photometry.blur_sigma_px = 0.6 * px_;
+  job.photometry.noise_sigma = 2.0 * options_.noise;
+  return job;
+}
+
+// Thumb on one long side of the box, index and ring on the other; the push
+// finger follows its push.
+void SceneMaker::add_fingers(double t, const Eigen::Vector3d& tag_centre,
+                             const Eigen::Matrix3d& rotation,
+                             const cv::Point2d& centre, TagScene& scene) const {
+  const double progress = timeline_.push_progress(t);
+  struct Tip {
+    double x, y;
+    bool pusher;
   };
-
-  // MP4 through our own libx264 writer (deterministic), AVI as MJPG through
-  // OpenCV (every frame its own JPEG), or a directory of PNG frames.
-  std::unique_ptr<H264Writer> h264;
-  cv::VideoWriter mjpg;
-  if (o.video == "mp4") {
-    h264 = std::make_unique<H264Writer>(out.path(m.video.file).string(),
-                                        o.width, o.height, o.fps);
-  } else if (o.video == "avi") {
-    const std::string path = out.path(m.video.file).string();
-    mjpg.open(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'),
-              o.fps, cv::Size(o.width, o.height), false);
-    if (!mjpg.isOpened()) {
-      throw std::runtime_error(
-          fmt::format("{}: cannot open the MJPG encoder", path));
-    }
-  } else {
-    out.path("frames/.keep");
+  const std::vector<Tip> tips{{0.0, 0.029, protocol_.push_finger == "th"},
+                              {-0.035, -0.029, protocol_.push_finger == "ff"},
+                              {0.035, -0.029, false}};
+  for (const Tip& tip : tips) {
+    const double shift = tip.pusher ? 0.004 * progress : 0.0;
+    const cv::Point2d a =
+        face_point(tag_centre, rotation, tip.x + shift, tip.y * 1.05);
+    cv::Point2d dir = a - centre;
+    dir *= 1.0 / std::max(1e-9, std::hypot(dir.x, dir.y));
+    CapsuleOccluder c;
+    c.radius_px = 24 * px_;
+    c.p0 = a + dir * (c.radius_px + 2 * px_);
+    c.p1 = c.p0 + dir * (150 * px_);
+    c.albedo = 0.5;
+    scene.capsules.push_back(c);
   }
-  std::vector<double> occluded(frame_t.size(), 0.0);
-  std::vector<char> in_view(frame_t.size(), 0);
-  Progress progress_bar("synth: rendering", static_cast<long>(frame_t.size()),
-                        o.progress);
+}
+
+// The fingers over the tag during the occlusion events around t.
+void SceneMaker::add_occlusions(double t, const Eigen::Vector3d& tag_centre,
+                                const cv::Point2d& centre,
+                                TagScene& scene) const {
+  for (const auto& e : events_) {
+    if (t < e.t_begin || t > e.t_end) continue;
+    const double f = std::sin(M_PI * (t - e.t_begin) / (e.t_end - e.t_begin));
+    const cv::Point2d dir(std::cos(e.angle), std::sin(e.angle));
+    const double half =
+        0.5 * options_.tag_size_m * camera_.fx() / tag_centre.z();
+    CapsuleOccluder c;
+    c.radius_px = 16 * px_;
+    c.p0 = centre + dir * (half * (1.0 - e.depth * f) + c.radius_px);
+    c.p1 = c.p0 + dir * (200 * px_);
+    c.albedo = 0.45;
+    scene.capsules.push_back(c);
+  }
+}
+
+// MP4 through our own libx264 writer (deterministic), AVI as MJPG through
+// OpenCV (every frame its own JPEG), or a directory of PNG frames.
+class VideoOutput {
+ public:
+  VideoOutput(const SynthOptions& options, const std::string& file,
+              OutputDir& out)
+      : options_(options), out_(out) {
+    if (options.video == "mp4") {
+      h264_ = std::make_unique<H264Writer>(
+          out.path(file).string(), options.width, options.height, options.fps);
+    } else if (options.video == "avi") {
+      const std::string path = out.path(file).string();
+      mjpg_.open(path, cv::CAP_FFMPEG,
+                 cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), options.fps,
+                 cv::Size(options.width, options.height), false);
+      if (!mjpg_.isOpened()) {
+        throw std::runtime_error(
+            fmt::format("{}: cannot open the MJPG encoder", path));
+      }
+    } else {
+      out.path("frames/.keep");
+    }
+  }
+
+  void write(long index, const cv::Mat1b& image) {
+    if (options_.video == "frames") {
+      cv::imwrite(
+          out_.path(fmt::format("frames/frame_{:06}.png", index)).string(),
+          image);
+    } else if (h264_) {
+      h264_->write(image);
+    } else {
+      mjpg_.write(image);
+    }
+  }
+
+  void close() {
+    if (h264_) h264_->close();
+    if (mjpg_.isOpened()) mjpg_.release();
+    std::filesystem::remove(out_.path("frames/.keep"));
+  }
+
+ private:
+  const SynthOptions& options_;
+  OutputDir& out_;
+  std::unique_ptr<H264Writer> h264_;
+  cv::VideoWriter mjpg_;
+};
+
+// What the renderer reports of every frame, for truth/frames.csv.
+struct FrameVisibility {
+  std::vector<double> occluded;
+  std::vector<char> in_view;
+};
+
+// Renders every frame in parallel and writes them in order.
+FrameVisibility render_video(const SynthOptions& options,
+                             const CameraModel& camera,
+                             const SceneMaker& make_scene, uint64_t noise_seed,
+                             long total, VideoOutput& video) {
+  const TagRenderer renderer(camera);
+  FrameVisibility visibility;
+  visibility.occluded.assign(total, 0.0);
+  visibility.in_view.assign(total, 0);
+  Progress progress_bar("synth: rendering", total, options.progress);
   long next = 0;
-  const long total = static_cast<long>(frame_t.size());
   const size_t tokens = 2 * std::max(1u, std::thread::hardware_concurrency());
   tbb::parallel_pipeline(
       tokens,
@@ -461,98 +612,150 @@ void generate_session(const SynthOptions& o, OutputDir& out) {
           tbb::make_filter<std::shared_ptr<FrameJob>, void>(
               tbb::filter_mode::serial_in_order,
               [&](std::shared_ptr<FrameJob> job) {
-                if (o.video == "frames") {
-                  cv::imwrite(out.path(fmt::format("frames/frame_{:06}.png",
-                                                   job->index))
-                                  .string(),
-                              job->frame.image);
-                } else {
-                  if (h264) {
-                    h264->write(job->frame.image);
-                  } else {
-                    mjpg.write(job->frame.image);
-                  }
-                }
-                occluded[job->index] = job->frame.occluded_fraction;
-                in_view[job->index] = job->frame.tag_in_view;
+                video.write(job->index, job->frame.image);
+                visibility.occluded[job->index] = job->frame.occluded_fraction;
+                visibility.in_view[job->index] = job->frame.tag_in_view;
                 progress_bar.update(job->index + 1);
               }));
   progress_bar.finish();
-  if (h264) h264->close();
-  if (mjpg.isOpened()) mjpg.release();
-  std::filesystem::remove(out.path("frames/.keep"));
+  return visibility;
+}
 
-  if (o.irregular_timestamps) {
-    CsvWriter w({"frame", "t"});
-    for (size_t i = 0; i < frame_t.size(); ++i) {
-      w.cell(static_cast<long long>(i)).cell(frame_t[i]);
-      w.end_row();
-    }
-    out.write_text("video_timestamps.csv", w.text());
+void write_timestamps(const std::vector<double>& frame_t, OutputDir& out) {
+  CsvWriter w({"frame", "t"});
+  for (size_t i = 0; i < frame_t.size(); ++i) {
+    w.cell(static_cast<long long>(i)).cell(frame_t[i]);
+    w.end_row();
   }
+  out.write_text("video_timestamps.csv", w.text());
+}
 
-  // --- truth/
-  {
-    CsvWriter poses({"t", "rx", "ry", "rz", "tx", "ty", "tz"});
-    for (size_t i = 0; i < frame_t.size(); ++i) {
-      const Eigen::AngleAxisd aa(frame_rotation[i]);
-      const Eigen::Vector3d v = aa.axis() * aa.angle();
-      poses.cell(frame_t[i])
-          .cell(v.x())
-          .cell(v.y())
-          .cell(v.z())
-          .cell(frame_position[i].x())
-          .cell(frame_position[i].y())
-          .cell(frame_position[i].z());
-      poses.end_row();
-    }
-    out.write_text("truth/poses.csv", poses.text());
-
-    CsvWriter frames({"frame", "t", "tag_in_view", "occluded_frac"});
-    for (size_t i = 0; i < frame_t.size(); ++i) {
-      frames.cell(static_cast<long long>(i))
-          .cell(frame_t[i])
-          .cell(static_cast<long long>(in_view[i]))
-          .cell(occluded[i]);
-      frames.end_row();
-    }
-    out.write_text("truth/frames.csv", frames.text());
-
-    TruthSignals signals;
-    signals.biotac_t = biotac_t;
-    signals.push_pdc = clean[protocol.push_finger];
-    signals.frame_t = frame_t;
-    signals.frame_rotation = frame_rotation;
-    signals.frame_position_m = frame_position;
-    TruthTiming timing;
-    timing.baseline_s = m.timing.baseline_s;
-    timing.samples_s = m.timing.samples_s;
-    timing.window_s = m.timing.window_s;
-    const Eigen::Vector3d axis(m.expected_axis[0], m.expected_axis[1],
-                               m.expected_axis[2]);
-    CsvWriter truth({"push_id", "pk1", "pk2", "pk3", "pk4", "vr_x", "vr_y",
-                     "vr_z", "delta_deg", "trans_mm", "rot_deg", "yaw_deg",
-                     "pitch_deg", "roll_deg", "slip", "spring_pdc"});
-    for (const auto& p : timeline.pushes()) {
-      const TruthFeatures f =
-          compute_truth_features(signals, p.t_start, timing, axis);
-      truth.cell(p.push_id).cell(f.pk1).cell(f.pk2).cell(f.pk3).cell(f.pk4);
-      for (int c = 0; c < 3; ++c) {
-        truth.cell(f.vr ? std::optional<double>((*f.vr)[c]) : std::nullopt);
-      }
-      truth.cell(f.delta_deg)
-          .cell(f.trans_mm)
-          .cell(f.rot_deg)
-          .cell(f.yaw_deg)
-          .cell(f.pitch_deg)
-          .cell(f.roll_deg)
-          .cell(static_cast<long long>(p.outcome.slip))
-          .cell(has_spring ? std::optional<double>(p.outcome.spring_pdc)
-                           : std::nullopt);
-      truth.end_row();
-    }
-    out.write_text("truth/pushes.csv", truth.text());
+// truth/poses.csv: the object pose of every frame.
+std::string truth_poses(const std::vector<double>& frame_t,
+                        const FramePoses& frame_pose) {
+  CsvWriter poses({"t", "rx", "ry", "rz", "tx", "ty", "tz"});
+  for (size_t i = 0; i < frame_t.size(); ++i) {
+    const Eigen::AngleAxisd aa(frame_pose.rotation[i]);
+    const Eigen::Vector3d v = aa.axis() * aa.angle();
+    const Eigen::Vector3d& position = frame_pose.position[i];
+    poses.cell(frame_t[i])
+        .cell(v.x())
+        .cell(v.y())
+        .cell(v.z())
+        .cell(position.x())
+        .cell(position.y())
+        .cell(position.z());
+    poses.end_row();
   }
+  return poses.text();
+}
+
+// truth/frames.csv: what the renderer saw of the tag.
+std::string truth_frames(const std::vector<double>& frame_t,
+                         const FrameVisibility& visibility) {
+  CsvWriter frames({"frame", "t", "tag_in_view", "occluded_frac"});
+  for (size_t i = 0; i < frame_t.size(); ++i) {
+    frames.cell(static_cast<long long>(i))
+        .cell(frame_t[i])
+        .cell(static_cast<long long>(visibility.in_view[i]))
+        .cell(visibility.occluded[i]);
+    frames.end_row();
+  }
+  return frames.text();
+}
+
+// truth/pushes.csv: the features of every push from the noise-free signals.
+std::string truth_pushes(const Timeline& timeline,
+                         const SessionManifest& manifest,
+                         const TruthSignals& signals, bool has_spring) {
+  TruthTiming timing;
+  timing.baseline_s = manifest.timing.baseline_s;
+  timing.samples_s = manifest.timing.samples_s;
+  timing.window_s = manifest.timing.window_s;
+  const Eigen::Vector3d axis(manifest.expected_axis[0],
+                             manifest.expected_axis[1],
+                             manifest.expected_axis[2]);
+  CsvWriter truth({"push_id", "pk1", "pk2", "pk3", "pk4", "vr_x", "vr_y",
+                   "vr_z", "delta_deg", "trans_mm", "rot_deg", "yaw_deg",
+                   "pitch_deg", "roll_deg", "slip", "spring_pdc"});
+  for (const auto& p : timeline.pushes()) {
+    const TruthFeatures f =
+        compute_truth_features(signals, p.t_start, timing, axis);
+    truth.cell(p.push_id).cell(f.pk1).cell(f.pk2).cell(f.pk3).cell(f.pk4);
+    for (int c = 0; c < 3; ++c) {
+      truth.cell(f.vr ? std::optional<double>((*f.vr)[c]) : std::nullopt);
+    }
+    truth.cell(f.delta_deg)
+        .cell(f.trans_mm)
+        .cell(f.rot_deg)
+        .cell(f.yaw_deg)
+        .cell(f.pitch_deg)
+        .cell(f.roll_deg)
+        .cell(static_cast<long long>(p.outcome.slip))
+        .cell(has_spring ? std::optional<double>(p.outcome.spring_pdc)
+                         : std::nullopt);
+    truth.end_row();
+  }
+  return truth.text();
+}
+
+}  // namespace
+
+Protocol synth_protocol(const SynthOptions& options) {
+  check_synth_options(options);
+  Protocol protocol = make_protocol(options.experiment, options.manipulation);
+  truncate_protocol(protocol, options.max_pushes);
+  return protocol;
+}
+
+// The draws from the seed's generator happen in a fixed order (timeline,
+// camera, frame and BioTac times, occlusions, PDC noise, scene constants):
+// the same seed makes the same session.
+void generate_session(const SynthOptions& options, OutputDir& out) {
+  const Protocol protocol = synth_protocol(options);
+  std::mt19937_64 rng(options.seed);
+  const Timeline timeline(protocol, options.duration_scale, options.variation,
+                          rng);
+  const CameraModel camera = make_camera(options, rng);
+  const double duration = timeline.duration();
+  const std::vector<double> frame_t = frame_times(options, duration, rng);
+  const std::vector<double> biotac_t =
+      biotac_times(duration, options.noise, rng);
+  const auto events = occlusion_events(duration, options.occlusion, rng);
+
+  SessionManifest manifest = make_manifest(options, protocol, camera);
+  write_session_manifest(out.path("session.yaml").string(), manifest);
+  write_camera_model(out.path("camera.yaml").string(), camera,
+                     options.camera_form == "ros" ? CameraFileForm::kRos
+                                                  : CameraFileForm::kOpenCv);
+  const bool has_spring = !protocol.spring_finger.empty();
+  out.write_text("pushes.csv", push_log(timeline, has_spring));
+  std::map<std::string, std::vector<double>> clean =
+      clean_pdc(timeline, biotac_t);
+  write_biotac(options, biotac_t, clean, manifest, out, rng);
+
+  // The video: every frame rendered from the noise-free pose.
+  const FramePoses poses = frame_poses(timeline, frame_t);
+  const SceneConstants constants = draw_scene_constants(options, camera, rng);
+  const SceneMaker make_scene(options, protocol, timeline, camera, frame_t,
+                              poses, events, constants);
+  VideoOutput video(options, manifest.video.file, out);
+  const FrameVisibility visibility =
+      render_video(options, camera, make_scene, constants.noise_seed,
+                   static_cast<long>(frame_t.size()), video);
+  video.close();
+  if (options.irregular_timestamps) write_timestamps(frame_t, out);
+
+  out.write_text("truth/poses.csv", truth_poses(frame_t, poses));
+  out.write_text("truth/frames.csv", truth_frames(frame_t, visibility));
+  TruthSignals signals;
+  signals.biotac_t = biotac_t;
+  signals.push_pdc = clean[protocol.push_finger];
+  signals.frame_t = frame_t;
+  signals.frame_rotation = poses.rotation;
+  signals.frame_position_m = poses.position;
+  out.write_text("truth/pushes.csv",
+                 truth_pushes(timeline, manifest, signals, has_spring));
 }
 
 }  // namespace pushlab
