@@ -21,6 +21,12 @@ struct PhotometricOptions {
 };
 
 struct PhotometricResult {
+  // False when there is nothing to fit (an image not of the camera's size,
+  // cells under 2 px, too few edge or interior pixels or no black/white
+  // contrast under the start pose, as for a start a cell or more off the
+  // tag) or the solve, the covariance or the result is not usable. True does
+  // not vouch for a start several degrees off, which can stop short of the
+  // minimum: callers compare the pose with the corner pose.
   bool ok = false;
   TagPose pose;  // reproj_px left to the caller (corners vs detection)
   // Covariance of the rotation perturbation in the tag (object) frame,
