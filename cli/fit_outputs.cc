@@ -12,39 +12,40 @@ namespace pushlab {
 namespace {
 
 // NaN (undefined, e.g. R^2 of constant data) is null, never a number.
-nlohmann::json number(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+nlohmann::json number(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
 }
-nlohmann::json number(const std::optional<double>& v) {
-  return v ? number(*v) : nlohmann::json(nullptr);
+nlohmann::json number(const std::optional<double>& value) {
+  return value ? number(*value) : nlohmann::json(nullptr);
 }
 
 // Three significant digits in equations: as the thesis writes its laws.
-std::string sig(double v) {
-  if (std::isnan(v)) return "missing";  // e.g. no trans_mm at a maximum
-  return fmt::format("{:.3g}", v + 0.0);
+std::string sig(double value) {
+  if (std::isnan(value)) return "missing";  // e.g. no trans_mm at a maximum
+  return fmt::format("{:.3g}", value + 0.0);
 }
 
-std::string with_interval(const FitParameter& p) {
+std::string with_interval(const FitParameter& param) {
   // No interval to give (a single manipulation's maximum).
-  if (std::isnan(p.ci_low) || std::isnan(p.ci_high)) return sig(p.value);
-  return fmt::format("{} [{}, {}]", sig(p.value), sig(p.ci_low),
-                     sig(p.ci_high));
+  if (std::isnan(param.ci_low) || std::isnan(param.ci_high))
+    return sig(param.value);
+  return fmt::format("{} [{}, {}]", sig(param.value), sig(param.ci_low),
+                     sig(param.ci_high));
 }
 
 // "+ 1.2 [0.9, 1.5]" or "− 10.2 [8.97, 11.5]": the term after the first,
 // its sign pulled out (the interval of the magnitude).
-std::string signed_term(const FitParameter& p) {
-  if (p.value >= 0) return fmt::format("+ {}", with_interval(p));
-  return fmt::format("− {} [{}, {}]", sig(-p.value), sig(-p.ci_high),
-                     sig(-p.ci_low));
+std::string signed_term(const FitParameter& param) {
+  if (param.value >= 0) return fmt::format("+ {}", with_interval(param));
+  return fmt::format("− {} [{}, {}]", sig(-param.value), sig(-param.ci_high),
+                     sig(-param.ci_low));
 }
 
 // "− 12.6 [12, 13.4]" for phi >= 0, "+ 85.3 [...]" for a negative one.
-std::string minus_term(const FitParameter& p) {
-  if (p.value >= 0) return fmt::format("− {}", with_interval(p));
-  return fmt::format("+ {} [{}, {}]", sig(-p.value), sig(-p.ci_high),
-                     sig(-p.ci_low));
+std::string minus_term(const FitParameter& param) {
+  if (param.value >= 0) return fmt::format("− {}", with_interval(param));
+  return fmt::format("+ {} [{}, {}]", sig(-param.value), sig(-param.ci_high),
+                     sig(-param.ci_low));
 }
 
 }  // namespace
@@ -70,6 +71,115 @@ std::string fits_csv(const std::vector<FitResult>& fits) {
   return w.text();
 }
 
+namespace {
+
+nlohmann::json bootstrap_json(const FitResult& f) {
+  const BootstrapResult& b = *f.bootstrap;
+  nlohmann::json bp = nlohmann::json::object();
+  for (size_t k = 0; k < b.params.size(); ++k) {
+    bp[f.fit.params[k].name] = {{"se", b.params[k].se},
+                                {"ci_low", b.params[k].ci_low},
+                                {"ci_high", b.params[k].ci_high}};
+  }
+  return {{"method", "case resampling, percentile interval"},
+          {"resamples", b.resamples},
+          {"failed", b.failed},
+          {"seed", b.seed},
+          {"params", b.params.empty() ? nlohmann::json(nullptr) : bp}};
+}
+
+nlohmann::json model_json(const FitResult& f) {
+  const DirectionModel& m = *f.model;
+  return {
+      {"file", m.file},
+      {"equation", "3.49"},
+      {"law", "delta = S_p / |C1 C2| cos(alpha) (hybrid support model)"},
+      {"amplitude_deg", m.amplitude_deg},
+      {"phase_deg", m.phase_deg},
+      {"contact_distance_mm", m.contact_distance_mm},
+      {"distance_mm", m.distance_mm},
+      {"amplitude_minus_fitted_deg", m.amplitude_deg - f.fit.params[0].value},
+      {"phase_minus_fitted_deg", m.phase_deg - f.fit.params[1].value}};
+}
+
+// The comparison law's table, maxima per manipulation and n per parameter.
+void add_comparison(const FitResult& f, nlohmann::json& e) {
+  const ComparisonData& d = *f.comparison;
+  e["table"] = d.table;
+  e["uncertainty"] =
+      "mean over the table's manipulations (sequences), se = sd / "
+      "sqrt(n), t interval with n - 1 dof; none for one manipulation";
+  nlohmann::json per = nlohmann::json::array();
+  for (const ManipulationMaximum& m : d.result.manipulations) {
+    per.push_back({{"sequence", m.sequence},
+                   {"line", d.line[static_cast<size_t>(m.push_index)]},
+                   {"max_rotation_deg", m.max_rotation_deg},
+                   {"position_error_mm", number(m.position_error_mm)},
+                   {"mm_per_deg", number(m.mm_per_deg)}});
+  }
+  e["manipulations"] = per;
+  nlohmann::json n = nlohmann::json::object();
+  for (size_t k = 0; k < f.fit.params.size(); ++k)
+    n[f.fit.params[k].name] = d.result.n[k];
+  e["n_per_param"] = n;
+}
+
+// One law's entry of fits.json.
+nlohmann::json fit_json(const FitResult& f) {
+  nlohmann::json e;
+  e["law"] = f.law;
+  e["x"] = f.x;
+  e["y"] = f.y;
+  e["loss"] = f.loss;
+  if (f.loss == "huber" || f.loss == "cauchy") e["loss_scale"] = f.loss_scale;
+  e["by_means"] = f.by_means;
+  e["equation"] = equation_text(f);
+  e["n"] = f.fit.n;
+  e["dof"] = f.fit.dof;
+  e["left_out"] = f.left_out;
+  e["r2"] = number(f.fit.r2);
+  e["resid_sd"] = number(f.fit.resid_sd);
+  e["t_quantile"] = f.fit.t_quantile;
+  if (f.theta_deg) e["theta_deg"] = *f.theta_deg;
+  if (f.distance_mm) e["distance_mm"] = *f.distance_mm;
+  nlohmann::json params = nlohmann::json::object();
+  std::vector<std::string> order;
+  for (const FitParameter& p : f.fit.params) {
+    params[p.name] = {{"value", p.value},
+                      {"se", p.se},
+                      {"ci_low", p.ci_low},
+                      {"ci_high", p.ci_high}};
+    order.push_back(p.name);
+  }
+  e["params"] = params;
+  e["param_order"] = order;
+  nlohmann::json cov = nlohmann::json::array();
+  for (long r = 0; r < f.fit.covariance.rows(); ++r) {
+    nlohmann::json row = nlohmann::json::array();
+    for (long c = 0; c < f.fit.covariance.cols(); ++c)
+      row.push_back(f.fit.covariance(r, c));
+    cov.push_back(row);
+  }
+  e["covariance"] = cov;
+  nlohmann::json derived = nlohmann::json::object();
+  for (const DerivedQuantity& d : f.derived) {
+    derived[d.name] = {{"value", d.value},
+                       {"se", d.se},
+                       {"ci_low", number(d.ci_low)},
+                       {"ci_high", number(d.ci_high)},
+                       {"unit", d.unit},
+                       {"equation", d.equation}};
+  }
+  if (!f.derived.empty()) e["derived"] = derived;
+  if (f.bootstrap) e["bootstrap"] = bootstrap_json(f);
+  if (f.model) e["model"] = model_json(f);
+  if (f.comparison) add_comparison(f, e);
+  if (!f.notes.empty()) e["notes"] = f.notes;
+  return e;
+}
+
+}  // namespace
+
 std::string fits_json(const std::vector<FitResult>& fits,
                       const std::vector<std::string>& skipped,
                       const FitContext& context) {
@@ -78,132 +188,37 @@ std::string fits_json(const std::vector<FitResult>& fits,
   j["input"] = context.input;
   j["interval"] = "95 %";
   nlohmann::json list = nlohmann::json::array();
-  for (const FitResult& f : fits) {
-    nlohmann::json e;
-    e["law"] = f.law;
-    e["x"] = f.x;
-    e["y"] = f.y;
-    e["loss"] = f.loss;
-    if (f.loss == "huber" || f.loss == "cauchy") e["loss_scale"] = f.loss_scale;
-    e["by_means"] = f.by_means;
-    e["equation"] = equation_text(f);
-    e["n"] = f.fit.n;
-    e["dof"] = f.fit.dof;
-    e["left_out"] = f.left_out;
-    e["r2"] = number(f.fit.r2);
-    e["resid_sd"] = number(f.fit.resid_sd);
-    e["t_quantile"] = f.fit.t_quantile;
-    if (f.theta_deg) e["theta_deg"] = *f.theta_deg;
-    if (f.distance_mm) e["distance_mm"] = *f.distance_mm;
-    nlohmann::json params = nlohmann::json::object();
-    std::vector<std::string> order;
-    for (const FitParameter& p : f.fit.params) {
-      params[p.name] = {{"value", p.value},
-                        {"se", p.se},
-                        {"ci_low", p.ci_low},
-                        {"ci_high", p.ci_high}};
-      order.push_back(p.name);
-    }
-    e["params"] = params;
-    e["param_order"] = order;
-    nlohmann::json cov = nlohmann::json::array();
-    for (long r = 0; r < f.fit.covariance.rows(); ++r) {
-      nlohmann::json row = nlohmann::json::array();
-      for (long c = 0; c < f.fit.covariance.cols(); ++c)
-        row.push_back(f.fit.covariance(r, c));
-      cov.push_back(row);
-    }
-    e["covariance"] = cov;
-    nlohmann::json derived = nlohmann::json::object();
-    for (const DerivedQuantity& d : f.derived) {
-      derived[d.name] = {{"value", d.value},
-                         {"se", d.se},
-                         {"ci_low", number(d.ci_low)},
-                         {"ci_high", number(d.ci_high)},
-                         {"unit", d.unit},
-                         {"equation", d.equation}};
-    }
-    if (!f.derived.empty()) e["derived"] = derived;
-    if (f.bootstrap) {
-      const BootstrapResult& b = *f.bootstrap;
-      nlohmann::json bp = nlohmann::json::object();
-      for (size_t k = 0; k < b.params.size(); ++k) {
-        bp[f.fit.params[k].name] = {{"se", b.params[k].se},
-                                    {"ci_low", b.params[k].ci_low},
-                                    {"ci_high", b.params[k].ci_high}};
-      }
-      e["bootstrap"] = {
-          {"method", "case resampling, percentile interval"},
-          {"resamples", b.resamples},
-          {"failed", b.failed},
-          {"seed", b.seed},
-          {"params", b.params.empty() ? nlohmann::json(nullptr) : bp}};
-    }
-    if (f.model) {
-      const DirectionModel& m = *f.model;
-      e["model"] = {
-          {"file", m.file},
-          {"equation", "3.49"},
-          {"law", "delta = S_p / |C1 C2| cos(alpha) (hybrid support model)"},
-          {"amplitude_deg", m.amplitude_deg},
-          {"phase_deg", m.phase_deg},
-          {"contact_distance_mm", m.contact_distance_mm},
-          {"distance_mm", m.distance_mm},
-          {"amplitude_minus_fitted_deg",
-           m.amplitude_deg - f.fit.params[0].value},
-          {"phase_minus_fitted_deg", m.phase_deg - f.fit.params[1].value}};
-    }
-    if (f.comparison) {
-      const ComparisonData& d = *f.comparison;
-      e["table"] = d.table;
-      e["uncertainty"] =
-          "mean over the table's manipulations (sequences), se = sd / "
-          "sqrt(n), t interval with n - 1 dof; none for one manipulation";
-      nlohmann::json per = nlohmann::json::array();
-      for (const ManipulationMaximum& m : d.result.manipulations) {
-        per.push_back({{"sequence", m.sequence},
-                       {"line", d.line[static_cast<size_t>(m.push_index)]},
-                       {"max_rotation_deg", m.max_rotation_deg},
-                       {"position_error_mm", number(m.position_error_mm)},
-                       {"mm_per_deg", number(m.mm_per_deg)}});
-      }
-      e["manipulations"] = per;
-      nlohmann::json n = nlohmann::json::object();
-      for (size_t k = 0; k < f.fit.params.size(); ++k)
-        n[f.fit.params[k].name] = d.result.n[k];
-      e["n_per_param"] = n;
-    }
-    if (!f.notes.empty()) e["notes"] = f.notes;
-    list.push_back(e);
-  }
+  for (const FitResult& f : fits) list.push_back(fit_json(f));
   j["fits"] = list;
   j["skipped"] = skipped;
   return j.dump(2) + "\n";
 }
 
-std::string equation_text(const FitResult& f) {
-  const auto& p = f.fit.params;
-  if (f.law == "direction") {
-    std::string s = fmt::format("{} = {} cos({} {})", f.y, with_interval(p[0]),
-                                f.x, minus_term(p[1]));
+std::string equation_text(const FitResult& result) {
+  const auto& p = result.fit.params;
+  if (result.law == "direction") {
+    std::string s =
+        fmt::format("{} = {} cos({} {})", result.y, with_interval(p[0]),
+                    result.x, minus_term(p[1]));
     if (p.size() > 2) s += fmt::format(" {}", signed_term(p[2]));
     return s;
   }
-  if (f.law == "comparison") {
+  if (result.law == "comparison") {
     return fmt::format(
         "{}: max rotation {} deg, position error {} mm, {} "
         "mm/deg",
-        f.y, with_interval(p[0]), with_interval(p[1]), with_interval(p[2]));
+        result.y, with_interval(p[0]), with_interval(p[1]),
+        with_interval(p[2]));
   }
-  if (f.law == "haptic_map") {
-    std::string s = fmt::format("{} =", f.y);
+  if (result.law == "haptic_map") {
+    std::string s = fmt::format("{} =", result.y);
     for (size_t k = 0; k < p.size(); ++k) {
       s += fmt::format(" {}{}", k ? signed_term(p[k]) : with_interval(p[k]),
                        p[k].name == "intercept" ? "" : " " + p[k].name);
     }
     return s;
   }
-  return fmt::format("{} = {} {} {}", f.y, with_interval(p[0]), f.x,
+  return fmt::format("{} = {} {} {}", result.y, with_interval(p[0]), result.x,
                      signed_term(p[1]));
 }
 

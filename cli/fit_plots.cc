@@ -6,6 +6,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "fit.h"
 #include "pushlab/models/direction_fit.h"
@@ -34,56 +37,50 @@ std::string axis_label(const std::string& column) {
 }
 
 // tab10 without blue (the means) and red (the fit): orange, green, purple...
-Color sequence_color(size_t k) {
-  const int index = static_cast<int>(k);  // 1-based
+Color sequence_color(size_t rank) {
+  const int index = static_cast<int>(rank);  // 1-based
   return palette_color(index >= 3 ? index + 1 : index);
 }
 
-std::string law_name(const FitResult& f) {
-  if (f.law == "distance") return "distance law";
-  if (f.law == "direction") return "direction law";
-  if (f.law == "stiffness") return "stiffness law";
+std::string law_name(const FitResult& result) {
+  if (result.law == "distance") return "distance law";
+  if (result.law == "direction") return "direction law";
+  if (result.law == "stiffness") return "stiffness law";
   return "haptic map Tr_H";
 }
 
-}  // namespace
+constexpr int kSteps = 200;  // points of each drawn curve
 
-void plot_fit(const std::string& png_path, const FitResult& f,
-              const FitContext& context) {
-  const LawFit& fit = f.fit;
-  const bool map = f.law == "haptic_map";
-  Panel top, bottom;
-  // Inside the panel, over headroom added above the data: a legend below
-  // would be too wide for the equations with their intervals.
-  top.legend = LegendPlace::kTopLeft;
-  bottom.legend = LegendPlace::kNone;
-
-  // The x axis: the law's variable, or for the haptic map the fitted delta
-  // (observed against fitted).
-  std::vector<double> xs = map ? f.fitted : fit.x;
+// The x range: the data's, with the pushes behind a fit over means, and 5 %
+// padding.
+std::pair<double, double> x_range(const std::vector<double>& xs,
+                                  const std::vector<double>& push_x) {
   double lo = *std::min_element(xs.begin(), xs.end());
   double hi = *std::max_element(xs.begin(), xs.end());
-  for (double v : f.push_x) lo = std::min(lo, v), hi = std::max(hi, v);
+  for (double v : push_x) lo = std::min(lo, v), hi = std::max(hi, v);
   const double pad = 0.05 * (hi - lo > 0 ? hi - lo : 1.0);
   lo -= pad;
   hi += pad;
+  return {lo, hi};
+}
 
-  if (!f.push_x.empty() && f.push_sequence.empty()) {
+// The single pushes behind a fit over means: grey, or each manipulation
+// sequence's pushes in its own colour (the thesis keeps them apart).
+void add_push_series(const FitResult& result, Panel& top) {
+  if (!result.push_x.empty() && result.push_sequence.empty()) {
     top.series.push_back(dot_series(
-        f.push_x, f.push_y, fmt::format("single pushes ({})", f.push_x.size()),
-        kPush, 2.5));
+        result.push_x, result.push_y,
+        fmt::format("single pushes ({})", result.push_x.size()), kPush, 2.5));
   }
-  // Behind a fit over means, each manipulation sequence's pushes in its own
-  // colour (the thesis keeps them apart).
   std::vector<std::string> seen;
-  for (const std::string& seq : f.push_sequence) {
+  for (const std::string& seq : result.push_sequence) {
     if (std::find(seen.begin(), seen.end(), seq) != seen.end()) continue;
     seen.push_back(seq);
     std::vector<double> sx, sy;
-    for (size_t i = 0; i < f.push_x.size(); ++i) {
-      if (f.push_sequence[i] != seq) continue;
-      sx.push_back(f.push_x[i]);
-      sy.push_back(f.push_y[i]);
+    for (size_t i = 0; i < result.push_x.size(); ++i) {
+      if (result.push_sequence[i] != seq) continue;
+      sx.push_back(result.push_x[i]);
+      sy.push_back(result.push_y[i]);
     }
     // Joined in push order, so that each sequence reads as one curve.
     Series pushes = dot_series(sx, sy,
@@ -94,101 +91,145 @@ void plot_fit(const std::string& png_path, const FitResult& f,
     pushes.width = 0.8;
     top.series.push_back(pushes);
   }
-  constexpr int kSteps = 200;
-  std::vector<double> gx, gy, band_lo, band_hi;
+}
+
+// The fitted mean and its 95 % band over [lo, hi] (for the haptic map the
+// identity, without a band).
+struct FitCurve {
+  std::vector<double> x, mean, band_lo, band_hi;
+};
+
+FitCurve fit_curve(const FitResult& result, double lo, double hi) {
+  const bool map = result.law == "haptic_map";
+  FitCurve curve;
   for (int i = 0; i <= kSteps; ++i) {
     const double x = lo + (hi - lo) * i / kSteps;
     double mean = x, half = 0;
-    if (f.law == "direction") {
-      mean = direction_law(fit, x);
-      half = direction_band(fit, x);
+    if (result.law == "direction") {
+      mean = direction_law(result.fit, x);
+      half = direction_band(result.fit, x);
     } else if (!map) {
-      const BandPoint b = line_band(fit, x);
+      const BandPoint b = line_band(result.fit, x);
       mean = b.mean;
       half = b.half_width;
     }
-    gx.push_back(x);
-    gy.push_back(mean);
-    band_lo.push_back(mean - half);
-    band_hi.push_back(mean + half);
+    curve.x.push_back(x);
+    curve.mean.push_back(mean);
+    curve.band_lo.push_back(mean - half);
+    curve.band_hi.push_back(mean + half);
   }
-  if (!map) {
-    Polygon band;
-    band.x = gx;
-    band.y = band_lo;
-    band.x.insert(band.x.end(), gx.rbegin(), gx.rend());
-    band.y.insert(band.y.end(), band_hi.rbegin(), band_hi.rend());
-    band.fill = kBand;
-    top.polygons.push_back(band);
-    top.series.push_back(line_series(gx, band_lo,
-                                     "95 % confidence band of the fit",
-                                     with_alpha(kFit, 0.6), 0.8, 2));
-    top.series.push_back(
-        line_series(gx, band_hi, "", with_alpha(kFit, 0.6), 0.8, 2));
+  return curve;
+}
+
+void add_band(const FitCurve& curve, Panel& top) {
+  Polygon band;
+  band.x = curve.x;
+  band.y = curve.band_lo;
+  band.x.insert(band.x.end(), curve.x.rbegin(), curve.x.rend());
+  band.y.insert(band.y.end(), curve.band_hi.rbegin(), curve.band_hi.rend());
+  band.fill = kBand;
+  top.polygons.push_back(band);
+  top.series.push_back(line_series(curve.x, curve.band_lo,
+                                   "95 % confidence band of the fit",
+                                   with_alpha(kFit, 0.6), 0.8, 2));
+  top.series.push_back(
+      line_series(curve.x, curve.band_hi, "", with_alpha(kFit, 0.6), 0.8, 2));
+}
+
+// The hybrid model's prediction (Eq. 3.49) over the fitted alpha range;
+// its phase is 0 (alpha is measured from x_1).
+void add_model_series(const FitResult& result, Panel& top) {
+  const DirectionModel& m = *result.model;
+  const LawFit& fit = result.fit;
+  const double a_lo = *std::min_element(fit.x.begin(), fit.x.end());
+  const double a_hi = *std::max_element(fit.x.begin(), fit.x.end());
+  std::vector<double> mx, my;
+  for (int i = 0; i <= kSteps; ++i) {
+    const double x = a_lo + (a_hi - a_lo) * i / kSteps;
+    mx.push_back(x);
+    my.push_back(m.amplitude_deg * std::cos(x * M_PI / 180.0));
   }
+  top.series.push_back(line_series(
+      mx, my,
+      fmt::format("hybrid model (Eq. 3.49): δ = {:.3g} cos α, |C1C2| = "
+                  "{:.3g} mm (model file)",
+                  m.amplitude_deg, m.contact_distance_mm),
+      kModel, 2, 3));
+}
+
+// The haptic map's identity line, and Tr_H two elements a legend line
+// (text-only entries): the whole equation is too wide for one.
+void add_map_series(const FitResult& result, const FitCurve& curve,
+                    Panel& top) {
+  top.series.push_back(line_series(curve.x, curve.mean,
+                                   "observed = fitted, δ = Tr_H · [pk1, pk2, "
+                                   "pk4, 1]ᵀ with (95 % intervals):",
+                                   kFit, 2, 1));
+  const auto& p = result.fit.params;
+  for (size_t k = 0; k < p.size(); k += 2) {
+    std::string text;
+    for (size_t m = k; m < std::min(k + 2, p.size()); ++m) {
+      text += fmt::format("{}{} {:.3g} [{:.3g}, {:.3g}]", m > k ? ",   " : "",
+                          p[m].name, p[m].value + 0.0, p[m].ci_low + 0.0,
+                          p[m].ci_high + 0.0);
+    }
+    Series entry = line_series({}, {}, text, kFit, 1, 1);
+    entry.line = false;
+    top.series.push_back(entry);
+  }
+}
+
+// The top panel: pushes, band, data, fit, model or map legend, in the
+// drawing (and legend) order.
+Panel fit_panel(const FitResult& result, const std::vector<double>& xs,
+                double lo, double hi) {
+  const LawFit& fit = result.fit;
+  const bool map = result.law == "haptic_map";
+  Panel top;
+  // Inside the panel, over headroom added above the data: a legend below
+  // would be too wide for the equations with their intervals.
+  top.legend = LegendPlace::kTopLeft;
+  add_push_series(result, top);
+  const FitCurve curve = fit_curve(result, lo, hi);
+  if (!map) add_band(curve, top);
   const std::string data_label =
-      f.by_means
-          ? fmt::format("mean per {} ({} points)", f.x, fit.n)
-          : fmt::format("pushes used (n = {}, {} left out)", fit.n, f.left_out);
+      result.by_means ? fmt::format("mean per {} ({} points)", result.x, fit.n)
+                      : fmt::format("pushes used (n = {}, {} left out)", fit.n,
+                                    result.left_out);
   top.series.push_back(dot_series(xs, fit.y, data_label, kData, 4));
   if (!map) {
-    top.series.push_back(
-        line_series(gx, gy, "fit: " + equation_text(f), kFit, 2, 1));
-  }
-  if (f.model) {
-    // The hybrid model's prediction (Eq. 3.49) over the fitted alpha range;
-    // its phase is 0 (alpha is measured from x_1).
-    const DirectionModel& m = *f.model;
-    const double a_lo = *std::min_element(fit.x.begin(), fit.x.end());
-    const double a_hi = *std::max_element(fit.x.begin(), fit.x.end());
-    std::vector<double> mx, my;
-    for (int i = 0; i <= kSteps; ++i) {
-      const double x = a_lo + (a_hi - a_lo) * i / kSteps;
-      mx.push_back(x);
-      my.push_back(m.amplitude_deg * std::cos(x * M_PI / 180.0));
-    }
     top.series.push_back(line_series(
-        mx, my,
-        fmt::format("hybrid model (Eq. 3.49): δ = {:.3g} cos α, |C1C2| = "
-                    "{:.3g} mm (model file)",
-                    m.amplitude_deg, m.contact_distance_mm),
-        kModel, 2, 3));
+        curve.x, curve.mean, "fit: " + equation_text(result), kFit, 2, 1));
   }
-  if (map) {
-    // The identity line, and Tr_H two elements a legend line (text-only
-    // entries): the whole equation is too wide for one.
-    top.series.push_back(line_series(gx, gy,
-                                     "observed = fitted, δ = Tr_H · [pk1, pk2, "
-                                     "pk4, 1]ᵀ with (95 % intervals):",
-                                     kFit, 2, 1));
-    const auto& p = fit.params;
-    for (size_t k = 0; k < p.size(); k += 2) {
-      std::string text;
-      for (size_t m = k; m < std::min(k + 2, p.size()); ++m) {
-        text += fmt::format("{}{} {:.3g} [{:.3g}, {:.3g}]", m > k ? ",   " : "",
-                            p[m].name, p[m].value + 0.0, p[m].ci_low + 0.0,
-                            p[m].ci_high + 0.0);
-      }
-      Series entry = line_series({}, {}, text, kFit, 1, 1);
-      entry.line = false;
-      top.series.push_back(entry);
-    }
-  }
-  top.x_label = map ? "fitted δ [deg]" : axis_label(f.x);
-  top.y_label = axis_label(f.y);
+  if (result.model) add_model_series(result, top);
+  if (map) add_map_series(result, curve, top);
+  top.x_label = map ? "fitted δ [deg]" : axis_label(result.x);
+  top.y_label = axis_label(result.y);
+  return top;
+}
 
+Panel residual_panel(const FitResult& result, const std::vector<double>& xs,
+                     const std::string& x_label) {
+  const LawFit& fit = result.fit;
+  Panel bottom;
+  bottom.legend = LegendPlace::kNone;
   bottom.series.push_back(dot_series(xs, fit.residuals, "", kData, 4));
   bottom.lines.push_back({0.0, false, {0, 0, 0, 0.6}, 2, ""});
-  bottom.x_label = top.x_label;
+  bottom.x_label = x_label;
   bottom.y_label = "residual [" +
-                   std::string(f.y == "pk1"          ? "counts/s"
-                               : f.y == "trans_mm"   ? "mm"
-                               : f.y == "spring_pdc" ? "counts"
-                                                     : "deg") +
+                   std::string(result.y == "pk1"          ? "counts/s"
+                               : result.y == "trans_mm"   ? "mm"
+                               : result.y == "spring_pdc" ? "counts"
+                                                          : "deg") +
                    "]";
   bottom.title =
       fmt::format("residuals (sd {:.3g}, R² = {:.4g})", fit.resid_sd, fit.r2);
-  top.x_range = bottom.x_range = std::make_pair(lo, hi);
+  return bottom;
+}
+
+// The y range of the top panel's series within [lo, hi], with headroom
+// above for the legend.
+std::pair<double, double> y_range(const Panel& top, double lo, double hi) {
   double ylo = std::numeric_limits<double>::infinity(), yhi = -ylo;
   for (const Series& s : top.series) {
     for (size_t i = 0; i < s.x.size(); ++i) {
@@ -198,30 +239,53 @@ void plot_fit(const std::string& png_path, const FitResult& f,
     }
   }
   const double span = yhi - ylo > 0 ? yhi - ylo : 1.0;
-  top.y_range = std::make_pair(ylo - 0.05 * span, yhi + 0.5 * span);
+  return std::make_pair(ylo - 0.05 * span, yhi + 0.5 * span);
+}
+
+// The subtitle: what was fitted how, and the derived quantities.
+std::string fit_subtitle(const FitResult& result) {
+  const bool map = result.law == "haptic_map";
+  std::string sub = fmt::format(
+      "{}, loss {}{}; {}[intervals]: 95 %, t with {} dof",
+      result.by_means ? "fit over the per-distance means"
+                      : "fit over all pushes",
+      result.loss,
+      result.loss != "l2" ? fmt::format(" (scale {:.3g})", result.loss_scale)
+                          : "",
+      map ? "" : "band and ", result.fit.dof);
+  for (const DerivedQuantity& d : result.derived) {
+    sub += fmt::format("{}{} = {:.3g} {} [{}, {}]",
+                       &d == &result.derived.front() ? "\n" : "; ", d.name,
+                       d.value, d.unit,
+                       d.ci_low ? fmt::format("{:.3g}", *d.ci_low) : "−∞",
+                       d.ci_high ? fmt::format("{:.3g}", *d.ci_high) : "∞");
+  }
+  return sub;
+}
+
+}  // namespace
+
+void plot_fit(const std::string& png_path, const FitResult& result,
+              const FitContext& context) {
+  const bool map = result.law == "haptic_map";
+  // The x axis: the law's variable, or for the haptic map the fitted delta
+  // (observed against fitted).
+  const std::vector<double> xs = map ? result.fitted : result.fit.x;
+  const auto [lo, hi] = x_range(xs, result.push_x);
+  Panel top = fit_panel(result, xs, lo, hi);
+  Panel bottom = residual_panel(result, xs, top.x_label);
+  top.x_range = bottom.x_range = std::make_pair(lo, hi);
+  top.y_range = y_range(top, lo, hi);
 
   Figure fig(png_path, 1150, 1000, 2, 1);
   std::string where;
-  if (f.theta_deg)
-    where =
-        fmt::format(", θ = {:g}°, P_l = {:g} mm", *f.theta_deg, *f.distance_mm);
-  std::string sub = fmt::format(
-      "{}, loss {}{}; {}[intervals]: 95 %, t with {} dof",
-      f.by_means ? "fit over the per-distance means" : "fit over all pushes",
-      f.loss,
-      f.loss != "l2" ? fmt::format(" (scale {:.3g})", f.loss_scale) : "",
-      map ? "" : "band and ", fit.dof);
-  for (const DerivedQuantity& d : f.derived) {
-    sub +=
-        fmt::format("{}{} = {:.3g} {} [{}, {}]",
-                    &d == &f.derived.front() ? "\n" : "; ", d.name, d.value,
-                    d.unit, d.ci_low ? fmt::format("{:.3g}", *d.ci_low) : "−∞",
-                    d.ci_high ? fmt::format("{:.3g}", *d.ci_high) : "∞");
-  }
+  if (result.theta_deg)
+    where = fmt::format(", θ = {:g}°, P_l = {:g} mm", *result.theta_deg,
+                        *result.distance_mm);
   fig.set_title(
-      fmt::format("{} — {}: {} against {}{}", context.session, law_name(f), f.y,
-                  map ? "pk1, pk2, pk4" : f.x, where),
-      sub);
+      fmt::format("{} — {}: {} against {}{}", context.session, law_name(result),
+                  result.y, map ? "pk1, pk2, pk4" : result.x, where),
+      fit_subtitle(result));
   fig.draw(0, top);
   fig.draw(1, bottom);
   fig.finish();
