@@ -18,6 +18,9 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "command.h"
 #include "extract.h"
@@ -52,12 +55,13 @@ struct CheckArgs {
 };
 
 // p-quantile with linear interpolation between order statistics.
-double quantile(std::vector<double> v, double p) {
-  std::sort(v.begin(), v.end());
-  const double pos = p * static_cast<double>(v.size() - 1);
+double quantile(std::vector<double> values, double probability) {
+  std::sort(values.begin(), values.end());
+  const double pos = probability * static_cast<double>(values.size() - 1);
   const size_t i = static_cast<size_t>(pos);
-  if (i + 1 >= v.size()) return v.back();
-  return v[i] + (pos - static_cast<double>(i)) * (v[i + 1] - v[i]);
+  if (i + 1 >= values.size()) return values.back();
+  return values[i] +
+         (pos - static_cast<double>(i)) * (values[i + 1] - values[i]);
 }
 
 std::string session_of(const fs::path& out, const std::string& given) {
@@ -86,14 +90,16 @@ std::string session_of(const fs::path& out, const std::string& given) {
   return options["session"].get<std::string>();
 }
 
-Eigen::Matrix3d rotation_at(const CsvTable& c, size_t row, int rx) {
-  return rotation_matrix(Eigen::Vector3d(
-      c.number(row, rx), c.number(row, rx + 1), c.number(row, rx + 2)));
+Eigen::Matrix3d rotation_at(const CsvTable& table, size_t row, int rx) {
+  return rotation_matrix(Eigen::Vector3d(table.number(row, rx),
+                                         table.number(row, rx + 1),
+                                         table.number(row, rx + 2)));
 }
 
 struct Stat {
   Stat() = default;
-  Stat(std::string n, std::string u) : name(std::move(n)), unit(std::move(u)) {}
+  Stat(std::string stat_name, std::string stat_unit)
+      : name(std::move(stat_name)), unit(std::move(stat_unit)) {}
   std::string name, unit;
   std::vector<double> errors;
   std::vector<double> scores;  // what the tolerance applies to (p95)
@@ -101,73 +107,95 @@ struct Stat {
   std::string rule;
 };
 
-int run_check(const CheckArgs& a) {
-  const fs::path target(a.target);
+// What check compares: the extracted tables and the session's truth.
+struct CheckInputs {
   std::string session_dir;
   CsvTable pushes, track;
   bool have_track = false;
+  fs::path truth_dir;
+  CsvTable truth;
+};
+
+CheckInputs read_inputs(const CheckArgs& args) {
+  const fs::path target(args.target);
+  CheckInputs in;
   // A session has session.yaml (and its push log is also a pushes.csv); an
   // extract output never has session.yaml.
   if (fs::exists(target / "session.yaml")) {
-    session_dir = a.target;
+    in.session_dir = args.target;
     FeatureOptions options;
     TrackOptions track_options;
     const Extraction e =
-        extract_session(session_dir, a.common, options, track_options);
-    pushes = parse_csv(push_table_csv(e.features), "(extracted) pushes.csv");
-    track = parse_csv(track_table_csv(e.track), "(extracted) track.csv");
-    have_track = true;
+        extract_session(in.session_dir, args.common, options, track_options);
+    in.pushes = parse_csv(push_table_csv(e.features), "(extracted) pushes.csv");
+    in.track = parse_csv(track_table_csv(e.track), "(extracted) track.csv");
+    in.have_track = true;
   } else if (fs::exists(target / "pushes.csv")) {
-    session_dir = session_of(target, a.session);
-    pushes = read_csv((target / "pushes.csv").string());
+    in.session_dir = session_of(target, args.session);
+    in.pushes = read_csv((target / "pushes.csv").string());
     if (fs::exists(target / "track.csv")) {
-      track = read_csv((target / "track.csv").string());
-      have_track = true;
+      in.track = read_csv((target / "track.csv").string());
+      in.have_track = true;
     }
   } else {
     throw UsageError(fmt::format(
         "{}: expected an extract output directory (with pushes.csv) or a "
         "session directory (with session.yaml)",
-        a.target));
+        args.target));
   }
-  const fs::path truth_dir = fs::path(session_dir) / "truth";
-  if (!fs::exists(truth_dir / "pushes.csv")) {
-    throw_in_file((truth_dir / "pushes.csv").string(),
+  in.truth_dir = fs::path(in.session_dir) / "truth";
+  if (!fs::exists(in.truth_dir / "pushes.csv")) {
+    throw_in_file((in.truth_dir / "pushes.csv").string(),
                   "not found; only generated sessions (pushlab synth) have "
                   "the truth/ that check compares with");
   }
-  const CsvTable truth = read_csv((truth_dir / "pushes.csv").string());
+  in.truth = read_csv((in.truth_dir / "pushes.csv").string());
+  return in;
+}
 
+const char* const kPkNames[4] = {"pk1", "pk2", "pk3", "pk4"};
+const char* const kVrNames[3] = {"vr_x", "vr_y", "vr_z"};
+
+// The errors of the push features, each with its tolerance rule.
+struct PushStats {
+  Stat pk[4], vr{"vr (vector)", "deg"}, vr_c[3], delta{"delta_deg", "deg"},
+      trans{"trans_mm", "mm"};
+};
+
+PushStats push_stats(const Tolerances& tol) {
+  PushStats stats;
+  for (int k = 0; k < 4; ++k) {
+    Stat& pk = stats.pk[k];
+    pk = Stat(kPkNames[k], k < 3 ? "counts/s" : "counts");
+    if (k < 3) {
+      pk.tolerance = tol.pk_abs;
+      pk.rule = fmt::format("p95(|err| - {:g}|truth|) <= {:g}", tol.pk_rel,
+                            tol.pk_abs);
+    } else {
+      pk.tolerance = tol.pk4;
+      pk.rule = fmt::format("p95 <= {:g}", tol.pk4);
+    }
+  }
+  for (int k = 0; k < 3; ++k) stats.vr_c[k] = Stat(kVrNames[k], "deg");
+  stats.vr.tolerance = tol.vr_deg;
+  stats.vr.rule = fmt::format("p95 <= {:g}", tol.vr_deg);
+  stats.delta.tolerance = tol.delta_deg;
+  stats.delta.rule = fmt::format("p95 <= {:g}", tol.delta_deg);
+  stats.trans.tolerance = tol.trans_mm;
+  stats.trans.rule = fmt::format("p95 <= {:g}", tol.trans_mm);
+  return stats;
+}
+
+// Each truth push against its extracted row: the errors into `stats`, the
+// pushes without a row or with features empty into `missing`.
+void compare_pushes(const CsvTable& pushes, const CsvTable& truth,
+                    const Tolerances& tol, PushStats& stats,
+                    std::vector<std::string>& missing) {
   std::map<long long, size_t> row_of;
   const int id_col = pushes.require_column("push_id");
   for (size_t r = 0; r < pushes.rows.size(); ++r) {
     row_of[pushes.integer(r, id_col)] = r;
   }
-
-  Stat pk[4], vr{"vr (vector)", "deg"}, vr_c[3], delta{"delta_deg", "deg"},
-      trans{"trans_mm", "mm"};
-  const char* pk_names[4] = {"pk1", "pk2", "pk3", "pk4"};
-  const char* vr_names[3] = {"vr_x", "vr_y", "vr_z"};
-  for (int k = 0; k < 4; ++k) {
-    pk[k] = Stat(pk_names[k], k < 3 ? "counts/s" : "counts");
-    if (k < 3) {
-      pk[k].tolerance = a.tol.pk_abs;
-      pk[k].rule = fmt::format("p95(|err| - {:g}|truth|) <= {:g}", a.tol.pk_rel,
-                               a.tol.pk_abs);
-    } else {
-      pk[k].tolerance = a.tol.pk4;
-      pk[k].rule = fmt::format("p95 <= {:g}", a.tol.pk4);
-    }
-  }
-  for (int k = 0; k < 3; ++k) vr_c[k] = Stat(vr_names[k], "deg");
-  vr.tolerance = a.tol.vr_deg;
-  vr.rule = fmt::format("p95 <= {:g}", a.tol.vr_deg);
-  delta.tolerance = a.tol.delta_deg;
-  delta.rule = fmt::format("p95 <= {:g}", a.tol.delta_deg);
-  trans.tolerance = a.tol.trans_mm;
-  trans.rule = fmt::format("p95 <= {:g}", a.tol.trans_mm);
-
-  std::vector<std::string> missing;
   const int truth_id = truth.require_column("push_id");
   for (size_t r = 0; r < truth.rows.size(); ++r) {
     const long long id = truth.integer(r, truth_id);
@@ -184,15 +212,16 @@ int run_check(const CheckArgs& a) {
     };
     std::vector<std::string> lost;
     for (int k = 0; k < 4; ++k) {
-      const auto w = want(pk_names[k]), g = got(pk_names[k]);
+      const auto w = want(kPkNames[k]), g = got(kPkNames[k]);
       if (!w) continue;
       if (!g) {
-        lost.push_back(pk_names[k]);
+        lost.push_back(kPkNames[k]);
         continue;
       }
       const double err = std::fabs(*g - *w);
-      pk[k].errors.push_back(err);
-      pk[k].scores.push_back(k < 3 ? err - a.tol.pk_rel * std::fabs(*w) : err);
+      stats.pk[k].errors.push_back(err);
+      stats.pk[k].scores.push_back(k < 3 ? err - tol.pk_rel * std::fabs(*w)
+                                         : err);
     }
     const auto wx = want("vr_x"), gx = got("vr_x");
     if (wx && !gx) lost.push_back("vr");
@@ -200,14 +229,14 @@ int run_check(const CheckArgs& a) {
       const Eigen::Vector3d w(*wx, *want("vr_y"), *want("vr_z"));
       const Eigen::Vector3d g(*gx, *got("vr_y"), *got("vr_z"));
       const double e = (g - w).norm() * kDeg;
-      vr.errors.push_back(e);
-      vr.scores.push_back(e);
+      stats.vr.errors.push_back(e);
+      stats.vr.scores.push_back(e);
       for (int k = 0; k < 3; ++k) {
-        vr_c[k].errors.push_back(std::fabs(g[k] - w[k]) * kDeg);
-        vr_c[k].scores.push_back(vr_c[k].errors.back());
+        stats.vr_c[k].errors.push_back(std::fabs(g[k] - w[k]) * kDeg);
+        stats.vr_c[k].scores.push_back(stats.vr_c[k].errors.back());
       }
     }
-    for (Stat* s : {&delta, &trans}) {
+    for (Stat* s : {&stats.delta, &stats.trans}) {
       const auto w = want(s->name.c_str()), g = got(s->name.c_str());
       if (w && !g) lost.push_back(s->name);
       if (w && g) {
@@ -221,113 +250,137 @@ int run_check(const CheckArgs& a) {
       missing.push_back(fmt::format("push {}: {} empty", id, list));
     }
   }
+}
 
-  // The track: flips and tracked fraction against truth/poses.csv.
+// The track against truth/poses.csv: flips, tracked fraction, pose errors.
+struct TrackStats {
   long flips = 0, frames = 0, detected = 0;
   std::vector<double> pose_rot_deg, pose_pos_mm;
-  if (have_track && fs::exists(truth_dir / "poses.csv")) {
-    const CsvTable poses = read_csv((truth_dir / "poses.csv").string());
-    std::vector<double> pt;
-    const int pt_col = poses.require_column("t"),
-              prx = poses.require_column("rx"),
-              ptx = poses.require_column("tx");
-    for (size_t r = 0; r < poses.rows.size(); ++r)
-      pt.push_back(poses.number(r, pt_col));
-    const int t_col = track.require_column("t"),
-              d_col = track.require_column("detected"),
-              rx = track.require_column("rx"), tx = track.require_column("tx");
-    auto truth_row = [&](double t) -> std::optional<size_t> {
-      const auto it = std::lower_bound(pt.begin(), pt.end(), t - 1e-6);
-      if (it == pt.end() || std::fabs(*it - t) > 1e-6) return std::nullopt;
-      return static_cast<size_t>(it - pt.begin());
-    };
-    std::optional<size_t> prev_row, prev_truth;
-    for (size_t r = 0; r < track.rows.size(); ++r) {
-      ++frames;
-      if (track.integer(r, d_col) == 0) continue;
-      ++detected;
-      const auto tr = truth_row(track.number(r, t_col));
-      if (!tr) continue;
-      const Eigen::Matrix3d g = rotation_at(track, r, rx);
-      const Eigen::Matrix3d w = rotation_at(poses, *tr, prx);
-      pose_rot_deg.push_back(rotation_vector(w.transpose() * g).norm() * kDeg);
-      const Eigen::Vector3d gp(track.number(r, tx), track.number(r, tx + 1),
-                               track.number(r, tx + 2));
-      const Eigen::Vector3d wp(poses.number(*tr, ptx),
-                               poses.number(*tr, ptx + 1),
-                               poses.number(*tr, ptx + 2));
-      pose_pos_mm.push_back((gp - wp).norm() * 1000);
-      if (prev_row) {
-        const double jump =
-            rotation_vector(rotation_at(track, *prev_row, rx).transpose() * g)
-                .norm() *
-            kDeg;
-        const double moved =
-            rotation_vector(rotation_at(poses, *prev_truth, prx).transpose() *
-                            w)
-                .norm() *
-            kDeg;
-        if (jump > 5.0 && moved < 1.0) ++flips;
-      }
-      prev_row = r;
-      prev_truth = tr;
+};
+
+TrackStats compare_track(const CsvTable& track, const CsvTable& poses) {
+  TrackStats stats;
+  std::vector<double> pt;
+  const int pt_col = poses.require_column("t"),
+            prx = poses.require_column("rx"), ptx = poses.require_column("tx");
+  for (size_t r = 0; r < poses.rows.size(); ++r)
+    pt.push_back(poses.number(r, pt_col));
+  const int t_col = track.require_column("t"),
+            d_col = track.require_column("detected"),
+            rx = track.require_column("rx"), tx = track.require_column("tx");
+  auto truth_row = [&](double t) -> std::optional<size_t> {
+    const auto it = std::lower_bound(pt.begin(), pt.end(), t - 1e-6);
+    if (it == pt.end() || std::fabs(*it - t) > 1e-6) return std::nullopt;
+    return static_cast<size_t>(it - pt.begin());
+  };
+  std::optional<size_t> prev_row, prev_truth;
+  for (size_t r = 0; r < track.rows.size(); ++r) {
+    ++stats.frames;
+    if (track.integer(r, d_col) == 0) continue;
+    ++stats.detected;
+    const auto tr = truth_row(track.number(r, t_col));
+    if (!tr) continue;
+    const Eigen::Matrix3d g = rotation_at(track, r, rx);
+    const Eigen::Matrix3d w = rotation_at(poses, *tr, prx);
+    stats.pose_rot_deg.push_back(rotation_vector(w.transpose() * g).norm() *
+                                 kDeg);
+    const Eigen::Vector3d gp(track.number(r, tx), track.number(r, tx + 1),
+                             track.number(r, tx + 2));
+    const Eigen::Vector3d wp(poses.number(*tr, ptx), poses.number(*tr, ptx + 1),
+                             poses.number(*tr, ptx + 2));
+    stats.pose_pos_mm.push_back((gp - wp).norm() * 1000);
+    if (prev_row) {
+      const double jump =
+          rotation_vector(rotation_at(track, *prev_row, rx).transpose() * g)
+              .norm() *
+          kDeg;
+      const double moved =
+          rotation_vector(rotation_at(poses, *prev_truth, prx).transpose() * w)
+              .norm() *
+          kDeg;
+      if (jump > 5.0 && moved < 1.0) ++stats.flips;
     }
+    prev_row = r;
+    prev_truth = tr;
+  }
+  return stats;
+}
+
+// One line of the table; a tolerance exceeded names the feature in
+// `failures`.
+void print_stat(const Stat& stat, std::vector<std::string>& failures) {
+  if (stat.errors.empty()) {
+    fmt::print("{:<12} {:<9} {:>4} {:>11} {:>11} {:>11}\n", stat.name,
+               stat.unit, 0, "-", "-", "-");
+    return;
+  }
+  std::string verdict;
+  if (stat.tolerance) {
+    const double score = quantile(stat.scores, 0.95);
+    const bool ok = score <= *stat.tolerance;
+    verdict =
+        fmt::format("{} ({:.4g}) {}", stat.rule, score, ok ? "ok" : "EXCEEDED");
+    if (!ok) failures.push_back(stat.name);
+  }
+  fmt::print("{:<12} {:<9} {:>4} {:>11.4g} {:>11.4g} {:>11.4g}  {}\n",
+             stat.name, stat.unit, stat.errors.size(),
+             quantile(stat.errors, 0.5), quantile(stat.errors, 0.95),
+             *std::max_element(stat.errors.begin(), stat.errors.end()),
+             verdict);
+}
+
+void print_track(const TrackStats& stats, long max_flips,
+                 std::vector<std::string>& failures) {
+  fmt::print(
+      "track        {} frames, {} with the tag: tracked fraction {:.4f}\n",
+      stats.frames, stats.detected,
+      stats.frames > 0 ? static_cast<double>(stats.detected) / stats.frames
+                       : 0.0);
+  if (!stats.pose_rot_deg.empty()) {
+    fmt::print(
+        "pose error   rotation p50 {:.4g} p95 {:.4g} deg, position "
+        "p50 {:.4g} p95 {:.4g} mm\n",
+        quantile(stats.pose_rot_deg, 0.5), quantile(stats.pose_rot_deg, 0.95),
+        quantile(stats.pose_pos_mm, 0.5), quantile(stats.pose_pos_mm, 0.95));
+  }
+  const bool ok = stats.flips <= max_flips;
+  fmt::print(
+      "flips        {} (jumps > 5 deg where the truth moves < 1 deg; "
+      "at most {}) {}\n",
+      stats.flips, max_flips, ok ? "ok" : "EXCEEDED");
+  if (!ok) failures.push_back("flips");
+}
+
+int run_check(const CheckArgs& args) {
+  const CheckInputs in = read_inputs(args);
+  PushStats stats = push_stats(args.tol);
+  std::vector<std::string> missing;
+  compare_pushes(in.pushes, in.truth, args.tol, stats, missing);
+  std::optional<TrackStats> track;
+  if (in.have_track && fs::exists(in.truth_dir / "poses.csv")) {
+    track = compare_track(in.track,
+                          read_csv((in.truth_dir / "poses.csv").string()));
   }
 
-  // Report.
-  fmt::print("check {} against {}\n", a.target, truth_dir.string());
+  fmt::print("check {} against {}\n", args.target, in.truth_dir.string());
   fmt::print("{:<12} {:<9} {:>4} {:>11} {:>11} {:>11}  {}\n", "feature", "unit",
              "n", "p50", "p95", "max", "tolerance");
   std::vector<std::string> failures;
-  auto row = [&](const Stat& s) {
-    if (s.errors.empty()) {
-      fmt::print("{:<12} {:<9} {:>4} {:>11} {:>11} {:>11}\n", s.name, s.unit, 0,
-                 "-", "-", "-");
-      return;
-    }
-    std::string verdict;
-    if (s.tolerance) {
-      const double score = quantile(s.scores, 0.95);
-      const bool ok = score <= *s.tolerance;
-      verdict =
-          fmt::format("{} ({:.4g}) {}", s.rule, score, ok ? "ok" : "EXCEEDED");
-      if (!ok) failures.push_back(s.name);
-    }
-    fmt::print("{:<12} {:<9} {:>4} {:>11.4g} {:>11.4g} {:>11.4g}  {}\n", s.name,
-               s.unit, s.errors.size(), quantile(s.errors, 0.5),
-               quantile(s.errors, 0.95),
-               *std::max_element(s.errors.begin(), s.errors.end()), verdict);
-  };
-  for (const Stat& s : pk) row(s);
-  row(vr);
-  for (const Stat& s : vr_c) row(s);
-  row(delta);
-  row(trans);
-  if (have_track) {
-    fmt::print(
-        "track        {} frames, {} with the tag: tracked fraction {:.4f}\n",
-        frames, detected,
-        frames > 0 ? static_cast<double>(detected) / frames : 0.0);
-    if (!pose_rot_deg.empty()) {
-      fmt::print(
-          "pose error   rotation p50 {:.4g} p95 {:.4g} deg, position "
-          "p50 {:.4g} p95 {:.4g} mm\n",
-          quantile(pose_rot_deg, 0.5), quantile(pose_rot_deg, 0.95),
-          quantile(pose_pos_mm, 0.5), quantile(pose_pos_mm, 0.95));
-    }
-    const bool ok = flips <= a.tol.max_flips;
-    fmt::print(
-        "flips        {} (jumps > 5 deg where the truth moves < 1 deg; "
-        "at most {}) {}\n",
-        flips, a.tol.max_flips, ok ? "ok" : "EXCEEDED");
-    if (!ok) failures.push_back("flips");
+  for (const Stat& s : stats.pk) print_stat(s, failures);
+  print_stat(stats.vr, failures);
+  for (const Stat& s : stats.vr_c) print_stat(s, failures);
+  print_stat(stats.delta, failures);
+  print_stat(stats.trans, failures);
+  if (in.have_track) {
+    // A track without truth poses: no frames compared, none flipped.
+    print_track(track ? *track : TrackStats{}, args.tol.max_flips, failures);
   } else {
     fmt::print("track        no track.csv: flips not checked\n");
   }
   const bool missing_ok =
-      static_cast<long>(missing.size()) <= a.tol.max_missing;
+      static_cast<long>(missing.size()) <= args.tol.max_missing;
   fmt::print("missing      {} of {} pushes (at most {}) {}\n", missing.size(),
-             truth.rows.size(), a.tol.max_missing,
+             in.truth.rows.size(), args.tol.max_missing,
              missing_ok ? "ok" : "EXCEEDED");
   for (const std::string& m : missing) fmt::print("             {}\n", m);
   if (!missing_ok) failures.push_back("missing pushes");
@@ -344,32 +397,33 @@ int run_check(const CheckArgs& a) {
 }  // namespace
 
 std::function<int()> setup_check_command(CLI::App& sub) {
-  auto a = std::make_shared<CheckArgs>();
-  sub.add_option("target", a->target,
+  auto args = std::make_shared<CheckArgs>();
+  sub.add_option("target", args->target,
                  "Extract output directory, or a generated session (then "
                  "extracted in memory)")
       ->required();
-  sub.add_option("--session", a->session,
+  sub.add_option("--session", args->session,
                  "The session the output was extracted from (default: from "
                  "its provenance.json)");
-  Tolerances& t = a->tol;
-  sub.add_option("--tol-delta", t.delta_deg, "delta_deg p95, deg")
+  Tolerances& tol = args->tol;
+  sub.add_option("--tol-delta", tol.delta_deg, "delta_deg p95, deg")
       ->capture_default_str();
-  sub.add_option("--tol-vr", t.vr_deg, "|V_r - V_r,true| p95, deg")
+  sub.add_option("--tol-vr", tol.vr_deg, "|V_r - V_r,true| p95, deg")
       ->capture_default_str();
-  sub.add_option("--tol-trans", t.trans_mm, "trans_mm p95, mm")
+  sub.add_option("--tol-trans", tol.trans_mm, "trans_mm p95, mm")
       ->capture_default_str();
-  sub.add_option("--tol-pk-rel", t.pk_rel, "pk1..pk3 relative part")
+  sub.add_option("--tol-pk-rel", tol.pk_rel, "pk1..pk3 relative part")
       ->capture_default_str();
-  sub.add_option("--tol-pk-abs", t.pk_abs, "pk1..pk3 absolute part, counts/s")
+  sub.add_option("--tol-pk-abs", tol.pk_abs, "pk1..pk3 absolute part, counts/s")
       ->capture_default_str();
-  sub.add_option("--tol-pk4", t.pk4, "pk4 p95, counts")->capture_default_str();
-  sub.add_option("--max-flips", t.max_flips, "Pose flips allowed")
+  sub.add_option("--tol-pk4", tol.pk4, "pk4 p95, counts")
       ->capture_default_str();
-  sub.add_option("--max-missing", t.max_missing, "Missing pushes allowed")
+  sub.add_option("--max-flips", tol.max_flips, "Pose flips allowed")
       ->capture_default_str();
-  add_common_options(sub, a->common);
-  return [a] { return run_check(*a); };
+  sub.add_option("--max-missing", tol.max_missing, "Missing pushes allowed")
+      ->capture_default_str();
+  add_common_options(sub, args->common);
+  return [args] { return run_check(*args); };
 }
 
 }  // namespace pushlab
