@@ -3,10 +3,10 @@
 
 #include <cstdio>
 #include <exception>
-#include <thread>
 
 #include "command.h"
 #include "pushlab/io/input_error.h"
+#include "pushlab/io/jobs.h"
 #include "pushlab/io/output_dir.h"
 #include "pushlab/version.h"
 #include "usage_error.h"
@@ -30,9 +30,7 @@ void add_common_options(CLI::App& sub, CommonOptions& options) {
 }
 
 int resolved_jobs(const CommonOptions& options) {
-  if (options.jobs > 0) return options.jobs;
-  const unsigned n = std::thread::hardware_concurrency();
-  return n > 0 ? static_cast<int>(n) : 1;
+  return resolve_jobs(options.jobs);
 }
 
 const std::vector<std::string>& command_line() { return g_command_line; }

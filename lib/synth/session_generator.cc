@@ -14,11 +14,11 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 #include <random>
-#include <thread>
 
 #include "pushlab/io/camera_model.h"
 #include "pushlab/io/csv_writer.h"
 #include "pushlab/io/input_error.h"
+#include "pushlab/io/jobs.h"
 #include "pushlab/io/progress.h"
 #include "pushlab/io/session_manifest.h"
 #include "pushlab/synth/h264_writer.h"
@@ -585,7 +585,7 @@ FrameVisibility render_video(const SynthOptions& options,
   visibility.in_view.assign(total, 0);
   Progress progress_bar("synth: rendering", total, options.progress);
   long next = 0;
-  const size_t tokens = 2 * std::max(1u, std::thread::hardware_concurrency());
+  const size_t tokens = 2 * static_cast<size_t>(all_cores());
   tbb::parallel_pipeline(
       tokens,
       tbb::make_filter<void, std::shared_ptr<FrameJob>>(

@@ -20,6 +20,7 @@
 #include <thread>
 
 #include "pushlab/io/input_error.h"
+#include "pushlab/io/jobs.h"
 #include "pushlab/io/read_ahead.h"
 #include "pushlab/io/video_source.h"
 #include "pushlab/track/excursions.h"
@@ -431,10 +432,7 @@ VideoTracker::VideoTracker(const Session& session, const TrackOptions& options,
 }
 
 int VideoTracker::job_count(const TrackOptions& options) {
-  return options.jobs > 0
-             ? options.jobs
-             : std::max(1,
-                        static_cast<int>(std::thread::hardware_concurrency()));
+  return resolve_jobs(options.jobs);
 }
 
 VideoSourceOptions VideoTracker::video_options(int jobs) {
