@@ -1,5 +1,5 @@
-pushlab_test(haptic_test haptic_test.cc)
-pushlab_test(features_test features_test.cc SESSIONS "SessionFeatures.*")
+pushlab_test(haptic_features_test haptic_features_test.cc)
+pushlab_test(push_features_test push_features_test.cc SESSIONS "SessionFeatures.*")
 pushlab_test(extract_test extract_test.cc LABEL sessions)
 # The accuracy sweep over every experiment type; the image-directory session
 # of the enhanced experiment stays in the sessions tier.

@@ -131,7 +131,7 @@ TEST(FitCommand, HybridDirectionTableRecoversPhaseAndAmplitude) {
 }
 
 // Through synth + extract: the video-tracked delta of a hybrid-direction
-// session (features_test's, shared: only extract is extra) recovers the
+// session (push_features_test's, shared: only extract is extra) recovers the
 // direction law, phi within 1 deg and A within 3 %.
 TEST(FitCommand, ExtractedHybridDirectionSessionRecoversTheDirectionLaw) {
   const fs::path session = test::generated_session(

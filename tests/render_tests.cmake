@@ -1,6 +1,6 @@
 # tests of the tag renderer (lib/synth/tag_renderer)
-pushlab_test(render_test render_test.cc)
-target_link_libraries(render_test PRIVATE TBB::tbb)
+pushlab_test(tag_renderer_test tag_renderer_test.cc)
+target_link_libraries(tag_renderer_test PRIVATE TBB::tbb)
 
 # Not a test: frames per second of TagRenderer (scripts/bench-synth-render).
 add_executable(render_bench render_bench.cc)

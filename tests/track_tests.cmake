@@ -1,2 +1,2 @@
-pushlab_test(track_test track_test.cc LABEL sessions SLOW "Track.AccuracyAgainstTruth")
-pushlab_test(track_excursion_test track_excursion_test.cc)
+pushlab_test(tracker_test tracker_test.cc LABEL sessions SLOW "Track.AccuracyAgainstTruth")
+pushlab_test(excursions_test excursions_test.cc)
