@@ -64,7 +64,6 @@ class VideoSource {
   // The timestamps file, or empty when times come from fps.
   const std::string& timestamps_path() const { return timestamps_path_; }
   long timestamp_rows() const { return static_cast<long>(times_.size()); }
-  double nominal_fps() const { return fps_; }
   // Time of frame i (from the timestamps file or fps).
   double time_of(long index) const;
 

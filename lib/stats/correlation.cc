@@ -74,11 +74,6 @@ CorrelationMatrix correlation_matrix(
   return c;
 }
 
-std::optional<double> pearson(const std::vector<double>& x,
-                              const std::vector<double>& y) {
-  return pearson_of(moments(x, y));
-}
-
 std::optional<Line> least_squares_line(const std::vector<double>& x,
                                        const std::vector<double>& y) {
   const Moments m = moments(x, y);

@@ -20,11 +20,6 @@ struct CorrelationMatrix {
 CorrelationMatrix correlation_matrix(
     const std::vector<std::vector<double>>& columns);
 
-// Pearson r of two equally long series over their pairwise-complete rows;
-// none when undefined.
-std::optional<double> pearson(const std::vector<double>& x,
-                              const std::vector<double>& y);
-
 // Ordinary least-squares line y = slope x + intercept over the
 // pairwise-complete rows; none for fewer than 2 rows or a constant x.
 struct Line {

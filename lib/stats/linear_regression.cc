@@ -60,8 +60,4 @@ std::optional<LinearFit> fit_linear(const Eigen::MatrixXd& x,
   return f;
 }
 
-double fitted_mean_se(const LinearFit& fit, const Eigen::VectorXd& x0) {
-  return std::sqrt(std::max(0.0, x0.dot(fit.covariance * x0)));
-}
-
 }  // namespace pushlab

@@ -35,7 +35,4 @@ std::optional<LinearFit> fit_linear(const Eigen::MatrixXd& x,
                                     DesignProblem* problem,
                                     double level = 0.95);
 
-// Standard error of the fitted mean x0' beta (for confidence bands).
-double fitted_mean_se(const LinearFit& fit, const Eigen::VectorXd& x0);
-
 }  // namespace pushlab
