@@ -11,6 +11,7 @@
 
 #include "batch.h"
 #include "pushlab/io/csv_writer.h"
+#include "pushlab/rewards/reward_map.h"
 #include "pushlab/version.h"
 
 namespace fs = std::filesystem;
@@ -177,7 +178,9 @@ void session_section(std::string& html, const fs::path& report,
     line("median reprojection error (px)", number(r, "reproj_px_median"));
     line("mean tracked fraction of a push", percent(r, "tracked_frac_mean"));
     if (r.count("best_r_total")) {
-      line("best direction (θ, α) (deg) → R_total", best_text(r));
+      line(fmt::format("best direction (θ, α) (deg) → {}",
+                       reward_names(RewardKind::kCombined).symbol),
+           best_text(r));
     }
     const std::pair<const char*, const char*> laws[] = {
         {"pk1_slope", "pk1 slope (counts/s per mm) [95 % CI]"},
@@ -275,11 +278,12 @@ std::string index_html(const fs::path& report,
   for (const SessionOutcome& o : outcomes)
     if (o.ok) order.push_back(&o);
 
-  html +=
+  html += fmt::format(
       "<h2>Summary</h2>\n<table>\n<tr><th>session</th><th>experiment</th>"
       "<th>status</th><th>pushes</th><th>usable</th><th>slips</th>"
-      "<th>tag found</th><th>best (θ, α) → R_total</th>"
-      "<th>δ slope (deg/mm)</th><th>A (deg)</th><th>φ (deg)</th></tr>\n";
+      "<th>tag found</th><th>best (θ, α) → {}</th>"
+      "<th>δ slope (deg/mm)</th><th>A (deg)</th><th>φ (deg)</th></tr>\n",
+      reward_names(RewardKind::kCombined).symbol);
   for (const SessionOutcome* o : order) {
     const auto& r = o->summary;
     html += fmt::format(

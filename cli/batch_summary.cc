@@ -14,6 +14,7 @@
 #include "pushlab/io/csv_writer.h"
 #include "pushlab/io/input_error.h"
 #include "pushlab/io/output_dir.h"
+#include "pushlab/rewards/reward_map.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -112,7 +113,7 @@ void read_best(const fs::path& dir, std::map<std::string, json>& row) {
   std::optional<json> best;
   for (const fs::path& f : files) {
     const json j = read_json(f);
-    const json& grid = j.at("combined").at("grid");
+    const json& grid = j.at(reward_key(RewardKind::kCombined)).at("grid");
     if (!grid.contains("value") || !grid["value"].is_number()) continue;
     if (!best ||
         grid["value"].get<double>() > best->at("grid")["value"].get<double>()) {

@@ -20,8 +20,6 @@ struct MapContext {
 
 // Why a push has no value for a reward, for messages and best.json.
 const char* left_out_reason(RewardKind kind);
-// "R_H", "R_V", "R_total".
-const char* reward_symbol(RewardKind kind);
 
 // reward_grid.csv: theta_deg,alpha_deg,n,r_h,r_h_sd,r_v,r_v_sd,r_total,
 // r_total_sd (docs/cli.md), then n_h,n_v,n_total: how many of the cell's n

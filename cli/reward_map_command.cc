@@ -24,9 +24,9 @@
 #include "pushlab/io/output_dir.h"
 #include "pushlab/io/provenance.h"
 #include "pushlab/io/push_table_reader.h"
-#include "reward_map.h"
 #include "pushlab/rewards/reward_map.h"
 #include "pushlab/rewards/sensitivity.h"
+#include "reward_map.h"
 #include "usage_error.h"
 
 namespace fs = std::filesystem;
@@ -96,7 +96,8 @@ void require_every_reward(const RewardMap& map, const std::string& file,
         fmt::format(
             "no push{} has what {} needs: all {} pushes have {}",
             several ? fmt::format(" at P_l = {:g} mm", map.distance_mm) : "",
-            reward_symbol(kind), map.pushes.size(), left_out_reason(kind)));
+            reward_names(kind).symbol, map.pushes.size(),
+            left_out_reason(kind)));
   }
 }
 
@@ -189,7 +190,7 @@ void write_map(OutputDir& out, const std::string& prefix, const RewardMap& map,
   out.write_text(prefix + "best.json", best_json(map, context));
   timer.done(prefix + "reward_grid.csv, best.json");
   for (RewardKind kind : kRewardKinds) {
-    const std::string file = prefix + reward_key(kind) + "_reward.png";
+    const std::string file = prefix + reward_names(kind).file_stem + ".png";
     plot_reward_heatmap(out.path(file).string(), map, kind, context);
     timer.done(file);
   }
@@ -214,7 +215,9 @@ void write_map(OutputDir& out, const std::string& prefix, const RewardMap& map,
     // thesis shows per pK' (Figs. 4.18, 4.23); pK' changes only R_H and
     // R_total.
     out.write_text(member + "reward_grid.csv", reward_grid_csv(r.map));
-    plot_reward_heatmap(out.path(member + "haptic_reward.png").string(), r.map,
+    const std::string haptic_file =
+        member + reward_names(RewardKind::kHaptic).file_stem + ".png";
+    plot_reward_heatmap(out.path(haptic_file).string(), r.map,
                         RewardKind::kHaptic, c);
   }
   timer.done(prefix + "sensitivity");

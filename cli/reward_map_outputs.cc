@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "pushlab/io/csv_writer.h"
-#include "reward_map.h"
 #include "pushlab/stats/correlation.h"
+#include "reward_map.h"
 
 namespace pushlab {
 namespace {
@@ -46,17 +46,6 @@ const char* left_out_reason(RewardKind kind) {
       return "V_r missing (vr_x, vr_y or vr_z empty, or visual_ok = 0)";
     default:
       return "R_H or R_V missing";
-  }
-}
-
-const char* reward_symbol(RewardKind kind) {
-  switch (kind) {
-    case RewardKind::kHaptic:
-      return "R_H";
-    case RewardKind::kVisual:
-      return "R_V";
-    default:
-      return "R_total";
   }
 }
 

@@ -24,17 +24,6 @@ const Color kHalo{255, 255, 255};
 const Color kCell{20, 20, 20};
 const Color kMissing{150, 150, 150};
 
-const char* reward_name(RewardKind kind) {
-  switch (kind) {
-    case RewardKind::kHaptic:
-      return "haptic reward R_H";
-    case RewardKind::kVisual:
-      return "visual reward R_V";
-    default:
-      return "combined reward R_total";
-  }
-}
-
 std::string reward_units(RewardKind kind, const RewardSettings& s) {
   switch (kind) {
     case RewardKind::kHaptic:
@@ -206,7 +195,7 @@ void plot_reward_heatmap(const std::string& png_path, const RewardMap& map,
   Figure fig(png_path, 1150, 900);
   fig.set_title(
       fmt::format("{} — {} over push directions, P_l = {:g} mm",
-                  context.session, reward_name(kind), map.distance_mm),
+                  context.session, reward_names(kind).title, map.distance_mm),
       fmt::format("{}\n{}; surface: {} interpolation of the cell "
                   "means",
                   context.settings, counts_text(map, kind), method));
@@ -348,8 +337,9 @@ void plot_sensitivity_overview(const std::string& png_path,
     far += r.combined_shift > 1;
   }
   fig.set_title(
-      fmt::format("{} — haptic reward R_H for a family of pK' (P_l = {:g} mm)",
-                  context.session, results.front().map.distance_mm),
+      fmt::format("{} — {} for a family of pK' (P_l = {:g} mm)",
+                  context.session, reward_names(RewardKind::kHaptic).title,
+                  results.front().map.distance_mm),
       fmt::format(
           "best combined cell moved in {} of {} members ({} by more "
           "than one cell); ★ best R_H cell, ▲ R_H local maxima, titles: best "

@@ -7,16 +7,16 @@
 
 namespace pushlab {
 
-const char* reward_key(RewardKind kind) {
-  switch (kind) {
-    case RewardKind::kHaptic:
-      return "haptic";
-    case RewardKind::kVisual:
-      return "visual";
-    default:
-      return "combined";
-  }
+const RewardNames& reward_names(RewardKind kind) {
+  // By index_of(kind).
+  static const RewardNames names[] = {
+      {"haptic", "R_H", "haptic reward R_H", "haptic_reward"},
+      {"visual", "R_V", "visual reward R_V", "visual_reward"},
+      {"combined", "R_total", "combined reward R_total", "combined_reward"}};
+  return names[index_of(kind)];
 }
+
+const char* reward_key(RewardKind kind) { return reward_names(kind).key; }
 
 GridValues RewardMap::values(RewardKind kind) const {
   GridValues g;

@@ -17,8 +17,18 @@ namespace pushlab {
 enum class RewardKind { kHaptic = 0, kVisual = 1, kCombined = 2 };
 constexpr std::array<RewardKind, 3> kRewardKinds{
     RewardKind::kHaptic, RewardKind::kVisual, RewardKind::kCombined};
-inline int index_of(RewardKind k) { return static_cast<int>(k); }
-// "haptic", "visual", "combined": the keys of best.json (docs/cli.md).
+inline int index_of(RewardKind kind) { return static_cast<int>(kind); }
+
+// Every spelling of a reward kind, in one place so that outputs, figures and
+// messages cannot drift apart.
+struct RewardNames {
+  const char* key;        // "haptic": best.json keys, stdout (docs/cli.md)
+  const char* symbol;     // "R_H": messages and labels
+  const char* title;      // "haptic reward R_H": figure titles
+  const char* file_stem;  // "haptic_reward": the heat map haptic_reward.png
+};
+const RewardNames& reward_names(RewardKind kind);
+// reward_names(kind).key.
 const char* reward_key(RewardKind kind);
 
 // One push direction (theta, alpha) of the grid: the pushes commanded there
@@ -49,8 +59,8 @@ struct RewardMap {
   std::array<long, 3> used{};          // pushes with the reward
   std::array<RewardOptimum, 3> optimum;
 
-  long left_out(RewardKind k) const {
-    return static_cast<long>(pushes.size()) - used[index_of(k)];
+  long left_out(RewardKind kind) const {
+    return static_cast<long>(pushes.size()) - used[index_of(kind)];
   }
   // Cell means on the theta x alpha lattice, NaN where none.
   GridValues values(RewardKind kind) const;
