@@ -71,9 +71,9 @@ Color palette_color(int index) {
   return tab10[((index % 10) + 10) % 10];
 }
 
-Color with_alpha(Color c, double alpha) {
-  c.alpha = alpha;
-  return c;
+Color with_alpha(Color color, double alpha) {
+  color.alpha = alpha;
+  return color;
 }
 
 Figure::Figure(const std::string& png_path, int width_px, int height_px,
@@ -130,25 +130,26 @@ void Figure::set_text_scale(double scale) {
   if (pls_) pls_->schr(0, text_ * 0.9);
 }
 
-int Figure::color_index(const Color& c) {
+int Figure::color_index(const Color& color) {
   for (size_t i = 0; i < colors_.size(); ++i) {
     const Color& e = colors_[i];
-    if (e.r == c.r && e.g == c.g && e.b == c.b && e.alpha == c.alpha) {
+    if (e.r == color.r && e.g == color.g && e.b == color.b &&
+        e.alpha == color.alpha) {
       return static_cast<int>(i);
     }
   }
   if (colors_.size() >= kScratchColor) return 1;  // out of slots: black
-  colors_.push_back(c);
+  colors_.push_back(color);
   const int index = static_cast<int>(colors_.size()) - 1;
-  pls_->scol0a(index, c.r, c.g, c.b, c.alpha);
+  pls_->scol0a(index, color.r, color.g, color.b, color.alpha);
   return index;
 }
 
-void Figure::set_color(const Color& c) { pls_->col0(color_index(c)); }
+void Figure::set_color(const Color& color) { pls_->col0(color_index(color)); }
 
-void Figure::set_rgb(const Color& c) {
+void Figure::set_rgb(const Color& color) {
   // Drawing is immediate, so reusing one slot recolours nothing drawn.
-  pls_->scol0a(kScratchColor, c.r, c.g, c.b, c.alpha);
+  pls_->scol0a(kScratchColor, color.r, color.g, color.b, color.alpha);
   pls_->col0(kScratchColor);
 }
 
@@ -225,9 +226,11 @@ void Figure::draw(int index, const Panel& panel) {
           panel);
 }
 
-void Figure::draw_at(const Viewport& box, const Panel& panel) {
-  if (!pls_) throw std::logic_error("Figure: drawing after finish()");
-  // Data limits from every finite point, reference line and the raster.
+namespace {
+
+// The world window {x0, x1, y0, y1}: the panel's ranges where given, else
+// the data limits of every finite point, reference line and the raster.
+std::array<double, 4> world_window(const Panel& panel) {
   double xl = std::numeric_limits<double>::infinity(), xh = -xl, yl = xl,
          yh = -xl;
   for (const Series& s : panel.series) {
@@ -258,11 +261,34 @@ void Figure::draw_at(const Viewport& box, const Panel& panel) {
   if (!std::isfinite(yl)) yl = 0, yh = 1;
   const auto [wx0, wx1] = panel.x_range ? *panel.x_range : padded(xl, xh, 0.0);
   const auto [wy0, wy1] = panel.y_range ? *panel.y_range : padded(yl, yh, 0.08);
+  return {wx0, wx1, wy0, wy1};
+}
 
+}  // namespace
+
+void Figure::draw_at(const Viewport& box, const Panel& panel) {
+  if (!pls_) throw std::logic_error("Figure: drawing after finish()");
+  const std::array<double, 4> window = world_window(panel);
   pls_->schr(0, text_ * 0.9);
   pls_->vpor(box.x0, box.x1, box.y0, box.y1);
-  pls_->wind(wx0, wx1, wy0, wy1);
+  pls_->wind(window[0], window[1], window[2], window[3]);
 
+  draw_underlay(panel, window);
+  draw_ref_lines(panel.lines, window);
+  for (const Series& s : panel.series) draw_series(s, box, window);
+  for (const Label& l : panel.labels) {
+    set_rgb(l.color);
+    pls_->schr(0, text_ * 0.9 * l.scale);
+    pls_->ptex(l.x, l.y, 1, 0, l.just, escape(l.text).c_str());
+  }
+  draw_axes(panel, window);
+  draw_panel_extras(box, window, panel.title, panel.color_bar,
+                    legend_entries(panel), panel.legend);
+}
+
+void Figure::draw_underlay(const Panel& panel,
+                           const std::array<double, 4>& window) {
+  const auto [wx0, wx1, wy0, wy1] = window;
   if (panel.raster) draw_raster(*panel.raster);
   for (const Span& s : panel.spans) {
     const double a = std::max(s.x0, wx0), b = std::min(s.x1, wx1);
@@ -295,8 +321,12 @@ void Figure::draw_at(const Viewport& box, const Panel& panel) {
       pls_->line(static_cast<PLINT>(ex.size()), ex.data(), ey.data());
     }
   }
+}
 
-  for (const RefLine& l : panel.lines) {
+void Figure::draw_ref_lines(const std::vector<RefLine>& lines,
+                            const std::array<double, 4>& window) {
+  const auto [wx0, wx1, wy0, wy1] = window;
+  for (const RefLine& l : lines) {
     set_color(l.color);
     pls_->lsty(l.line_style);
     pls_->width(1.2);
@@ -306,65 +336,77 @@ void Figure::draw_at(const Viewport& box, const Panel& panel) {
       pls_->join(wx0, l.value, wx1, l.value);
     }
   }
-  for (const Series& s : panel.series) {
-    set_color(s.color);
-    pls_->width(s.width);
-    pls_->lsty(s.line_style);
-    const size_t n = std::min(s.x.size(), s.y.size());
-    if (s.line) {
-      // One polyline per run of finite points.
-      std::vector<PLFLT> rx, ry;
-      auto flush = [&] {
-        if (rx.size() >= 2) {
-          pls_->line(static_cast<PLINT>(rx.size()), rx.data(), ry.data());
-        }
-        rx.clear();
-        ry.clear();
-      };
-      for (size_t i = 0; i < n; ++i) {
-        if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) {
-          rx.push_back(s.x[i]);
-          ry.push_back(s.y[i]);
-        } else {
-          flush();
-        }
-      }
+}
+
+void Figure::draw_series(const Series& series, const Viewport& box,
+                         const std::array<double, 4>& window) {
+  const auto [wx0, wx1, wy0, wy1] = window;
+  set_color(series.color);
+  pls_->width(series.width);
+  pls_->lsty(series.line_style);
+  if (series.line) draw_polyline(series.x, series.y);
+  if (series.markers && series.dot_px > 0) {
+    if (series.marker_outline) {
+      draw_dots(series.x, series.y, series.dot_px + 1.2, *series.marker_outline,
+                box, wx0, wx1, wy0, wy1);
+    }
+    draw_dots(series.x, series.y, series.dot_px, series.color, box, wx0, wx1,
+              wy0, wy1);
+  } else if (series.markers) {
+    draw_glyph_markers(series);
+  }
+}
+
+void Figure::draw_polyline(const std::vector<double>& x,
+                           const std::vector<double>& y) {
+  const size_t n = std::min(x.size(), y.size());
+  // One polyline per run of finite points.
+  std::vector<PLFLT> rx, ry;
+  auto flush = [&] {
+    if (rx.size() >= 2) {
+      pls_->line(static_cast<PLINT>(rx.size()), rx.data(), ry.data());
+    }
+    rx.clear();
+    ry.clear();
+  };
+  for (size_t i = 0; i < n; ++i) {
+    if (std::isfinite(x[i]) && std::isfinite(y[i])) {
+      rx.push_back(x[i]);
+      ry.push_back(y[i]);
+    } else {
       flush();
     }
-    if (s.markers && s.dot_px > 0) {
-      if (s.marker_outline) {
-        draw_dots(s.x, s.y, s.dot_px + 1.2, *s.marker_outline, box, wx0, wx1,
-                  wy0, wy1);
-      }
-      draw_dots(s.x, s.y, s.dot_px, s.color, box, wx0, wx1, wy0, wy1);
-    } else if (s.markers) {
-      std::vector<PLFLT> mx, my;
-      for (size_t i = 0; i < n; ++i) {
-        if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) {
-          mx.push_back(s.x[i]);
-          my.push_back(s.y[i]);
-        }
-      }
-      if (!mx.empty() && s.marker_outline) {
-        set_rgb(*s.marker_outline);
-        pls_->schr(0, text_ * 0.9 * s.marker_scale * 1.35);
-        pls_->string(static_cast<PLINT>(mx.size()), mx.data(), my.data(),
-                     s.marker.c_str());
-        set_color(s.color);
-      }
-      pls_->schr(0, text_ * 0.9 * s.marker_scale);
-      if (!mx.empty()) {
-        pls_->string(static_cast<PLINT>(mx.size()), mx.data(), my.data(),
-                     s.marker.c_str());
-      }
-      pls_->schr(0, text_ * 0.9);
+  }
+  flush();
+}
+
+void Figure::draw_glyph_markers(const Series& series) {
+  const size_t n = std::min(series.x.size(), series.y.size());
+  std::vector<PLFLT> mx, my;
+  for (size_t i = 0; i < n; ++i) {
+    if (std::isfinite(series.x[i]) && std::isfinite(series.y[i])) {
+      mx.push_back(series.x[i]);
+      my.push_back(series.y[i]);
     }
   }
-  for (const Label& l : panel.labels) {
-    set_rgb(l.color);
-    pls_->schr(0, text_ * 0.9 * l.scale);
-    pls_->ptex(l.x, l.y, 1, 0, l.just, escape(l.text).c_str());
+  if (!mx.empty() && series.marker_outline) {
+    set_rgb(*series.marker_outline);
+    pls_->schr(0, text_ * 0.9 * series.marker_scale * 1.35);
+    pls_->string(static_cast<PLINT>(mx.size()), mx.data(), my.data(),
+                 series.marker.c_str());
+    set_color(series.color);
   }
+  pls_->schr(0, text_ * 0.9 * series.marker_scale);
+  if (!mx.empty()) {
+    pls_->string(static_cast<PLINT>(mx.size()), mx.data(), my.data(),
+                 series.marker.c_str());
+  }
+  pls_->schr(0, text_ * 0.9);
+}
+
+void Figure::draw_axes(const Panel& panel,
+                       const std::array<double, 4>& window) {
+  const auto [wx0, wx1, wy0, wy1] = window;
   pls_->schr(0, text_ * 0.9);
   pls_->lsty(1);
   pls_->col0(1);
@@ -388,8 +430,6 @@ void Figure::draw_at(const Viewport& box, const Panel& panel) {
   if (panel.show_y_labels && !panel.y_label.empty()) {
     pls_->mtex("l", 5.2, 0.5, 0.5, escape(panel.y_label).c_str());
   }
-  draw_panel_extras(box, {wx0, wx1, wy0, wy1}, panel.title, panel.color_bar,
-                    legend_entries(panel), panel.legend);
 }
 
 void Figure::draw_panel_extras(const Viewport& box,

@@ -18,7 +18,7 @@ struct Color {
 
 // A categorical palette (matplotlib's tab10), for series 0, 1, 2, ...
 Color palette_color(int index);
-Color with_alpha(Color c, double alpha);
+Color with_alpha(Color color, double alpha);
 
 // A continuous colour map: linear in RGB between evenly spaced stops.
 struct ColorMap {
@@ -198,15 +198,28 @@ class Figure {
   void finish();
 
  private:
-  int color_index(const Color& c);
-  void set_color(const Color& c);
+  int color_index(const Color& color);
+  void set_color(const Color& color);
   // Any colour, without using up a legend slot (for many distinct colours).
-  void set_rgb(const Color& c);
+  void set_rgb(const Color& color);
   // legend_rows: rows of a legend below the panel (0: none there).
   Viewport cell_box(int index, bool title, bool x_labels, bool legend_right,
                     int legend_rows, bool color_bar) const;
   double band_scale() const;
   void draw_raster(const Raster& r);
+  // The steps of draw_at, in drawing order; `window` is the panel's world
+  // window {x0, x1, y0, y1}.
+  void draw_underlay(const Panel& panel, const std::array<double, 4>& window);
+  void draw_ref_lines(const std::vector<RefLine>& lines,
+                      const std::array<double, 4>& window);
+  void draw_series(const Series& series, const Viewport& box,
+                   const std::array<double, 4>& window);
+  // One line per run of finite points.
+  void draw_polyline(const std::vector<double>& x,
+                     const std::vector<double>& y);
+  void draw_glyph_markers(const Series& series);
+  // The box with its ticks, the optional frame and the axis labels.
+  void draw_axes(const Panel& panel, const std::array<double, 4>& window);
   void draw_color_bar(const Viewport& box, const ColorBar& bar);
 
   void draw_dots(const std::vector<double>& x, const std::vector<double>& y,
