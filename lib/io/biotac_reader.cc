@@ -47,31 +47,35 @@ bool is_finger(const std::string& name) {
   return std::find(f.begin(), f.end(), name) != f.end();
 }
 
-std::string trim(const std::string& s) {
-  size_t b = 0, e = s.size();
-  while (b < e && (s[b] == ' ' || s[b] == '\t' || s[b] == '\r')) ++b;
-  while (e > b && (s[e - 1] == ' ' || s[e - 1] == '\t' || s[e - 1] == '\r')) {
+std::string trim(const std::string& text) {
+  size_t b = 0, e = text.size();
+  while (b < e && (text[b] == ' ' || text[b] == '\t' || text[b] == '\r')) {
+    ++b;
+  }
+  while (e > b &&
+         (text[e - 1] == ' ' || text[e - 1] == '\t' || text[e - 1] == '\r')) {
     --e;
   }
-  return s.substr(b, e - b);
+  return text.substr(b, e - b);
 }
 
 // Checks order and count; shared by both forms.
-void check_times(const std::string& file, const std::vector<double>& t,
+void check_times(const std::string& file, const std::vector<double>& times,
                  const std::vector<long>& lines) {
-  for (size_t i = 1; i < t.size(); ++i) {
-    if (!(t[i] > t[i - 1])) {
+  for (size_t i = 1; i < times.size(); ++i) {
+    if (!(times[i] > times[i - 1])) {
       throw_at_line(
           file, lines[i],
           fmt::format("time {:.9g} s {} the previous sample's {:.9g} s (line "
                       "{}); expected strictly increasing times",
-                      t[i], t[i] == t[i - 1] ? "repeats" : "goes back before",
-                      t[i - 1], lines[i - 1]));
+                      times[i],
+                      times[i] == times[i - 1] ? "repeats" : "goes back before",
+                      times[i - 1], lines[i - 1]));
     }
   }
-  if (t.size() < 2) {
-    throw_in_file(file,
-                  fmt::format("expected at least 2 samples, got {}", t.size()));
+  if (times.size() < 2) {
+    throw_in_file(
+        file, fmt::format("expected at least 2 samples, got {}", times.size()));
   }
 }
 
@@ -174,30 +178,142 @@ std::optional<double> ns_to_seconds(const std::string& text) {
   return *value * 1e-9;
 }
 
+// One used header column of a ROS export.
+struct RosColumn {
+  enum class Kind { kScalar, kList };
+  size_t index;
+  Kind kind;
+  std::string name;   // carried name, or list prefix ("ff_pac", "ff_e")
+  int list_base = 0;  // first element number for lists
+  bool pdc = false;
+  std::string finger;
+  long list_size = -1;  // set by the first row
+};
+
+// The columns of `header` (with "%time" already "time") that carry Biotac
+// fields of the fingers in ros_fingers; `push_pdc_column` gets the header
+// name of the push finger's PDC when present.
+std::vector<RosColumn> ros_columns(const std::vector<std::string>& header,
+                                   const std::vector<std::string>& ros_fingers,
+                                   const std::string& push_finger,
+                                   std::string& push_pdc_column) {
+  using Kind = RosColumn::Kind;
+  static const std::regex tactile_re(R"(field\.tactiles(\d+)\.(\w+))");
+  static const std::regex indexed_re(R"((pac|electrodes)(\d+))");
+  std::vector<RosColumn> columns;
+  for (size_t c = 1; c < header.size(); ++c) {
+    std::smatch m;
+    if (!std::regex_match(header[c], m, tactile_re)) continue;
+    const size_t k = std::stoul(m[1].str());
+    if (k >= ros_fingers.size()) continue;
+    const std::string& finger = ros_fingers[k];
+    const std::string field = m[2].str();
+    if (finger == push_finger && field == "pdc") {
+      push_pdc_column = header[c];
+    }
+    std::smatch im;
+    if (field == "pdc") {
+      columns.push_back({c, Kind::kScalar, finger, 0, true, finger});
+    } else if (field == "pac") {
+      columns.push_back({c, Kind::kList, finger + "_pac", 0, false, finger});
+    } else if (field == "electrodes") {
+      columns.push_back({c, Kind::kList, finger + "_e", 1, false, finger});
+    } else if (std::regex_match(field, im, indexed_re)) {
+      const int i = std::stoi(im[2].str());
+      const std::string name = im[1].str() == "pac"
+                                   ? fmt::format("{}_pac{}", finger, i)
+                                   : fmt::format("{}_e{}", finger, i + 1);
+      columns.push_back({c, Kind::kScalar, name, 0, false, finger});
+    } else {
+      columns.push_back(
+          {c, Kind::kScalar, finger + "_" + field, 0, false, finger});
+    }
+  }
+  return columns;
+}
+
+// One data line's cells into `log`; `line_no` and `header` for messages.
+void read_ros_row(const std::vector<std::string>& cells,
+                  const std::vector<std::string>& header, long line_no,
+                  std::vector<RosColumn>& columns, BiotacLog& log) {
+  const std::string& file = log.file;
+  if (cells.size() != header.size()) {
+    throw_at_line(
+        file, line_no,
+        fmt::format("expected {} cells as in the header, got {} (rostopic "
+                    "-p names array columns after the first message: a "
+                    "variable-length pac/electrodes array changed length?)",
+                    header.size(), cells.size()));
+  }
+  const auto t = ns_to_seconds(cells[0]);
+  if (!t) {
+    throw_at_line(file, line_no,
+                  fmt::format("column '%time': expected integer "
+                              "nanoseconds, got '{}'",
+                              cells[0]));
+  }
+  log.t.push_back(*t);
+  for (RosColumn& col : columns) {
+    const std::string& cell = cells[col.index];
+    const auto bad = [&](const std::string& what) {
+      throw_at_line(file, line_no,
+                    fmt::format("column '{}': expected {}, got '{}'",
+                                header[col.index], what, cell));
+    };
+    if (col.kind == RosColumn::Kind::kScalar) {
+      const auto v = parse_finite_double(cell);
+      if (!v) bad("a finite number");
+      (col.pdc ? log.pdc[col.name] : log.extra[col.name]).push_back(*v);
+      continue;
+    }
+    // A list cell: "(1, 2, 3)" or "[1, 2, 3]".
+    if (cell.size() < 2 || !((cell.front() == '(' && cell.back() == ')') ||
+                             (cell.front() == '[' && cell.back() == ']'))) {
+      bad("a list of numbers such as (1, 2, 3)");
+    }
+    std::vector<double> values;
+    const std::string inner = trim(cell.substr(1, cell.size() - 2));
+    if (!inner.empty()) {
+      std::stringstream items(inner);
+      std::string item;
+      while (std::getline(items, item, ',')) {
+        const auto v = parse_finite_double(item);
+        if (!v) bad("a list of finite numbers");
+        values.push_back(*v);
+      }
+    }
+    if (col.list_size < 0) col.list_size = static_cast<long>(values.size());
+    if (static_cast<long>(values.size()) != col.list_size) {
+      bad(fmt::format("{} values as in the first sample", col.list_size));
+    }
+    for (size_t i = 0; i < values.size(); ++i) {
+      log.extra[fmt::format("{}{}", col.name, col.list_base + i)].push_back(
+          values[i]);
+    }
+  }
+}
+
+// How messages name the push finger's PDC column when the header lacks it.
+std::string missing_pdc_column(const std::vector<std::string>& ros_fingers,
+                               const std::string& push_finger) {
+  const auto it =
+      std::find(ros_fingers.begin(), ros_fingers.end(), push_finger);
+  return it == ros_fingers.end()
+             ? push_finger + "_pdc (not in biotac.fingers)"
+             : fmt::format("field.tactiles{}.pdc",
+                           static_cast<int>(it - ros_fingers.begin()));
+}
+
 BiotacLog read_ros(const std::string& text, const std::string& file,
                    const std::vector<std::string>& ros_fingers,
                    const std::string& push_finger) {
   BiotacLog log;
   log.file = file;
   log.ros_form = true;
-
-  // One entry per used header column.
-  enum class Kind { kScalar, kList };
-  struct Column {
-    size_t index;
-    Kind kind;
-    std::string name;   // carried name, or list prefix ("ff_pac", "ff_e")
-    int list_base = 0;  // first element number for lists
-    bool pdc = false;
-    std::string finger;
-    long list_size = -1;
-  };
-  std::vector<Column> columns;
+  std::vector<RosColumn> columns;
   std::vector<std::string> header;
   std::vector<long> lines;
   std::string push_pdc_column;
-  const std::regex tactile_re(R"(field\.tactiles(\d+)\.(\w+))");
-  const std::regex indexed_re(R"((pac|electrodes)(\d+))");
 
   std::istringstream in(text);
   std::string line;
@@ -213,105 +329,18 @@ BiotacLog read_ros(const std::string& text, const std::string& file,
     if (header.empty()) {
       header = cells;
       header[0] = header[0].substr(1);  // "%time" -> "time"
-      for (size_t c = 1; c < header.size(); ++c) {
-        std::smatch m;
-        if (!std::regex_match(header[c], m, tactile_re)) continue;
-        const size_t k = std::stoul(m[1].str());
-        if (k >= ros_fingers.size()) continue;
-        const std::string& finger = ros_fingers[k];
-        const std::string field = m[2].str();
-        if (finger == push_finger && field == "pdc") {
-          push_pdc_column = header[c];
-        }
-        std::smatch im;
-        if (field == "pdc") {
-          columns.push_back({c, Kind::kScalar, finger, 0, true, finger});
-        } else if (field == "pac") {
-          columns.push_back(
-              {c, Kind::kList, finger + "_pac", 0, false, finger});
-        } else if (field == "electrodes") {
-          columns.push_back({c, Kind::kList, finger + "_e", 1, false, finger});
-        } else if (std::regex_match(field, im, indexed_re)) {
-          const int i = std::stoi(im[2].str());
-          const std::string name = im[1].str() == "pac"
-                                       ? fmt::format("{}_pac{}", finger, i)
-                                       : fmt::format("{}_e{}", finger, i + 1);
-          columns.push_back({c, Kind::kScalar, name, 0, false, finger});
-        } else {
-          columns.push_back(
-              {c, Kind::kScalar, finger + "_" + field, 0, false, finger});
-        }
-      }
+      columns = ros_columns(header, ros_fingers, push_finger, push_pdc_column);
       continue;
     }
-    if (cells.size() != header.size()) {
-      throw_at_line(
-          file, line_no,
-          fmt::format("expected {} cells as in the header, got {} (rostopic "
-                      "-p names array columns after the first message: a "
-                      "variable-length pac/electrodes array changed length?)",
-                      header.size(), cells.size()));
-    }
-    const auto t = ns_to_seconds(cells[0]);
-    if (!t) {
-      throw_at_line(file, line_no,
-                    fmt::format("column '%time': expected integer "
-                                "nanoseconds, got '{}'",
-                                cells[0]));
-    }
-    log.t.push_back(*t);
+    read_ros_row(cells, header, line_no, columns, log);
     lines.push_back(line_no);
-    for (Column& col : columns) {
-      const std::string& cell = cells[col.index];
-      const auto bad = [&](const std::string& what) {
-        throw_at_line(file, line_no,
-                      fmt::format("column '{}': expected {}, got '{}'",
-                                  header[col.index], what, cell));
-      };
-      if (col.kind == Kind::kScalar) {
-        const auto v = parse_finite_double(cell);
-        if (!v) bad("a finite number");
-        (col.pdc ? log.pdc[col.name] : log.extra[col.name]).push_back(*v);
-        continue;
-      }
-      // A list cell: "(1, 2, 3)" or "[1, 2, 3]".
-      if (cell.size() < 2 || !((cell.front() == '(' && cell.back() == ')') ||
-                               (cell.front() == '[' && cell.back() == ']'))) {
-        bad("a list of numbers such as (1, 2, 3)");
-      }
-      std::vector<double> values;
-      const std::string inner = trim(cell.substr(1, cell.size() - 2));
-      if (!inner.empty()) {
-        std::stringstream items(inner);
-        std::string item;
-        while (std::getline(items, item, ',')) {
-          const auto v = parse_finite_double(item);
-          if (!v) bad("a list of finite numbers");
-          values.push_back(*v);
-        }
-      }
-      if (col.list_size < 0) col.list_size = static_cast<long>(values.size());
-      if (static_cast<long>(values.size()) != col.list_size) {
-        bad(fmt::format("{} values as in the first sample", col.list_size));
-      }
-      for (size_t i = 0; i < values.size(); ++i) {
-        log.extra[fmt::format("{}{}", col.name, col.list_base + i)].push_back(
-            values[i]);
-      }
-    }
   }
   if (header.empty()) {
     throw_in_file(file, "empty file: expected a header line");
   }
   check_times(file, log.t, lines);
   if (push_pdc_column.empty()) {
-    const auto it =
-        std::find(ros_fingers.begin(), ros_fingers.end(), push_finger);
-    push_pdc_column =
-        it == ros_fingers.end()
-            ? push_finger + "_pdc (not in biotac.fingers)"
-            : fmt::format("field.tactiles{}.pdc",
-                          static_cast<int>(it - ros_fingers.begin()));
+    push_pdc_column = missing_pdc_column(ros_fingers, push_finger);
   }
   check_push_finger(log, push_finger, push_pdc_column);
   return log;
