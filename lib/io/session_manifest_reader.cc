@@ -177,137 +177,159 @@ class ManifestParser {
   std::string file_;
 };
 
-SessionManifest parse_manifest(const YAML::Node& root, const ManifestParser& p,
-                               const std::string& dir_name) {
-  SessionManifest m;
-  p.check_keys(root, "",
-               {"pushlab_session", "name", "experiment", "manipulation",
-                "support_model", "push_finger", "expected_axis", "camera",
-                "video", "tag", "biotac", "pushes", "timing", "notes"});
-  const auto required = [&](const YAML::Node& map, const std::string& key,
-                            const std::string& path) {
-    if (!map[key]) {
-      p.fail(path, map, "required key is missing");
-    }
-    return map[key];
-  };
-
-  m.format_version = static_cast<int>(p.integer(
-      required(root, "pushlab_session", "pushlab_session"), "pushlab_session"));
-  if (m.format_version != 1) {
-    p.fail("pushlab_session", root["pushlab_session"],
-           fmt::format("expected format version 1, got {}", m.format_version));
+// `map[key]`, which must be there; `path` names it in the message.
+YAML::Node required(const ManifestParser& parser, const YAML::Node& map,
+                    const std::string& key, const std::string& path) {
+  if (!map[key]) {
+    parser.fail(path, map, "required key is missing");
   }
-  m.name = root["name"] ? p.text(root["name"], "name") : dir_name;
-  m.experiment = p.choice(required(root, "experiment", "experiment"),
-                          "experiment", experiment_types());
-  m.manipulation = p.choice(required(root, "manipulation", "manipulation"),
-                            "manipulation", {"yaw", "pitch"});
-  m.support_model =
-      root["support_model"]
-          ? p.choice(root["support_model"], "support_model", support_models())
-          : "single";
-  m.push_finger = p.choice(required(root, "push_finger", "push_finger"),
-                           "push_finger", finger_names());
+  return map[key];
+}
+
+// The top-level scalars and expected_axis, in the order they are checked.
+void parse_top_level(const YAML::Node& root, const ManifestParser& parser,
+                     const std::string& dir_name, SessionManifest& manifest) {
+  manifest.format_version = static_cast<int>(parser.integer(
+      required(parser, root, "pushlab_session", "pushlab_session"),
+      "pushlab_session"));
+  if (manifest.format_version != 1) {
+    parser.fail("pushlab_session", root["pushlab_session"],
+                fmt::format("expected format version 1, got {}",
+                            manifest.format_version));
+  }
+  manifest.name = root["name"] ? parser.text(root["name"], "name") : dir_name;
+  manifest.experiment =
+      parser.choice(required(parser, root, "experiment", "experiment"),
+                    "experiment", experiment_types());
+  manifest.manipulation =
+      parser.choice(required(parser, root, "manipulation", "manipulation"),
+                    "manipulation", {"yaw", "pitch"});
+  manifest.support_model =
+      root["support_model"] ? parser.choice(root["support_model"],
+                                            "support_model", support_models())
+                            : "single";
+  manifest.push_finger =
+      parser.choice(required(parser, root, "push_finger", "push_finger"),
+                    "push_finger", finger_names());
   if (root["expected_axis"]) {
-    auto axis = p.numbers<3>(root["expected_axis"], "expected_axis");
+    auto axis = parser.numbers<3>(root["expected_axis"], "expected_axis");
     const double norm =
         std::sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
     if (std::fabs(norm - 1.0) > 0.01) {
-      p.fail("expected_axis", root["expected_axis"],
-             fmt::format("expected a unit vector, got length {:.6g}", norm));
+      parser.fail(
+          "expected_axis", root["expected_axis"],
+          fmt::format("expected a unit vector, got length {:.6g}", norm));
     }
     for (double& a : axis) a /= norm;
-    m.expected_axis = axis;
+    manifest.expected_axis = axis;
   }
-  if (root["camera"]) m.camera = p.text(root["camera"], "camera");
+  if (root["camera"]) manifest.camera = parser.text(root["camera"], "camera");
+}
 
-  const YAML::Node video = required(root, "video", "video");
-  p.check_keys(video, "video", {"file", "timestamps", "fps", "start_time"});
-  m.video.file = p.text(required(video, "file", "video.file"), "video.file");
+void parse_video(const YAML::Node& video, const ManifestParser& parser,
+                 SessionManifest::Video& out) {
+  parser.check_keys(video, "video",
+                    {"file", "timestamps", "fps", "start_time"});
+  out.file =
+      parser.text(required(parser, video, "file", "video.file"), "video.file");
   if (video["timestamps"]) {
-    m.video.timestamps = p.text(video["timestamps"], "video.timestamps");
+    out.timestamps = parser.text(video["timestamps"], "video.timestamps");
   }
-  if (video["fps"]) m.video.fps = p.positive(video["fps"], "video.fps");
+  if (video["fps"]) out.fps = parser.positive(video["fps"], "video.fps");
   if (video["start_time"]) {
-    m.video.start_time = p.number(video["start_time"], "video.start_time");
+    out.start_time = parser.number(video["start_time"], "video.start_time");
   }
+}
 
-  const YAML::Node tag = required(root, "tag", "tag");
-  p.check_keys(tag, "tag", {"family", "id", "size_m", "object_offset_m"});
+void parse_tag(const YAML::Node& tag, const ManifestParser& parser,
+               SessionManifest::Tag& out) {
+  parser.check_keys(tag, "tag", {"family", "id", "size_m", "object_offset_m"});
   if (tag["family"]) {
-    m.tag.family = p.choice(tag["family"], "tag.family", tag_families());
+    out.family = parser.choice(tag["family"], "tag.family", tag_families());
   }
-  const long long id = p.integer(required(tag, "id", "tag.id"), "tag.id");
+  const long long id =
+      parser.integer(required(parser, tag, "id", "tag.id"), "tag.id");
   if (id < 0) {
-    p.fail("tag.id", tag["id"],
-           fmt::format("expected a non-negative integer, got {}", id));
+    parser.fail("tag.id", tag["id"],
+                fmt::format("expected a non-negative integer, got {}", id));
   }
-  m.tag.id = static_cast<int>(id);
-  m.tag.size_m =
-      p.positive(required(tag, "size_m", "tag.size_m"), "tag.size_m");
+  out.id = static_cast<int>(id);
+  out.size_m = parser.positive(required(parser, tag, "size_m", "tag.size_m"),
+                               "tag.size_m");
   if (tag["object_offset_m"]) {
-    m.tag.object_offset_m =
-        p.numbers<3>(tag["object_offset_m"], "tag.object_offset_m");
+    out.object_offset_m =
+        parser.numbers<3>(tag["object_offset_m"], "tag.object_offset_m");
   }
+}
 
-  if (root["biotac"]) {
-    const YAML::Node biotac = root["biotac"];
-    p.check_keys(biotac, "biotac", {"file", "clock_offset_s", "fingers"});
-    if (biotac["file"]) m.biotac.file = p.text(biotac["file"], "biotac.file");
-    if (biotac["clock_offset_s"]) {
-      m.biotac.clock_offset_s =
-          p.number(biotac["clock_offset_s"], "biotac.clock_offset_s");
-    }
-    if (biotac["fingers"]) {
-      const YAML::Node fingers = biotac["fingers"];
-      if (!fingers.IsSequence() || fingers.size() == 0 || fingers.size() > 5) {
-        p.fail("biotac.fingers", fingers,
-               fmt::format("expected a list of 1 to 5 finger names, got {}",
-                           p.show(fingers)));
-      }
-      m.biotac.fingers.clear();
-      for (size_t i = 0; i < fingers.size(); ++i) {
-        const std::string key = fmt::format("biotac.fingers[{}]", i);
-        const std::string finger = p.choice(fingers[i], key, finger_names());
-        if (std::find(m.biotac.fingers.begin(), m.biotac.fingers.end(),
-                      finger) != m.biotac.fingers.end()) {
-          p.fail(key, fingers[i],
-                 fmt::format("finger '{}' listed twice", finger));
-        }
-        m.biotac.fingers.push_back(finger);
-      }
-    }
+void parse_biotac(const YAML::Node& biotac, const ManifestParser& parser,
+                  SessionManifest::Biotac& out) {
+  parser.check_keys(biotac, "biotac", {"file", "clock_offset_s", "fingers"});
+  if (biotac["file"]) out.file = parser.text(biotac["file"], "biotac.file");
+  if (biotac["clock_offset_s"]) {
+    out.clock_offset_s =
+        parser.number(biotac["clock_offset_s"], "biotac.clock_offset_s");
   }
-  if (root["pushes"]) m.pushes = p.text(root["pushes"], "pushes");
-
-  if (root["timing"]) {
-    const YAML::Node timing = root["timing"];
-    p.check_keys(timing, "timing", {"baseline_s", "samples_s", "window_s"});
-    if (timing["baseline_s"]) {
-      m.timing.baseline_s =
-          p.numbers<2>(timing["baseline_s"], "timing.baseline_s");
-    }
-    if (timing["samples_s"]) {
-      m.timing.samples_s =
-          p.numbers<4>(timing["samples_s"], "timing.samples_s");
-    }
-    if (timing["window_s"]) {
-      m.timing.window_s = p.numbers<2>(timing["window_s"], "timing.window_s");
-    }
-    const auto increasing = [&](const auto& values, const char* key) {
-      for (size_t i = 1; i < values.size(); ++i) {
-        if (!(values[i] > values[i - 1])) {
-          p.fail(key, timing[std::string(key).substr(7)],
-                 "expected strictly increasing values");
-        }
-      }
-    };
-    increasing(m.timing.baseline_s, "timing.baseline_s");
-    increasing(m.timing.samples_s, "timing.samples_s");
-    increasing(m.timing.window_s, "timing.window_s");
+  if (!biotac["fingers"]) return;
+  const YAML::Node fingers = biotac["fingers"];
+  if (!fingers.IsSequence() || fingers.size() == 0 || fingers.size() > 5) {
+    parser.fail("biotac.fingers", fingers,
+                fmt::format("expected a list of 1 to 5 finger names, got {}",
+                            parser.show(fingers)));
   }
+  out.fingers.clear();
+  for (size_t i = 0; i < fingers.size(); ++i) {
+    const std::string key = fmt::format("biotac.fingers[{}]", i);
+    const std::string finger = parser.choice(fingers[i], key, finger_names());
+    if (std::find(out.fingers.begin(), out.fingers.end(), finger) !=
+        out.fingers.end()) {
+      parser.fail(key, fingers[i],
+                  fmt::format("finger '{}' listed twice", finger));
+    }
+    out.fingers.push_back(finger);
+  }
+}
 
+void parse_timing(const YAML::Node& timing, const ManifestParser& parser,
+                  SessionManifest::Timing& out) {
+  parser.check_keys(timing, "timing", {"baseline_s", "samples_s", "window_s"});
+  if (timing["baseline_s"]) {
+    out.baseline_s =
+        parser.numbers<2>(timing["baseline_s"], "timing.baseline_s");
+  }
+  if (timing["samples_s"]) {
+    out.samples_s = parser.numbers<4>(timing["samples_s"], "timing.samples_s");
+  }
+  if (timing["window_s"]) {
+    out.window_s = parser.numbers<2>(timing["window_s"], "timing.window_s");
+  }
+  const auto increasing = [&](const auto& values, const char* key) {
+    for (size_t i = 1; i < values.size(); ++i) {
+      if (!(values[i] > values[i - 1])) {
+        parser.fail(key, timing[std::string(key).substr(7)],
+                    "expected strictly increasing values");
+      }
+    }
+  };
+  increasing(out.baseline_s, "timing.baseline_s");
+  increasing(out.samples_s, "timing.samples_s");
+  increasing(out.window_s, "timing.window_s");
+}
+
+SessionManifest parse_manifest(const YAML::Node& root,
+                               const ManifestParser& parser,
+                               const std::string& dir_name) {
+  SessionManifest m;
+  parser.check_keys(root, "",
+                    {"pushlab_session", "name", "experiment", "manipulation",
+                     "support_model", "push_finger", "expected_axis", "camera",
+                     "video", "tag", "biotac", "pushes", "timing", "notes"});
+  parse_top_level(root, parser, dir_name, m);
+  parse_video(required(parser, root, "video", "video"), parser, m.video);
+  parse_tag(required(parser, root, "tag", "tag"), parser, m.tag);
+  if (root["biotac"]) parse_biotac(root["biotac"], parser, m.biotac);
+  if (root["pushes"]) m.pushes = parser.text(root["pushes"], "pushes");
+  if (root["timing"]) parse_timing(root["timing"], parser, m.timing);
   if (root["notes"]) {
     YAML::Emitter out;
     out << root["notes"];
