@@ -19,11 +19,11 @@
 #include <memory>
 
 #include "command.h"
+#include "learn.h"
 #include "pushlab/io/input_error.h"
 #include "pushlab/io/output_dir.h"
 #include "pushlab/io/progress.h"
 #include "pushlab/io/provenance.h"
-#include "learn.h"
 #include "pushlab/learn/enac.h"
 #include "pushlab/learn/rng.h"
 #include "pushlab/learn/simulator_json.h"
@@ -54,10 +54,10 @@ std::vector<std::string> unique_list(const std::vector<std::string>& given) {
   return out;
 }
 
-void print_cell(const LearnCell& c) {
+void print_cell(const LearnCell& cell) {
   for (const char* measure : {"reward", "visual"}) {
-    const auto& res =
-        std::string(measure) == "reward" ? c.reward_plateau : c.visual_plateau;
+    const auto& res = std::string(measure) == "reward" ? cell.reward_plateau
+                                                       : cell.visual_plateau;
     const EpisodesSummary s = summarize_episodes(res);
     double plateau = 0, initial = 0;
     for (const PlateauResult& p : res)
@@ -67,7 +67,7 @@ void print_cell(const LearnCell& c) {
     fmt::print(
         "  {:<9} {:<13} {:<6}: {:.3f} -> plateau {:.3f}; episodes to 95 %: "
         "{}{} ({} of {} runs)\n",
-        c.algo, c.rewards, measure, initial, plateau,
+        cell.algo, cell.rewards, measure, initial, plateau,
         s.n ? fmt::format("{:.0f}", s.mean) : "-",
         s.has_interval
             ? fmt::format(" [95 % CI {:.0f}, {:.0f}]", s.ci_low, s.ci_high)
@@ -108,53 +108,43 @@ void print_comparison(const std::vector<LearnCell>& cells) {
   }
 }
 
-int run_learn(const LearnArgs& a) {
-  Provenance provenance("learn", command_line());
-  const Simulator sim = read_simulator(a.simulator);
-  const auto algos = unique_list(a.algos);
-  const auto rewards = unique_list(a.rewards);
-
-  std::vector<LearnCell> cells;
-  std::vector<PushEnvironment> envs;
+// One cell per (algorithm, rewards) with its environment, in that order.
+void make_cells(const LearnArgs& args, const Simulator& sim,
+                const std::vector<std::string>& algos,
+                const std::vector<std::string>& rewards,
+                std::vector<LearnCell>& cells,
+                std::vector<PushEnvironment>& envs) {
   for (const std::string& algo : algos)
     for (const std::string& r : rewards) {
       LearnCell c;
       c.algo = algo;
       c.rewards = r;
-      c.runs.resize(static_cast<size_t>(a.runs));
+      c.runs.resize(static_cast<size_t>(args.runs));
       cells.push_back(std::move(c));
       EpisodeSettings e;
-      e.k_haptic = r == "visual-haptic" ? a.k_haptic : 0.0;
-      e.haptic_force = a.haptic_reward == "force";
+      e.k_haptic = r == "visual-haptic" ? args.k_haptic : 0.0;
+      e.haptic_force = args.haptic_reward == "force";
       envs.emplace_back(sim, e);
     }
-  ReinforceSettings rs;
-  EnacSettings es;
-  es.rollouts = a.rollouts;
-  es.fisher_step = !a.enac_plain_step;
-  if (a.episodes) rs.episodes = es.episodes = *a.episodes;
-  // Every episode of every run is kept for curves.csv (4 numbers each).
-  const double kept = static_cast<double>(cells.size()) * a.runs *
-                      std::max(rs.episodes, es.episodes);
-  if (kept > 2e8) {
-    throw UsageError(fmt::format(
-        "--runs {} x {} episodes x {} combinations: more than 2e8 episodes "
-        "to keep; use fewer runs or episodes",
-        a.runs, std::max(rs.episodes, es.episodes), cells.size()));
-  }
+}
 
-  const size_t total = cells.size() * static_cast<size_t>(a.runs);
-  Progress progress("learn", static_cast<long>(total), !a.common.quiet);
+// Every run of every cell, in parallel; run r of every cell uses the same
+// seed.
+void run_cells(const LearnArgs& args, const std::vector<PushEnvironment>& envs,
+               const ReinforceSettings& rs, const EnacSettings& es,
+               std::vector<LearnCell>& cells) {
+  const size_t total = cells.size() * static_cast<size_t>(args.runs);
+  Progress progress("learn", static_cast<long>(total), !args.common.quiet);
   std::atomic<long> done{0};
-  tbb::task_arena arena(resolved_jobs(a.common));
+  tbb::task_arena arena(resolved_jobs(args.common));
   arena.execute([&] {
     tbb::parallel_for(
         tbb::blocked_range<size_t>(0, total, 1),
         [&](const tbb::blocked_range<size_t>& range) {
           for (size_t t = range.begin(); t != range.end(); ++t) {
-            const size_t c = t / static_cast<size_t>(a.runs);
-            const size_t r = t % static_cast<size_t>(a.runs);
-            const uint64_t seed = run_seed(static_cast<uint64_t>(a.seed), r);
+            const size_t c = t / static_cast<size_t>(args.runs);
+            const size_t r = t % static_cast<size_t>(args.runs);
+            const uint64_t seed = run_seed(static_cast<uint64_t>(args.seed), r);
             cells[c].runs[r] = cells[c].algo == "enac"
                                    ? run_enac(envs[c], es, seed)
                                    : run_reinforce(envs[c], rs, seed);
@@ -171,11 +161,17 @@ int run_learn(const LearnArgs& a) {
       c.visual_plateau.push_back(episodes_to_plateau(run.visual));
     }
   }
+}
 
-  provenance.add_input(a.simulator);
+void record_settings(const LearnArgs& args,
+                     const std::vector<std::string>& algos,
+                     const std::vector<std::string>& rewards,
+                     const ReinforceSettings& rs, const EnacSettings& es,
+                     Provenance& provenance) {
+  provenance.add_input(args.simulator);
   provenance.set_option("algo", algos);
   provenance.set_option("rewards", rewards);
-  provenance.set_option("runs", a.runs);
+  provenance.set_option("runs", args.runs);
   provenance.set_option("reinforce", {{"episodes", rs.episodes},
                                       {"sigma", rs.sigma},
                                       {"learning_rate", rs.learning_rate},
@@ -191,23 +187,28 @@ int run_learn(const LearnArgs& a) {
   provenance.set_option("episode", {{"horizon", e0.horizon},
                                     {"gamma", e0.gamma},
                                     {"step_mm", e0.step_mm},
-                                    {"k_haptic", a.k_haptic},
-                                    {"haptic_reward", a.haptic_reward},
+                                    {"k_haptic", args.k_haptic},
+                                    {"haptic_reward", args.haptic_reward},
                                     {"final_weight", e0.final_weight},
                                     {"start_sd_mm", e0.start_sd_mm}});
   const PlateauSettings ps;
   provenance.set_option("plateau", {{"smooth_fraction", ps.smooth_fraction},
                                     {"tail_fraction", ps.tail_fraction},
                                     {"level", ps.level}});
-  provenance.set_option("seed", a.seed);
+  provenance.set_option("seed", args.seed);
+}
 
-  OutputDir out(a.out);
+// The tables and figures; provenance.json last, then the directory is
+// committed.
+void write_outputs(const LearnArgs& args, const Simulator& sim,
+                   const std::vector<LearnCell>& cells,
+                   const Provenance& provenance, OutputDir& out) {
   out.write_text("curves.csv", curves_csv(cells));
   out.write_text("paths.csv", paths_csv(cells));
   out.write_text("summary.csv", summary_csv(cells));
   const std::string context =
-      fmt::format("{} runs, seed {}; simulator {} ({} manipulation)", a.runs,
-                  a.seed, a.simulator, sim.rewards.manipulation);
+      fmt::format("{} runs, seed {}; simulator {} ({} manipulation)", args.runs,
+                  args.seed, args.simulator, sim.rewards.manipulation);
   for (const LearnCell& c : cells) {
     const std::string stem = c.algo + "_" + c.rewards;
     plot_learning_curves(out.path("curves_" + stem + ".png").string(), c,
@@ -218,9 +219,39 @@ int run_learn(const LearnArgs& a) {
   plot_learning_speed(out.path("learning_speed.png").string(), cells, context);
   out.write_text("provenance.json", provenance.dump());
   out.commit();
-  if (!a.common.quiet) {
+}
+
+int run_learn(const LearnArgs& args) {
+  Provenance provenance("learn", command_line());
+  const Simulator sim = read_simulator(args.simulator);
+  const auto algos = unique_list(args.algos);
+  const auto rewards = unique_list(args.rewards);
+
+  std::vector<LearnCell> cells;
+  std::vector<PushEnvironment> envs;
+  make_cells(args, sim, algos, rewards, cells, envs);
+  ReinforceSettings rs;
+  EnacSettings es;
+  es.rollouts = args.rollouts;
+  es.fisher_step = !args.enac_plain_step;
+  if (args.episodes) rs.episodes = es.episodes = *args.episodes;
+  // Every episode of every run is kept for curves.csv (4 numbers each).
+  const double kept = static_cast<double>(cells.size()) * args.runs *
+                      std::max(rs.episodes, es.episodes);
+  if (kept > 2e8) {
+    throw UsageError(fmt::format(
+        "--runs {} x {} episodes x {} combinations: more than 2e8 episodes "
+        "to keep; use fewer runs or episodes",
+        args.runs, std::max(rs.episodes, es.episodes), cells.size()));
+  }
+
+  run_cells(args, envs, rs, es, cells);
+  record_settings(args, algos, rewards, rs, es, provenance);
+  OutputDir out(args.out);
+  write_outputs(args, sim, cells, provenance, out);
+  if (!args.common.quiet) {
     fmt::print("{} combination{} x {} runs -> {}\n", cells.size(),
-               cells.size() == 1 ? "" : "s", a.runs, out.dir().string());
+               cells.size() == 1 ? "" : "s", args.runs, out.dir().string());
     for (const LearnCell& c : cells) print_cell(c);
     print_comparison(cells);
   }
