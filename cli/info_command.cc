@@ -31,20 +31,21 @@ std::string join_numbers(const std::set<double>& values) {
   return out;
 }
 
-void print_session(const Session& s) {
-  const SessionManifest& m = s.manifest;
-  const VideoSummary& v = s.video;
-  fmt::print("session       {}  ({})\n", m.name, s.dir);
+// Name, clocks, video, camera and tag.
+void print_overview(const Session& session) {
+  const SessionManifest& m = session.manifest;
+  const VideoSummary& v = session.video;
+  fmt::print("session       {}  ({})\n", m.name, session.dir);
   fmt::print("experiment    {}, manipulation {}, support {}, push finger {}\n",
              m.experiment, m.manipulation, m.support_model, m.push_finger);
   const double t0 =
-      std::min(v.t_first, s.biotac.t.front() + m.biotac.clock_offset_s);
+      std::min(v.t_first, session.biotac.t.front() + m.biotac.clock_offset_s);
   const double t1 =
-      std::max(v.t_last, s.biotac.t.back() + m.biotac.clock_offset_s);
+      std::max(v.t_last, session.biotac.t.back() + m.biotac.clock_offset_s);
   fmt::print(
       "duration      {:.3f} s (session clock {:.3f} .. {:.3f} s; video "
       "and BioTac both {:.3f} .. {:.3f} s)\n",
-      t1 - t0, t0, t1, s.t_begin, s.t_end);
+      t1 - t0, t0, t1, session.t_begin, session.t_end);
   fmt::print(
       "video         {} ({}): {} frames{}, {}x{}, {:.3f} fps, {:.3f} "
       ".. {:.3f} s\n",
@@ -58,17 +59,21 @@ void print_session(const Session& s) {
                  ? fmt::format("from fps: t_i = {:g} + i / {:g}",
                                m.video.start_time, m.video.fps)
                  : fmt::format("from {}", *m.video.timestamps));
-  const std::string camera_path = (fs::path(s.dir) / m.camera).string();
+  const std::string camera_path = (fs::path(session.dir) / m.camera).string();
   fmt::print(
       "camera        {} ({} form): {}x{}, fx {:.6g} fy {:.6g} cx "
       "{:.6g} cy {:.6g}, {} distortion coefficients\n",
-      m.camera, camera_form(camera_path), s.camera.width, s.camera.height,
-      s.camera.fx(), s.camera.fy(), s.camera.cx(), s.camera.cy(),
-      s.camera.distortion.size());
+      m.camera, camera_form(camera_path), session.camera.width,
+      session.camera.height, session.camera.fx(), session.camera.fy(),
+      session.camera.cx(), session.camera.cy(),
+      session.camera.distortion.size());
   fmt::print("tag           {} id {}, {:g} m\n", m.tag.family, m.tag.id,
              m.tag.size_m);
+}
 
-  const BiotacLog& b = s.biotac;
+void print_biotac(const Session& session) {
+  const SessionManifest& m = session.manifest;
+  const BiotacLog& b = session.biotac;
   std::string fingers;
   for (const auto& [finger, values] : b.pdc) {
     fingers += (fingers.empty() ? "" : " ") + finger;
@@ -92,8 +97,11 @@ void print_session(const Session& s) {
     fmt::print("              {} gaps, largest {:.3f} s\n", gaps.size(),
                largest);
   }
+}
 
-  const PushLog& p = s.pushes;
+void print_pushes(const Session& session) {
+  const SessionManifest& m = session.manifest;
+  const PushLog& p = session.pushes;
   std::set<double> thetas, alphas;
   std::map<double, int> per_distance;
   std::set<long long> sequences;
@@ -124,16 +132,19 @@ void print_session(const Session& s) {
     }
     fmt::print("  carried     {}\n", carried);
   }
+}
 
+void print_coverage(const Session& session) {
+  const SessionManifest& m = session.manifest;
   size_t partial = 0;
-  for (const auto& c : s.coverage) partial += c.fraction < 1.0;
+  for (const auto& c : session.coverage) partial += c.fraction < 1.0;
   fmt::print(
       "coverage      push windows [{:g}, {:g}] s around t_start: {} of "
       "{} fully covered\n",
       std::min(m.timing.baseline_s[0], m.timing.window_s[0]),
       std::max(m.timing.window_s[1], m.timing.samples_s[3]),
-      s.coverage.size() - partial, s.coverage.size());
-  for (const auto& c : s.coverage) {
+      session.coverage.size() - partial, session.coverage.size());
+  for (const auto& c : session.coverage) {
     if (c.fraction < 1.0) {
       fmt::print(
           "  push {} (line {}): window {:.3f} .. {:.3f} s only {:.0f}% "
@@ -141,6 +152,13 @@ void print_session(const Session& s) {
           c.push_id, c.line, c.t_from, c.t_to, 100.0 * c.fraction);
     }
   }
+}
+
+void print_session(const Session& session) {
+  print_overview(session);
+  print_biotac(session);
+  print_pushes(session);
+  print_coverage(session);
 }
 
 }  // namespace
