@@ -66,19 +66,21 @@ std::optional<Vec3> parse_vec3(const std::string& text,
   return v;
 }
 
-std::string settings_text(const RewardSettings& s, bool defaults_only) {
+std::string settings_text(const RewardSettings& settings, bool defaults_only) {
   const std::string source =
-      s.manipulation.empty()
+      settings.manipulation.empty()
           ? "settings"
-          : fmt::format("{} {}", s.manipulation,
+          : fmt::format("{} {}", settings.manipulation,
                         defaults_only ? "thesis settings" : "settings");
   return fmt::format(
       "{}: pK' = [{:g}, {:g}, {:g}], w = [{:g}, {:g}, {:g}], V_r' = [{:.3g}, "
       "{:.3g}, {:.3g}], w_H = {:g}, w_V = {:g}",
-      source, s.pk_ref[0], s.pk_ref[1], s.pk_ref[2], s.pk_weights[0],
+      source, settings.pk_ref[0], settings.pk_ref[1], settings.pk_ref[2],
+      settings.pk_weights[0],
       // + 0.0: a normalised -0 axis component prints as 0.
-      s.pk_weights[1], s.pk_weights[2], s.axis[0] + 0.0, s.axis[1] + 0.0,
-      s.axis[2] + 0.0, s.w_h, s.w_v);
+      settings.pk_weights[1], settings.pk_weights[2], settings.axis[0] + 0.0,
+      settings.axis[1] + 0.0, settings.axis[2] + 0.0, settings.w_h,
+      settings.w_v);
 }
 
 std::string distance_dir(double mm) {
@@ -224,35 +226,35 @@ void write_map(OutputDir& out, const std::string& prefix, const RewardMap& map,
   if (!quiet) print_sensitivity(results);
 }
 
-int run_reward_map(const RewardMapArgs& a) {
+int run_reward_map(const RewardMapArgs& args) {
   StepTimer timer;
   Provenance provenance("reward-map", command_line());
   RewardOverrides given;
-  given.manipulation = a.manipulation;
-  given.pk_ref = parse_vec3(a.pk_ref, "--pk-ref");
-  given.pk_weights = parse_vec3(a.pk_weights, "--pk-weights");
-  given.axis = parse_vec3(a.axis, "--axis");
-  given.w_h = a.w_h;
-  given.w_v = a.w_v;
+  given.manipulation = args.manipulation;
+  given.pk_ref = parse_vec3(args.pk_ref, "--pk-ref");
+  given.pk_weights = parse_vec3(args.pk_weights, "--pk-weights");
+  given.axis = parse_vec3(args.axis, "--axis");
+  given.w_h = args.w_h;
+  given.w_v = args.w_v;
   const RewardSettings settings = resolve_reward_settings(given);
   const bool defaults_only = !given.pk_ref && !given.pk_weights &&
                              !given.axis && !given.w_h && !given.w_v;
 
-  const PushTable table = read_push_table(a.pushes);
+  const PushTable table = read_push_table(args.pushes);
   if (table.rows.empty())
-    throw_in_file(a.pushes, "no pushes: the table has only a header");
+    throw_in_file(args.pushes, "no pushes: the table has only a header");
   std::vector<double> distances = push_distances(table.rows);
-  if (a.distance) {
+  if (args.distance) {
     const auto it =
         std::find_if(distances.begin(), distances.end(), [&](double d) {
-          return std::fabs(d - *a.distance) <=
+          return std::fabs(d - *args.distance) <=
                  1e-9 * std::max(1.0, std::fabs(d));
         });
     if (it == distances.end()) {
       throw UsageError(fmt::format(
           "--distance {:g}: {} has no pushes at that distance (it has P_l = "
           "{} mm)",
-          *a.distance, a.pushes, fmt::join(distances, ", ")));
+          *args.distance, args.pushes, fmt::join(distances, ", ")));
     }
     distances = {*it};
   }
@@ -265,30 +267,31 @@ int run_reward_map(const RewardMapArgs& a) {
   std::vector<PushRow> selected;
   for (double d : distances) {
     std::vector<PushRow> rows = pushes_at(table.rows, d);
-    require_grid(rows, a.pushes, d);
+    require_grid(rows, args.pushes, d);
     selected.insert(selected.end(), rows.begin(), rows.end());
     maps.push_back(compute_reward_map(std::move(rows), settings, d));
-    require_every_reward(maps.back(), a.pushes, several);
+    require_every_reward(maps.back(), args.pushes, several);
   }
 
-  provenance.add_input(a.pushes);
+  provenance.add_input(args.pushes);
   provenance.set_option("manipulation", settings.manipulation);
   provenance.set_option("pk_ref", settings.pk_ref);
   provenance.set_option("pk_weights", settings.pk_weights);
   provenance.set_option("axis", settings.axis);
   provenance.set_option("w_h", settings.w_h);
   provenance.set_option("w_v", settings.w_v);
-  provenance.set_option("distance", a.distance ? nlohmann::json(*a.distance)
-                                               : nlohmann::json(nullptr));
+  provenance.set_option("distance", args.distance
+                                        ? nlohmann::json(*args.distance)
+                                        : nlohmann::json(nullptr));
   provenance.set_option("distances", distances);
-  provenance.set_option("sensitivity", a.sensitivity);
+  provenance.set_option("sensitivity", args.sensitivity);
 
   timer.done("read and computed " + std::to_string(table.rows.size()) +
              " pushes");
-  OutputDir out(a.out);
+  OutputDir out(args.out);
   for (const RewardMap& map : maps) {
     write_map(out, several ? distance_dir(map.distance_mm) + "/" : "", map,
-              context, a.sensitivity, a.common.quiet, timer);
+              context, args.sensitivity, args.common.quiet, timer);
   }
   const DiagramColumns columns = diagram_columns(selected);
   const CovarianceTables tables = covariance_tables(columns);

@@ -20,17 +20,19 @@ nlohmann::json point_json(double theta, double alpha, double value) {
   return {{"theta_deg", theta}, {"alpha_deg", alpha}, {"value", value}};
 }
 
-nlohmann::json vec_json(const Vec3& v) { return {v[0], v[1], v[2]}; }
+nlohmann::json vec_json(const Vec3& vector) {
+  return {vector[0], vector[1], vector[2]};
+}
 
 std::string matrix_csv(const std::vector<std::string>& names,
-                       const Eigen::MatrixXd& m) {
+                       const Eigen::MatrixXd& matrix) {
   std::vector<std::string> header{"variable"};
   header.insert(header.end(), names.begin(), names.end());
   CsvWriter w(header);
   for (size_t i = 0; i < names.size(); ++i) {
     w.cell(names[i]);
     // NaN (undefined) is written as an empty field by format_number.
-    for (size_t j = 0; j < names.size(); ++j) w.cell(m(i, j));
+    for (size_t j = 0; j < names.size(); ++j) w.cell(matrix(i, j));
     w.end_row();
   }
   return w.text();

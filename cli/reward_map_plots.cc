@@ -24,22 +24,24 @@ const Color kHalo{255, 255, 255};
 const Color kCell{20, 20, 20};
 const Color kMissing{150, 150, 150};
 
-std::string reward_units(RewardKind kind, const RewardSettings& s) {
+std::string reward_units(RewardKind kind, const RewardSettings& settings) {
   switch (kind) {
     case RewardKind::kHaptic:
       return "R_H [1] (− standardised distance to pK')";
     case RewardKind::kVisual:
       return "R_V [rad] (V_r · V_r')";
     default:
-      return fmt::format("R_total = {:g} R_H + {:g} R_V [1]", s.w_h, s.w_v);
+      return fmt::format("R_total = {:g} R_H + {:g} R_V [1]", settings.w_h,
+                         settings.w_v);
   }
 }
 
 // The smallest spacing of sorted distinct values (the grid step), or
 // `fallback` for a single value.
-double step_of(const std::vector<double>& v, double fallback) {
+double step_of(const std::vector<double>& values, double fallback) {
   double step = std::numeric_limits<double>::infinity();
-  for (size_t i = 1; i < v.size(); ++i) step = std::min(step, v[i] - v[i - 1]);
+  for (size_t i = 1; i < values.size(); ++i)
+    step = std::min(step, values[i] - values[i - 1]);
   return std::isfinite(step) ? step : fallback;
 }
 
