@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 #include <vector>
+
 #include "usage_error.h"
 
 namespace pushlab {

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "pushlab/io/csv_writer.h"
 #include "learn.h"
+#include "pushlab/io/csv_writer.h"
 #include "pushlab/stats/student_t.h"
 
 namespace pushlab {

@@ -2,11 +2,11 @@
 // (a one-frame jump at the edge of a gap, a two-frame excursion inside a
 // run) and those it must keep (an isolated detection after a long gap, two
 // long runs split by a jump, a three-frame excursion).
+#include "pushlab/track/excursions.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
-
-#include "pushlab/track/excursions.h"
 
 namespace pushlab {
 namespace {

@@ -1,8 +1,9 @@
 // lib/haptic: the PDC value at an instant, the baseline and pk1..pk4
 // (docs/methods.md section 1, "Haptic signal" and "pk features"), by hand.
+#include "pushlab/haptic/haptic_features.h"
+
 #include <gtest/gtest.h>
 
-#include "pushlab/haptic/haptic_features.h"
 #include "pushlab/io/biotac_log.h"
 #include "pushlab/io/input_error.h"
 

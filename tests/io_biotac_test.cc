@@ -4,10 +4,10 @@
 
 #include <sstream>
 
+#include "io_test_session.h"
 #include "pushlab/io/biotac_log.h"
 #include "pushlab/io/input_error.h"
 #include "pushlab/io/push_log.h"
-#include "io_test_session.h"
 
 namespace pushlab {
 namespace {

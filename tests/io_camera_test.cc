@@ -2,9 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include "io_test_session.h"
 #include "pushlab/io/camera_model.h"
 #include "pushlab/io/input_error.h"
-#include "io_test_session.h"
 
 namespace pushlab {
 namespace {

@@ -2,9 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include "io_test_session.h"
 #include "pushlab/io/input_error.h"
 #include "pushlab/io/session_manifest.h"
-#include "io_test_session.h"
 
 namespace pushlab {
 namespace {

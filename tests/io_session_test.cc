@@ -7,10 +7,10 @@
 #include <cstring>
 #include <functional>
 
+#include "io_test_session.h"
 #include "pushlab/io/input_error.h"
 #include "pushlab/io/session.h"
 #include "pushlab/io/video_source.h"
-#include "io_test_session.h"
 
 namespace pushlab {
 namespace {

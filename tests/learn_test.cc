@@ -1,4 +1,5 @@
-// lib/learn and `pushlab simulate` / `pushlab learn` (issue 7, docs/methods.md 6).
+// lib/learn and `pushlab simulate` / `pushlab learn` (issue 7, docs/methods.md
+// 6).
 
 #include <gtest/gtest.h>
 

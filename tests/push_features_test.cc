@@ -1,13 +1,14 @@
 // lib/features: the visual features of docs/methods.md section 1 on hand-made
 // tracks (closed forms), then every feature of generated sessions against
 // the generator's independent truth/pushes.csv.
+#include "pushlab/features/push_features.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
-#include "pushlab/features/push_features.h"
 #include "pushlab/features/rotation.h"
 #include "pushlab/io/csv_reader.h"
 #include "pushlab/io/push_table.h"

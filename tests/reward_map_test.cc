@@ -1,6 +1,6 @@
-// pushlab reward-map (docs/cli.md, issue 4): rewards of a hand-made table against
-// values worked out by hand, missing features left out and counted, exit 2
-// for bad input, deterministic bytes, one map per distance, and on
+// pushlab reward-map (docs/cli.md, issue 4): rewards of a hand-made table
+// against values worked out by hand, missing features left out and counted,
+// exit 2 for bad input, deterministic bytes, one map per distance, and on
 // generated sessions (table-only and one extracted) the best combined cell
 // against the session's true best, with the pK' sensitivity of Figs. 4.18
 // and 4.23.

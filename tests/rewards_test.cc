@@ -1,6 +1,6 @@
 // lib/rewards, lib/stats and the display surface of lib/report on cases
-// worked out by hand: the rewards of docs/methods.md section 2, grid maxima, the
-// sub-grid quadratic fit, Pearson r and covariance.
+// worked out by hand: the rewards of docs/methods.md section 2, grid maxima,
+// the sub-grid quadratic fit, Pearson r and covariance.
 #include <gtest/gtest.h>
 
 #include <cmath>

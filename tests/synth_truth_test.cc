@@ -1,5 +1,5 @@
-// truth/pushes.csv holds the features of docs/methods.md section 1 computed from
-// the noise-free signals. With --noise 0 the session's own biotac.csv and
+// truth/pushes.csv holds the features of docs/methods.md section 1 computed
+// from the noise-free signals. With --noise 0 the session's own biotac.csv and
 // truth/poses.csv are those signals: this test recomputes every feature from
 // them with its own code and compares.
 #include <gtest/gtest.h>

@@ -1,5 +1,7 @@
 // Tests of the tag renderer: what libapriltag finds in the rendered frames
 // must be the truth, to a fraction of a pixel.
+#include "pushlab/synth/tag_renderer.h"
+
 #include <apriltag/apriltag.h>
 #include <apriltag/apriltag_pose.h>
 #include <gtest/gtest.h>
@@ -14,7 +16,6 @@
 #include <stdexcept>
 #include <vector>
 
-#include "pushlab/synth/tag_renderer.h"
 #include "pushlab/tag/tag_family.h"
 #include "pushlab/track/tag_family.h"
 

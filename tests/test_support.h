@@ -43,10 +43,14 @@ inline RunResult run(const std::string& command) {
 // run time, so that a test's object file does not depend on where the tree
 // is and a compiler cache serves every checkout.
 inline std::filesystem::path build_dir() {
-  return std::filesystem::canonical("/proc/self/exe").parent_path().parent_path();
+  return std::filesystem::canonical("/proc/self/exe")
+      .parent_path()
+      .parent_path();
 }
 
-inline std::string pushlab() { return (build_dir() / "cli" / "pushlab").string(); }
+inline std::string pushlab() {
+  return (build_dir() / "cli" / "pushlab").string();
+}
 
 inline std::filesystem::path test_tmp() {
   std::filesystem::path p = build_dir() / "test-tmp";

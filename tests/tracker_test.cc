@@ -2,6 +2,8 @@
 // (corners only, refined on the tag pattern, refined and smoothed), V_r per
 // push against truth/pushes.csv, no flips, window search equal to full-frame
 // detection, and the bad-input contract.
+#include "pushlab/track/tracker.h"
+
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -14,9 +16,8 @@
 #include "pushlab/io/csv_reader.h"
 #include "pushlab/io/input_error.h"
 #include "pushlab/io/session.h"
-#include "test_support.h"
 #include "pushlab/track/temporal_smoothing.h"
-#include "pushlab/track/tracker.h"
+#include "test_support.h"
 
 namespace pushlab {
 namespace {
@@ -123,8 +124,8 @@ FrameErrors frame_errors(const Track& track, const Truth& truth) {
   return e;
 }
 
-// docs/methods.md §1: reference = rotation average over [-0.5, 0] s, V_r = v(t*)
-// with t* the largest precision-weighted rotation in the window.
+// docs/methods.md §1: reference = rotation average over [-0.5, 0] s, V_r =
+// v(t*) with t* the largest precision-weighted rotation in the window.
 struct PushVisual {
   bool ok = false;
   Eigen::Vector3d vr = Eigen::Vector3d::Zero();

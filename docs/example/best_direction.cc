@@ -31,10 +31,11 @@ int main(int argc, char** argv) {
         std::printf("P_l = %g mm: no push has a combined reward\n", distance);
         continue;
       }
-      std::printf("P_l = %g mm: %zu pushes, best (theta, alpha) = (%g, %g) deg,"
-                  " R_total = %.3f\n",
-                  distance, map.pushes.size(), best.grid->x,
-                  best.grid->y, best.grid->value);
+      std::printf(
+          "P_l = %g mm: %zu pushes, best (theta, alpha) = (%g, %g) deg,"
+          " R_total = %.3f\n",
+          distance, map.pushes.size(), best.grid->x, best.grid->y,
+          best.grid->value);
     }
     return 0;
   } catch (const pushlab::InputError& e) {

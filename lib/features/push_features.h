@@ -28,7 +28,8 @@ struct FeatureOptions {
   double return_tolerance_deg = 1.0;
 };
 
-// The visual features of one push (docs/methods.md section 1, "Visual features").
+// The visual features of one push (docs/methods.md section 1, "Visual
+// features").
 struct VisualFeatures {
   std::optional<double> tracked_frac;  // tracked / frames in the window
   bool visual_ok = false;

@@ -15,14 +15,14 @@ OutputDir::OutputDir(const fs::path& dir) : dir_(dir) {
   fs::create_directories(dir_, ec);
   if (ec || !fs::is_directory(dir_)) {
     throw OutputError(fmt::format("{}: cannot create output directory ({})",
-                                 dir_.string(), ec.message()));
+                                  dir_.string(), ec.message()));
   }
   staging_ = dir_ / fmt::format(".pushlab-staging-{}", ::getpid());
   fs::remove_all(staging_, ec);
   fs::create_directories(staging_, ec);
   if (ec) {
     throw OutputError(fmt::format("{}: cannot write into output directory ({})",
-                                 dir_.string(), ec.message()));
+                                  dir_.string(), ec.message()));
   }
 }
 

@@ -12,8 +12,8 @@ namespace pushlab {
 struct SessionManifest {
   int format_version = 1;
   std::string name;
-  std::string experiment;    // repeatability | multi-distance | ...
-  std::string manipulation;  // yaw | pitch
+  std::string experiment;     // repeatability | multi-distance | ...
+  std::string manipulation;   // yaw | pitch
   std::string support_model;  // single | hybrid | enhanced | virtual-frame
   std::string push_finger;    // th ff mf rf lf
   std::array<double, 3> expected_axis{0, 0, -1};
@@ -52,9 +52,9 @@ struct SessionManifest {
 
 inline const std::vector<std::string>& experiment_types() {
   static const std::vector<std::string> types{
-      "repeatability",    "multi-distance",  "multi-direction",
-      "density",          "hybrid-direction", "hybrid-distance",
-      "robustness",       "enhanced",        "virtual-frame",
+      "repeatability", "multi-distance",   "multi-direction",
+      "density",       "hybrid-direction", "hybrid-distance",
+      "robustness",    "enhanced",         "virtual-frame",
       "other"};
   return types;
 }

@@ -23,8 +23,8 @@ struct GridPoint {
 };
 
 // Cells larger than every one of their (up to 8) neighbours present
-// (docs/methods.md section 2); a tie with a neighbour is no maximum. In x, then y
-// order.
+// (docs/methods.md section 2); a tie with a neighbour is no maximum. In x, then
+// y order.
 std::vector<GridPoint> local_maxima(const GridValues& grid);
 
 // The largest value; ties go to the first in x, then y order. None for an

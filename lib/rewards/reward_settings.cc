@@ -72,9 +72,9 @@ RewardSettings resolve_reward_settings(const RewardOverrides& given) {
   const double norm = std::sqrt(s.axis[0] * s.axis[0] + s.axis[1] * s.axis[1] +
                                 s.axis[2] * s.axis[2]);
   if (!(norm > 0) || !std::isfinite(norm)) {
-    throw SettingError::of(
-        "axis", fmt::format("expected a non-zero vector, got {}",
-                            fmt::join(s.axis, ",")));
+    throw SettingError::of("axis",
+                           fmt::format("expected a non-zero vector, got {}",
+                                       fmt::join(s.axis, ",")));
   }
   for (double& a : s.axis) a /= norm;
   for (double v : {s.w_h, s.w_v}) {

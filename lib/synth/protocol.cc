@@ -146,11 +146,13 @@ Protocol make_protocol(const std::string& experiment,
       for (double alpha : {-15.0, 0.0, 15.0}) add(p, theta0 + dt, alpha, 6);
     }
   } else {
-    throw SettingError::of("experiment", fmt::format(
-        "unknown experiment '{}': expected repeatability, multi-distance, "
-        "multi-direction, density, hybrid-direction, hybrid-distance, "
-        "robustness, enhanced, virtual-frame or other",
-        experiment));
+    throw SettingError::of(
+        "experiment",
+        fmt::format(
+            "unknown experiment '{}': expected repeatability, multi-distance, "
+            "multi-direction, density, hybrid-direction, hybrid-distance, "
+            "robustness, enhanced, virtual-frame or other",
+            experiment));
   }
   return p;
 }

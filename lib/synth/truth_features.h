@@ -7,8 +7,8 @@
 
 namespace pushlab {
 
-// The generator's own implementation of docs/methods.md section 1, applied to the
-// noise-free signals it synthesised. It is deliberately independent of the
+// The generator's own implementation of docs/methods.md section 1, applied to
+// the noise-free signals it synthesised. It is deliberately independent of the
 // extraction code (lib/haptic, lib/features) that it is used to test.
 struct TruthSignals {
   std::vector<double> biotac_t;  // session clock
