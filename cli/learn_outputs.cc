@@ -30,7 +30,7 @@ std::string curves_csv(const std::vector<LearnCell>& cells) {
       for (size_t j = 0; j < run.reward.size(); ++j) {
         if (cells.size() > 1) w.cell(c.algo).cell(c.rewards);
         w.cell(static_cast<long long>(r))
-            .cell(static_cast<long long>(j + 1))
+            .cell(static_cast<long long>(j) + 1)
             .cell(run.reward[j])
             .cell(finite(run.baseline[j]))
             .cell(run.visual[j])

@@ -1,5 +1,6 @@
 # tests of the tag renderer (lib/synth/tag_renderer)
-pushlab_test(tag_renderer_test tag_renderer_test.cc)
+pushlab_test(tag_renderer_test tag_renderer_test.cc
+  SESSIONS "TagRenderer.AprilTagCornersMatchTruthWith*")
 target_link_libraries(tag_renderer_test PRIVATE TBB::tbb)
 
 # Not a test: frames per second of TagRenderer (scripts/bench-synth-render).
