@@ -135,7 +135,7 @@ CameraModel read_opencv_form(const std::string& path) {
 class RosCameraParser : public YamlReader {
  public:
   RosCameraParser(std::string file, YAML::Node root)
-      : YamlReader(std::move(file)), root_(std::move(root)) {}
+      : YamlReader(std::move(file)), root_(root) {}
 
   // {rows, cols, data} with data.size() == rows * cols.
   std::vector<double> matrix(const std::string& key, int* rows,
