@@ -2,6 +2,8 @@ add_executable(pushlab
   main.cc
   batch_command.cc
   batch_discovery.cc
+  batch_groups.cc
+  batch_plan.cc
   batch_index_html.cc
   batch_session.cc
   batch_summary.cc
@@ -25,6 +27,7 @@ add_executable(pushlab
   simulate_plots.cc
   synth_command.cc
   usage_error.cc
+  vector_option.cc
 )
 target_include_directories(pushlab PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 pushlab_target_options(pushlab GLUE)

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "pushlab/io/session_manifest.h"
 #include "usage_error.h"
 
 namespace pushlab {
@@ -34,12 +35,22 @@ Shard parse_shard(const std::string& text);  // throws UsageError
 std::vector<BatchSession> shard_sessions(const std::vector<BatchSession>& all,
                                          const Shard& shard);
 
-// The analyses an experiment type calls for after extract (README).
-struct SessionPlan {
-  bool reward_map = false;
-  bool fit = false;
+// One step of a session's plan: a pushlab subcommand and its arguments (no
+// executable, no -j) with the session's report directory written as
+// kReportDir and the session as kSessionDir, so that the plan is the same
+// wherever the archive and the report are.
+struct BatchStep {
+  std::string name;               // the subcommand, as the log shows it
+  std::vector<std::string> args;  // after "pushlab"
 };
-SessionPlan plan_for_experiment(const std::string& experiment);
+inline constexpr const char* kReportDir = "<report>";
+inline constexpr const char* kSessionDir = "<session>";
+
+// Extract, then every analysis the thesis made of the session's experiment
+// (README "From thesis figure to output"), with the session's own settings:
+// its expected axis and manipulation for rewards, its spring finger through
+// extract's tables.
+std::vector<BatchStep> plan_for_session(const SessionManifest& manifest);
 
 struct BatchOptions {
   std::string executable;  // the pushlab to run each step with
@@ -52,6 +63,7 @@ struct BatchOptions {
 struct SessionOutcome {
   std::string id, dir;
   std::string experiment, manipulation;  // empty when unreadable
+  std::string group;                     // session.yaml's group:, or empty
   bool ok = false;
   bool reused = false;  // unchanged since its last successful run
   std::string error;    // first error line, when failed
@@ -80,12 +92,31 @@ const std::vector<std::string>& summary_columns();
 std::map<std::string, nlohmann::json> summary_row(
     const std::filesystem::path& session_report);
 
+// Table 4.2: an enhanced and a virtual-frame session of one group, compared
+// by `pushlab fit --compare` into REPORT/<dir>/.
+struct GroupComparison {
+  std::string group, enhanced, virtual_frame;  // session ids
+  bool ok = false;
+  std::string error;                     // why not compared
+  std::string dir;                       // below REPORT
+  std::map<std::string, double> values;  // groups.csv's number cells
+};
+// Every group with an enhanced and a virtual-frame session that succeeded
+// (each pair of them), and the groups that lack one; REPORT/groups/ made
+// anew.
+std::vector<GroupComparison> compare_groups(
+    const std::filesystem::path& report,
+    const std::vector<SessionOutcome>& outcomes, const BatchOptions& options);
+const std::vector<std::string>& group_columns();
+std::string groups_csv(const std::vector<GroupComparison>& comparisons);
+
 // REPORT/summary.csv and REPORT/index.html over `outcomes` (sorted by id);
 // thumbnails of each session's figures are made in REPORT/<id>/thumbs/.
 std::string summary_csv(const std::vector<SessionOutcome>& outcomes);
 void make_thumbnails(const std::filesystem::path& session_report);
 std::string index_html(const std::filesystem::path& report,
                        const std::vector<SessionOutcome>& outcomes,
+                       const std::vector<GroupComparison>& comparisons,
                        const std::string& title);
 
 // REPORT/report.json: which sessions this report holds (merge reads it).

@@ -109,9 +109,13 @@ int run_batch(const BatchArgs& a) {
     timing[o.id] =
         o.reused ? nlohmann::json("unchanged") : nlohmann::json(o.wall_s);
   }
+  const std::vector<GroupComparison> comparisons =
+      compare_groups(report, outcomes, options);
   write_file_atomic(report / "summary.csv", summary_csv(outcomes));
-  write_file_atomic(report / "index.html",
-                    index_html(report, outcomes, "pushlab batch report"));
+  write_file_atomic(report / "groups.csv", groups_csv(comparisons));
+  write_file_atomic(
+      report / "index.html",
+      index_html(report, outcomes, comparisons, "pushlab batch report"));
   write_report_manifest(report, outcomes,
                         {{"shard", a.shard.empty() ? "1/1" : a.shard},
                          {"sessions_found", all.size()}});

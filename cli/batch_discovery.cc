@@ -127,16 +127,4 @@ std::vector<BatchSession> shard_sessions(const std::vector<BatchSession>& all,
   return mine;
 }
 
-SessionPlan plan_for_experiment(const std::string& experiment) {
-  SessionPlan plan;
-  // The thesis's analysis of each experiment (chapter 4): direction grids
-  // get reward maps, distance and direction sweeps get their laws.
-  plan.reward_map = experiment == "multi-direction" ||
-                    experiment == "density" || experiment == "other";
-  plan.fit = experiment == "multi-distance" || experiment == "density" ||
-             experiment == "hybrid-direction" ||
-             experiment == "hybrid-distance";
-  return plan;
-}
-
 }  // namespace pushlab

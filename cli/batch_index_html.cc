@@ -254,8 +254,50 @@ void make_thumbnails(const fs::path& session_report) {
   }
 }
 
+namespace {
+
+// Table 4.2 per group: max rotation, position error there and their ratio
+// for the enhanced and the virtual-frame manipulation.
+void groups_section(std::string& html,
+                    const std::vector<GroupComparison>& comparisons) {
+  if (comparisons.empty()) return;
+  html +=
+      "<h2>Enhanced vs virtual frame (Table 4.2)</h2>\n<table>\n<tr>"
+      "<th>group</th><th>manipulation</th><th>session</th>"
+      "<th>max rotation (deg)</th><th>position error (mm)</th>"
+      "<th>error per degree (mm/deg)</th></tr>\n";
+  for (const GroupComparison& c : comparisons) {
+    std::map<std::string, json> values(c.values.begin(), c.values.end());
+    if (!c.ok) {
+      html += fmt::format(
+          "<tr><td>{}</td><td colspan=\"5\">not compared: {}</td></tr>\n",
+          escape(c.group), escape(c.error));
+      continue;
+    }
+    for (const auto& [table, id] :
+         {std::pair<std::string, std::string>{"enhanced", c.enhanced},
+          {"virtual_frame", c.virtual_frame}}) {
+      html += fmt::format(
+          "<tr><td>{}</td><td>{}</td><td>{}</td><td class=\"num\">{}</td>"
+          "<td class=\"num\">{}</td><td class=\"num\">{}</td></tr>\n",
+          escape(c.group), table == "enhanced" ? "enhanced" : "virtual frame",
+          escape(id),
+          escape(with_interval(values, table + "_max_rotation_deg")),
+          escape(with_interval(values, table + "_position_error_mm")),
+          escape(with_interval(values, table + "_mm_per_deg")));
+    }
+  }
+  html +=
+      "</table>\n<p>Mean over each session's manipulations (sequences) with "
+      "its 95 % interval; every number is in <a "
+      "href=\"groups.csv\">groups.csv</a>.</p>\n";
+}
+
+}  // namespace
+
 std::string index_html(const fs::path& report,
                        const std::vector<SessionOutcome>& outcomes,
+                       const std::vector<GroupComparison>& comparisons,
                        const std::string& title) {
   long failed = 0;
   for (const SessionOutcome& o : outcomes) failed += !o.ok;
@@ -302,6 +344,7 @@ std::string index_html(const fs::path& report,
         escape(with_interval(r, "phase_deg")));
   }
   html += "</table>\n";
+  groups_section(html, comparisons);
   if (failed > 0) {
     html += "<h2>Failed sessions</h2>\n";
     for (const SessionOutcome* o : order) {

@@ -51,12 +51,14 @@ std::string step_error(const fs::path& log, const std::string& step,
 
 // The key of "unchanged": pushlab itself, the plan, and every input file's
 // path below the session, size and SHA-256.
-std::string fingerprint(const Session& s, const SessionPlan& plan,
+std::string fingerprint(const Session& s, const std::vector<BatchStep>& plan,
                         const BatchOptions& options) {
   nlohmann::json key;
   key["pushlab"] = {{"version", kVersion},
                     {"executable_sha256", options.executable_sha256}};
-  key["plan"] = {{"reward_map", plan.reward_map}, {"fit", plan.fit}};
+  nlohmann::json steps = nlohmann::json::array();
+  for (const BatchStep& step : plan) steps.push_back(step.args);
+  key["plan"] = steps;
   nlohmann::json inputs = nlohmann::json::array();
   for (const std::string& f : session_inputs(s)) {
     const FileDigest d = digest_file(f);
@@ -65,6 +67,27 @@ std::string fingerprint(const Session& s, const SessionPlan& plan,
   }
   key["inputs"] = inputs;
   return sha256_hex(key.dump());
+}
+
+// The step's command line for this session and report: the markers
+// replaced, the executable first and the step's share of -j last.
+std::vector<std::string> step_argv(const BatchStep& step,
+                                   const std::string& session_dir,
+                                   const fs::path& out,
+                                   const BatchOptions& options) {
+  std::vector<std::string> argv{options.executable};
+  const std::string report_marker = kReportDir;
+  for (const std::string& arg : step.args) {
+    if (arg == kSessionDir) {
+      argv.push_back(session_dir);
+    } else if (arg.rfind(report_marker, 0) == 0) {
+      argv.push_back(out.string() + arg.substr(report_marker.size()));
+    } else {
+      argv.push_back(arg);
+    }
+  }
+  argv.insert(argv.end(), {"-j", std::to_string(options.step_jobs)});
+  return argv;
 }
 
 }  // namespace
@@ -105,7 +128,7 @@ SessionOutcome run_batch_session(const BatchSession& session,
                                 session.dir, outcome.error));
     return finish();
   }
-  const SessionPlan plan = plan_for_experiment(outcome.experiment);
+  const std::vector<BatchStep> plan = plan_for_session(s.manifest);
   outcome.fingerprint = fingerprint(s, plan, options);
 
   if (!options.force && fs::exists(out / "batch.json")) {
@@ -124,38 +147,16 @@ SessionOutcome run_batch_session(const BatchSession& session,
 
   fs::remove_all(out);
   fs::create_directories(out);
-  const std::string jobs = std::to_string(options.step_jobs);
-  std::vector<std::pair<std::string, std::vector<std::string>>> steps;
-  steps.push_back({"extract",
-                   {options.executable, "extract", session.dir, "-o",
-                    (out / "extract").string(), "-j", jobs}});
-  const std::string pushes = (out / "extract" / "pushes.csv").string();
-  if (plan.reward_map) {
-    std::vector<std::string> argv{options.executable,
-                                  "reward-map",
-                                  pushes,
-                                  "-o",
-                                  (out / "reward-map").string(),
-                                  "-j",
-                                  jobs};
-    if (!outcome.manipulation.empty()) {
-      argv.insert(argv.end(), {"--manipulation", outcome.manipulation});
-    }
-    steps.push_back({"reward-map", argv});
-  }
-  if (plan.fit) {
-    steps.push_back({"fit",
-                     {options.executable, "fit", pushes, "-o",
-                      (out / "fit").string(), "-j", jobs}});
-  }
-  for (const auto& [name, argv] : steps) {
+  for (const BatchStep& step : plan) {
+    const std::vector<std::string> argv =
+        step_argv(step, session.dir, out, options);
     std::string text = "pushlab";
     for (size_t k = 1; k < argv.size(); ++k) text += " " + argv[k];
     outcome.steps.push_back(text);
     append_log(log, "$ " + text + "\n");
     const ChildResult r = run_child(argv, log.string());
     if (!r.ok()) {
-      outcome.error = step_error(log, "pushlab " + name, r);
+      outcome.error = step_error(log, "pushlab " + step.name, r);
       return finish();
     }
   }

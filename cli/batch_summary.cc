@@ -238,6 +238,7 @@ json outcome_json(const SessionOutcome& o) {
           {"dir", o.dir},
           {"experiment", o.experiment},
           {"manipulation", o.manipulation},
+          {"group", o.group},
           {"status", o.ok ? "ok" : "failed"},
           {"error", o.error},
           {"fingerprint", o.fingerprint},
@@ -251,6 +252,7 @@ SessionOutcome outcome_from_json(const json& j) {
   o.dir = j.at("dir").get<std::string>();
   o.experiment = j.at("experiment").get<std::string>();
   o.manipulation = j.at("manipulation").get<std::string>();
+  o.group = j.value("group", "");  // absent in reports before groups
   o.ok = j.at("status").get<std::string>() == "ok";
   o.error = j.at("error").get<std::string>();
   o.fingerprint = j.at("fingerprint").get<std::string>();

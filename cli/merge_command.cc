@@ -11,6 +11,7 @@
 
 #include "batch.h"
 #include "command.h"
+#include "pushlab/io/child_process.h"
 #include "pushlab/io/input_error.h"
 #include "pushlab/io/output_dir.h"
 #include "pushlab/io/provenance.h"
@@ -71,9 +72,15 @@ int run_merge(const MergeArgs& a) {
     failed += !entry.second.ok;
     outcomes.push_back(entry.second);
   }
+  // Table 4.2 pairs may come from different shards: compared here again.
+  BatchOptions options;
+  options.executable = own_executable();
+  const std::vector<GroupComparison> comparisons =
+      compare_groups(out, outcomes, options);
   write_file_atomic(out / "summary.csv", summary_csv(outcomes));
-  write_file_atomic(out / "index.html",
-                    index_html(out, outcomes, "pushlab batch report"));
+  write_file_atomic(out / "groups.csv", groups_csv(comparisons));
+  write_file_atomic(out / "index.html", index_html(out, outcomes, comparisons,
+                                                   "pushlab batch report"));
   write_report_manifest(out, outcomes, {{"merged_from", a.reports}});
   provenance.set_option("reports", a.reports);
   write_file_atomic(out / "provenance.json", provenance.dump());

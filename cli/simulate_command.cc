@@ -18,12 +18,13 @@
 #include "pushlab/learn/simulator_json.h"
 #include "simulate.h"
 #include "usage_error.h"
+#include "vector_option.h"
 
 namespace pushlab {
 namespace {
 
 struct TrainArgs {
-  std::string pushes, out, manipulation = "yaw";
+  std::string pushes, out, manipulation = "yaw", axis;
   int visual_kernels = 45, haptic_kernels = 50;
   double sigma = 1, holdout = 0.2;
   long long seed = 1;
@@ -48,6 +49,7 @@ int run_train(const TrainArgs& a) {
   o.seed = static_cast<uint64_t>(a.seed);
   o.holdout_fraction = a.holdout;
   o.manipulation = a.manipulation;
+  o.axis = parse_vec3(a.axis, "--axis");
   const SimulatorTraining t = train_simulator(table, o);
   const std::string session = table_session_name(table);
 
@@ -66,6 +68,7 @@ int run_train(const TrainArgs& a) {
 
   provenance.add_input(a.pushes);
   provenance.set_option("manipulation", a.manipulation);
+  provenance.set_option("axis", t.simulator.rewards.axis);
   provenance.set_option("visual_kernels", a.visual_kernels);
   provenance.set_option("haptic_kernels", a.haptic_kernels);
   provenance.set_option("sigma", a.sigma);
@@ -129,6 +132,10 @@ std::function<int()> setup_simulate_command(CLI::App& sub) {
                    "yaw or pitch: the expected axis V_r' of the visual "
                    "reward (docs/methods.md 2); the density experiment is yaw")
       ->check(CLI::IsMember({"yaw", "pitch"}));
+  train->add_option("--axis", t->axis,
+                    "Expected rotation axis V_r' = x,y,z of the visual "
+                    "reward (normalised); default: the manipulation's (a "
+                    "session's expected_axis belongs here)");
   train
       ->add_option("--visual-kernels", t->visual_kernels,
                    "Kernels of the visual network")

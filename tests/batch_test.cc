@@ -254,6 +254,80 @@ TEST(Batch, BrokenSessionIsReportedAndTheOthersCompleteCorrectly) {
   EXPECT_EQ(hd.at("pk1_slope"), "");  // one distance: no distance law
 }
 
+// A session whose expected axis is not the thesis's: batch must compute R_V
+// and the best cell about the session's axis, as reward-map --axis does by
+// hand, and extract's delta_deg about the same axis.
+TEST(Batch, SessionAxisReachesTheRewardMap) {
+  const fs::path dir = test::fresh_dir("batch-axis");
+  const fs::path session = dir / "archive" / "tilted";
+  fs::create_directories(session.parent_path());
+  fs::copy(test::generated_session(
+               "batch-mdir", "multi-direction --pushes 12 --fps 10 --seed 24"),
+           session, fs::copy_options::recursive);
+  std::string yaml = test::read_text(session / "session.yaml");
+  const std::regex axis_line("expected_axis: \\[[^\\]]*\\]");
+  ASSERT_TRUE(std::regex_search(yaml, axis_line)) << yaml;
+  yaml = std::regex_replace(yaml, axis_line, "expected_axis: [0, 0.6, -0.8]");
+  test::write_text(session / "session.yaml", yaml);
+
+  const test::RunResult r = test::run(batch_in(dir, "archive -o report -j 2"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const fs::path pushes = dir / "report/tilted/extract/pushes.csv";
+  const test::RunResult by_hand = test::run(
+      test::pushlab() + " reward-map " + test::q(pushes) +
+      " --manipulation yaw --axis 0,0.6,-0.8 -q -o " + test::q(dir / "hand"));
+  ASSERT_EQ(by_hand.exit_code, 0) << by_hand.output;
+  EXPECT_EQ(test::read_text(dir / "report/tilted/reward-map/reward_grid.csv"),
+            test::read_text(dir / "hand/reward_grid.csv"));
+  const nlohmann::json batch_best = nlohmann::json::parse(
+      test::read_text(dir / "report/tilted/reward-map/best.json"));
+  const nlohmann::json hand_best =
+      nlohmann::json::parse(test::read_text(dir / "hand/best.json"));
+  for (const char* kind : {"visual", "combined"}) {
+    SCOPED_TRACE(kind);
+    EXPECT_EQ(batch_best[kind]["grid"], hand_best[kind]["grid"]);
+  }
+
+  // Independently: R_V = V_r . V_r' per push, its cell means, their best.
+  const CsvTable t = read_csv(pushes.string());
+  const double axis[3] = {0, 0.6, -0.8};
+  std::map<std::pair<double, double>, std::pair<double, int>> cells;
+  double tilted_sum = 0, thesis_sum = 0;
+  int n = 0;
+  for (size_t row = 0; row < t.rows.size(); ++row) {
+    const auto x = t.optional_number(row, t.require_column("vr_x"));
+    const auto y = t.optional_number(row, t.require_column("vr_y"));
+    const auto z = t.optional_number(row, t.require_column("vr_z"));
+    if (!x || !y || !z) continue;
+    const double r_v = *x * axis[0] + *y * axis[1] + *z * axis[2];
+    const auto delta = t.optional_number(row, t.require_column("delta_deg"));
+    ASSERT_TRUE(delta);
+    EXPECT_NEAR(*delta, r_v * 180 / M_PI, 1e-6 + 1e-6 * std::fabs(*delta));
+    auto& cell = cells[{t.number(row, t.require_column("theta_deg")),
+                        t.number(row, t.require_column("alpha_deg"))}];
+    cell.first += r_v;
+    ++cell.second;
+    tilted_sum += r_v;
+    thesis_sum += -*z;
+    ++n;
+  }
+  ASSERT_GT(n, 0);
+  // The axis matters here: the thesis's axis would give other rewards.
+  EXPECT_GT(std::fabs(tilted_sum - thesis_sum) / n, 1e-3);
+  double best = -INFINITY;
+  std::pair<double, double> best_cell;
+  for (const auto& [cell, sum] : cells) {
+    if (sum.first / sum.second > best) {
+      best = sum.first / sum.second;
+      best_cell = cell;
+    }
+  }
+  const auto& grid = batch_best["visual"]["grid"];
+  EXPECT_EQ(grid["theta_deg"].get<double>(), best_cell.first);
+  EXPECT_EQ(grid["alpha_deg"].get<double>(), best_cell.second);
+  EXPECT_NEAR(grid["value"].get<double>(), best, 1e-9);
+}
+
 TEST(Batch, RerunRecomputesNothingUntilAnInputChangesOrForce) {
   const fs::path root = batch_root();
   const fs::path copy = test::fresh_dir("batch-rerun");

@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <random>
@@ -329,6 +330,31 @@ TEST(Simulator, FitsTheDensityExperiment) {
                          b = back.evaluate(-30, 15, 8);
   EXPECT_EQ(a.r_v, b.r_v);
   EXPECT_EQ(a.pk2, b.pk2);
+}
+
+// A given axis replaces the manipulation's V_r' (normalised), and the visual
+// network learns V_r . V_r' about it (Eq. 4.3), computed here from the table.
+TEST(Simulator, TrainsTheVisualRewardAboutAGivenAxis) {
+  const auto dir =
+      test::generated_session("learn-density", "density --table-only --seed 5");
+  const PushTable table = read_push_table((dir / "pushes.csv").string());
+  SimulatorTrainOptions options;
+  options.axis = Vec3{0, 3, -4};
+  const SimulatorTraining t = train_simulator(table, options);
+  EXPECT_EQ(t.simulator.rewards.axis, (Vec3{0, 0.6, -0.8}));
+  std::map<long, std::array<double, 3>> vr_by_line;
+  for (const PushRow& row : table.rows) {
+    if (row.vr) vr_by_line[row.line] = *row.vr;
+  }
+  const NetworkData& visual = t.data[kVisualNet];
+  ASSERT_EQ(visual.targets.size(), 729);
+  double thesis_gap = 0;
+  for (Eigen::Index i = 0; i < visual.targets.size(); ++i) {
+    const auto& vr = vr_by_line.at(visual.lines[i]);
+    EXPECT_NEAR(visual.targets[i], 0.6 * vr[1] - 0.8 * vr[2], 1e-12);
+    thesis_gap += std::fabs(visual.targets[i] + vr[2]);
+  }
+  EXPECT_GT(thesis_gap / 729, 1e-3);  // the axis changed the targets
 }
 
 // Reward of the mean-action path (no exploration noise) from x_0 = 0.

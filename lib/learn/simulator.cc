@@ -56,7 +56,10 @@ SimulatorTraining train_simulator(const PushTable& table,
                                   const SimulatorTrainOptions& options) {
   SimulatorTraining t;
   Simulator& sim = t.simulator;
-  sim.rewards = thesis_reward_settings(options.manipulation);
+  RewardOverrides given;
+  given.manipulation = options.manipulation;
+  given.axis = options.axis;
+  sim.rewards = resolve_reward_settings(given);
 
   // Algorithm 1 order: P_l, theta, alpha (stable: repeats keep file order).
   std::vector<const PushRow*> rows;

@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,8 @@ struct SimulatorTrainOptions {
   uint64_t seed = 1;
   double holdout_fraction = 0.2;  // of each network's pushes, for rbfn_mse.csv
   std::string manipulation = "yaw";
+  // V_r' of the visual reward (normalised); unset: the manipulation's.
+  std::optional<Vec3> axis;
 };
 
 // One network's training set (pushes with its target present), in the
