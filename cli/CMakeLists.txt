@@ -10,6 +10,7 @@ add_executable(pushlab
   extract_command.cc
   extract_plots.cc
   fit_command.cc
+  fit_equations.cc
   fit_outputs.cc
   fit_plots.cc
   info_command.cc

@@ -1,25 +1,28 @@
 // pushlab fit PUSHES.csv -o OUT: the laws of chapters 3 and 4 with their
 // uncertainty (docs/cli.md "pushlab fit", docs/methods.md sections 3 and 5):
 // the distance laws, the direction law (with --model beside the hybrid model's
-// prediction), the stiffness law, the haptic map Tr_H and the manipulation
-// comparison of Table 4.2 (with --compare, a second manipulation's table).
-// The fitting is pushlab/models/law_fits.h; this file is the command line,
-// the messages and the outputs.
+// prediction), the stiffness law, the force balance (with extract's
+// fingers.csv), the haptic map Tr_H and the manipulation comparison of Table
+// 4.2 (with --compare, a second manipulation's table). The fitting is
+// pushlab/models/law_fits.h; this file is the command line, the messages and
+// the outputs.
 //
 // A law the table cannot support (one distance, one push angle, no spring
-// columns) is skipped with a message under --law all and is an error (exit
+// columns, no fingers.csv) is skipped with a message under --law all and is an error (exit
 // 2) when asked for by name: never a number that only looks fine.
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
+#include <filesystem>
 #include <memory>
 #include <optional>
 
 #include "command.h"
 #include "fit.h"
 #include "pushlab/io/csv_reader.h"
+#include "pushlab/io/finger_table_reader.h"
 #include "pushlab/io/input_error.h"
 #include "pushlab/io/output_dir.h"
 #include "pushlab/io/provenance.h"
@@ -42,6 +45,7 @@ struct FitArgs {
   std::optional<double> theta, distance;  // the direction law's group
   std::string model;    // --model: hybrid-model YAML for the direction law
   std::string compare;  // --compare: a second manipulation's pushes.csv
+  std::string fingers;  // --fingers: fingers.csv, else the one beside pushes
   CommonOptions common;
 };
 
@@ -49,6 +53,22 @@ FitLoss parse_loss(const std::string& name) {
   if (name == "huber") return FitLoss::kHuber;
   if (name == "cauchy") return FitLoss::kCauchy;
   return FitLoss::kL2;
+}
+
+// The bootstrap's percentile intervals, in the equation's form.
+void print_bootstrap(const FitResult& result) {
+  const BootstrapResult& b = *result.bootstrap;
+  std::vector<std::string> values;
+  for (size_t k = 0; k < b.params.size(); ++k) {
+    const ColumnSymbol s = param_symbol(result, k);
+    values.push_back(
+        fmt::format("{} (se {})",
+                    value_text(s.symbol, result.fit.params[k].value,
+                               b.params[k].ci_low, b.params[k].ci_high, s.unit),
+                    signed_number(b.params[k].se)));
+  }
+  fmt::print("  bootstrap ({} resamples, {} failed): {}\n", b.resamples,
+             b.failed, fmt::join(values, ", "));
 }
 
 void print_fit(const FitResult& result) {
@@ -59,35 +79,26 @@ void print_fit(const FitResult& result) {
     return;
   }
   fmt::print(
-      "{} {}: {} (n = {}, R² = {:.4g}, resid sd = {:.4g}, {} left "
+      "{} {}: {} (n = {}, R² = {:.4g}, resid sd = {:.4g} {}, {} left "
       "out, loss {})\n",
       result.law, result.y, equation_text(result), result.fit.n, result.fit.r2,
-      result.fit.resid_sd, result.left_out, result.loss);
+      result.fit.resid_sd, column_symbol(result.y).unit, result.left_out,
+      result.loss);
   if (result.theta_deg)
-    fmt::print("  at theta = {:g} deg, P_l = {:g} mm\n", *result.theta_deg,
-               *result.distance_mm);
-  for (const DerivedQuantity& d : result.derived) {
-    fmt::print("  {} = {:.4g} {} [{}, {}]\n", d.name, d.value, d.unit,
-               d.ci_low ? fmt::format("{:.4g}", *d.ci_low) : "-inf",
-               d.ci_high ? fmt::format("{:.4g}", *d.ci_high) : "inf");
-  }
-  if (result.bootstrap) {
-    const BootstrapResult& b = *result.bootstrap;
-    for (size_t k = 0; k < b.params.size(); ++k) {
-      fmt::print(
-          "  bootstrap {}: se {:.4g}, [{:.4g}, {:.4g}] ({} resamples, "
-          "{} failed)\n",
-          result.fit.params[k].name, b.params[k].se, b.params[k].ci_low,
-          b.params[k].ci_high, b.resamples, b.failed);
-    }
-  }
+    fmt::print("  at θ = {} deg, P_l = {} mm\n",
+               signed_number(*result.theta_deg),
+               signed_number(*result.distance_mm));
+  for (const DerivedQuantity& d : result.derived)
+    fmt::print("  {}\n", derived_text(d));
+  if (result.bootstrap) print_bootstrap(result);
   if (result.model) {
     fmt::print(
-        "  hybrid model (3.49, {}): delta = {:.4g} cos(alpha - {:g}) at P_l = "
-        "{:g} mm, |C1 C2| = {:.4g} mm\n",
-        result.model->file, result.model->amplitude_deg,
-        result.model->phase_deg, result.model->distance_mm,
-        result.model->contact_distance_mm);
+        "  hybrid model (Eq. 3.49, {}): δ = A·cos(α − φ), A = {} deg, φ = {} "
+        "deg at P_l = {} mm, |C1 C2| = {} mm\n",
+        result.model->file, signed_number(result.model->amplitude_deg),
+        signed_number(result.model->phase_deg),
+        signed_number(result.model->distance_mm),
+        signed_number(result.model->contact_distance_mm));
   }
   for (const std::string& n : result.notes) fmt::print("  {}\n", n);
 }
@@ -100,14 +111,37 @@ void note_unfitted_groups(FitResult& fit) {
     notes.push_back(
         "not fitted (no more pushes; choose with --theta, "
         "--distance): " +
-        fmt::format("theta = {:g}, P_l = {:g} mm", theta, distance));
+        fmt::format("θ = {:g} deg, P_l = {:g} mm", theta, distance));
   fit.notes.insert(fit.notes.begin(), notes.begin(), notes.end());
+}
+
+// The fingers.csv of the force balance: --fingers (which must exist), else
+// extract's beside PUSHES.csv when there is one.
+std::string fingers_path(const FitArgs& args) {
+  if (!args.fingers.empty()) return args.fingers;
+  const std::filesystem::path beside =
+      std::filesystem::path(args.pushes).parent_path() / "fingers.csv";
+  return std::filesystem::exists(beside) ? beside.string() : "";
+}
+
+// The force balance over `fingers` (none: the law is unsupported).
+FitResult force_balance(const FitArgs& args, const CsvTable& csv,
+                        const std::optional<FingerPeakTable>& fingers) {
+  if (!fingers) {
+    throw LawUnsupported(fmt::format(
+        "no fingers.csv beside the table ({} does not exist; pushlab extract "
+        "writes it, or give one with --fingers FILE)",
+        (std::filesystem::path(args.pushes).parent_path() / "fingers.csv")
+            .string()));
+  }
+  return force_balance_law(csv, *fingers);
 }
 
 // The laws --law asks for, fitted to PUSHES.csv; under --law all a law the
 // table cannot support goes to `skipped`, asked for by name it is an error.
 std::vector<FitResult> fit_laws(const FitArgs& args, const CsvTable& csv,
                                 const PushTable& table, FitLoss loss,
+                                const std::optional<FingerPeakTable>& fingers,
                                 std::vector<std::string>& skipped) {
   const bool all = args.law == "all";
   std::vector<FitResult> fits;
@@ -122,8 +156,7 @@ std::vector<FitResult> fit_laws(const FitArgs& args, const CsvTable& csv,
     }
   };
   attempt("distance", [&] {
-    for (FitResult& f :
-         distance_laws(table, args.by_means, push_sequences(csv), skipped))
+    for (FitResult& f : distance_laws(csv, table, args.by_means, skipped))
       fits.push_back(std::move(f));
   });
   attempt("direction", [&] {
@@ -133,6 +166,8 @@ std::vector<FitResult> fit_laws(const FitArgs& args, const CsvTable& csv,
     fits.push_back(std::move(f));
   });
   attempt("stiffness", [&] { fits.push_back(stiffness_law(csv)); });
+  attempt("force_balance",
+          [&] { fits.push_back(force_balance(args, csv, fingers)); });
   attempt("haptic_map", [&] { fits.push_back(haptic_map(table)); });
   // Under --law all only with a second table: a lone table's maxima are
   // asked for by name.
@@ -173,8 +208,10 @@ void add_models(const std::string& file, const PushSupportInput& model,
                  file);
 }
 
-void record_options(const FitArgs& args, Provenance& provenance) {
+void record_options(const FitArgs& args, const std::string& fingers,
+                    Provenance& provenance) {
   provenance.add_input(args.pushes);
+  if (!fingers.empty()) provenance.add_input(fingers);
   if (!args.compare.empty()) provenance.add_input(args.compare);
   if (!args.model.empty()) provenance.add_input(args.model);
   provenance.set_option("law", args.law);
@@ -187,6 +224,8 @@ void record_options(const FitArgs& args, Provenance& provenance) {
   provenance.set_option("distance", args.distance
                                         ? nlohmann::json(*args.distance)
                                         : nlohmann::json(nullptr));
+  provenance.set_option("fingers", fingers.empty() ? nlohmann::json(nullptr)
+                                                   : nlohmann::json(fingers));
   provenance.set_option("bootstrap_seed", kBootstrapSeed);
 }
 
@@ -210,6 +249,17 @@ std::string write_outputs(const std::string& dir,
   }
   if (!compared.empty())
     plot_comparison(out.path("comparison_trans_mm.png").string(), compared);
+  const FitResult* delta = nullptr;
+  const FitResult* rot_err = nullptr;
+  for (const FitResult& f : fits) {
+    if (f.law != "distance") continue;
+    if (f.y == "delta_deg") delta = &f;
+    if (f.y == "rot_err_deg") rot_err = &f;
+  }
+  if (delta && rot_err) {
+    plot_attitude(out.path("distance_attitude.png").string(), *delta, *rot_err,
+                  context);
+  }
   out.write_text("provenance.json", provenance.dump());
   out.commit();
   return out.dir().string();
@@ -229,9 +279,16 @@ int run_fit(const FitArgs& args) {
     throw UsageError("--compare goes with --law comparison or all");
   if (!args.model.empty() && !all && args.law != "direction")
     throw UsageError("--model goes with --law direction or all");
+  if (!args.fingers.empty() && !all && args.law != "force_balance")
+    throw UsageError("--fingers goes with --law force_balance or all");
+  const std::string fingers_file =
+      all || args.law == "force_balance" ? fingers_path(args) : "";
+  std::optional<FingerPeakTable> fingers;
+  if (!fingers_file.empty()) fingers = read_finger_peaks(fingers_file);
 
   std::vector<std::string> skipped;
-  std::vector<FitResult> fits = fit_laws(args, csv, table, loss, skipped);
+  std::vector<FitResult> fits =
+      fit_laws(args, csv, table, loss, fingers, skipped);
   if (!args.compare.empty()) fit_compared(args.compare, fits);
   if (model) add_models(args.model, *model, fits);
   for (FitResult& f : fits) add_bootstrap(f, args.bootstrap, loss, args.offset);
@@ -240,7 +297,7 @@ int run_fit(const FitArgs& args) {
                                            fmt::join(skipped, "; ")));
   }
 
-  record_options(args, provenance);
+  record_options(args, fingers_file, provenance);
   const FitContext context{table_session_name(table), args.pushes};
   const std::string dir =
       write_outputs(args.out, fits, skipped, context, provenance);
@@ -261,11 +318,12 @@ std::function<int()> setup_fit_command(CLI::App& sub) {
       ->required();
   sub.add_option("-o,--out", args->out, "Output directory")->required();
   sub.add_option("--law", args->law,
-                 "distance, direction, stiffness, haptic_map, comparison or "
-                 "all (default: every law the table supports; comparison "
-                 "only with --compare)")
-      ->check(CLI::IsMember({"distance", "direction", "stiffness", "haptic_map",
-                             "comparison", "all"}));
+                 "distance, direction, stiffness, force_balance, haptic_map, "
+                 "comparison or all (default: every law the table supports; "
+                 "comparison only with --compare)")
+      ->check(
+          CLI::IsMember({"distance", "direction", "stiffness", "force_balance",
+                         "haptic_map", "comparison", "all"}));
   sub.add_option("--loss", args->loss,
                  "Loss of the direction fit: l2, huber or cauchy (robust "
                  "against slips); the linear laws are least squares")
@@ -293,6 +351,10 @@ std::function<int()> setup_fit_command(CLI::App& sub) {
                  "beside enhanced): law comparison (Table 4.2) for both: "
                  "max rotation, position error there, mm per degree, mean "
                  "over each table's sequences");
+  sub.add_option("--fingers", args->fingers,
+                 "fingers.csv (pushlab extract's) for the force balance: the "
+                 "thumb's peak PDC against index + ring (default: the "
+                 "fingers.csv beside PUSHES.csv, when there is one)");
   add_common_options(sub, args->common);
   return [args] { return run_fit(*args); };
 }

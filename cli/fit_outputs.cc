@@ -19,35 +19,6 @@ nlohmann::json number(const std::optional<double>& value) {
   return value ? number(*value) : nlohmann::json(nullptr);
 }
 
-// Three significant digits in equations: as the thesis writes its laws.
-std::string sig(double value) {
-  if (std::isnan(value)) return "missing";  // e.g. no trans_mm at a maximum
-  return fmt::format("{:.3g}", value + 0.0);
-}
-
-std::string with_interval(const FitParameter& param) {
-  // No interval to give (a single manipulation's maximum).
-  if (std::isnan(param.ci_low) || std::isnan(param.ci_high))
-    return sig(param.value);
-  return fmt::format("{} [{}, {}]", sig(param.value), sig(param.ci_low),
-                     sig(param.ci_high));
-}
-
-// "+ 1.2 [0.9, 1.5]" or "− 10.2 [8.97, 11.5]": the term after the first,
-// its sign pulled out (the interval of the magnitude).
-std::string signed_term(const FitParameter& param) {
-  if (param.value >= 0) return fmt::format("+ {}", with_interval(param));
-  return fmt::format("− {} [{}, {}]", sig(-param.value), sig(-param.ci_high),
-                     sig(-param.ci_low));
-}
-
-// "− 12.6 [12, 13.4]" for phi >= 0, "+ 85.3 [...]" for a negative one.
-std::string minus_term(const FitParameter& param) {
-  if (param.value >= 0) return fmt::format("− {}", with_interval(param));
-  return fmt::format("+ {} [{}, {}]", sig(-param.value), sig(-param.ci_high),
-                     sig(-param.ci_low));
-}
-
 }  // namespace
 
 std::string fits_csv(const std::vector<FitResult>& fits) {
@@ -145,10 +116,10 @@ nlohmann::json fit_json(const FitResult& f) {
   nlohmann::json params = nlohmann::json::object();
   std::vector<std::string> order;
   for (const FitParameter& p : f.fit.params) {
-    params[p.name] = {{"value", p.value},
-                      {"se", p.se},
-                      {"ci_low", p.ci_low},
-                      {"ci_high", p.ci_high}};
+    const ColumnSymbol symbol = param_symbol(f, order.size());
+    params[p.name] = {{"value", p.value},        {"se", p.se},
+                      {"ci_low", p.ci_low},      {"ci_high", p.ci_high},
+                      {"symbol", symbol.symbol}, {"unit", symbol.unit}};
     order.push_back(p.name);
   }
   e["params"] = params;
@@ -163,12 +134,11 @@ nlohmann::json fit_json(const FitResult& f) {
   e["covariance"] = cov;
   nlohmann::json derived = nlohmann::json::object();
   for (const DerivedQuantity& d : f.derived) {
-    derived[d.name] = {{"value", d.value},
-                       {"se", d.se},
-                       {"ci_low", number(d.ci_low)},
-                       {"ci_high", number(d.ci_high)},
-                       {"unit", d.unit},
-                       {"equation", d.equation}};
+    derived[d.name] = {
+        {"value", d.value},           {"se", d.se},
+        {"ci_low", number(d.ci_low)}, {"ci_high", number(d.ci_high)},
+        {"symbol", d.symbol},         {"unit", d.unit},
+        {"equation", d.equation}};
   }
   if (!f.derived.empty()) e["derived"] = derived;
   if (f.bootstrap) e["bootstrap"] = bootstrap_json(f);
@@ -192,34 +162,6 @@ std::string fits_json(const std::vector<FitResult>& fits,
   j["fits"] = list;
   j["skipped"] = skipped;
   return j.dump(2) + "\n";
-}
-
-std::string equation_text(const FitResult& result) {
-  const auto& p = result.fit.params;
-  if (result.law == "direction") {
-    std::string s =
-        fmt::format("{} = {} cos({} {})", result.y, with_interval(p[0]),
-                    result.x, minus_term(p[1]));
-    if (p.size() > 2) s += fmt::format(" {}", signed_term(p[2]));
-    return s;
-  }
-  if (result.law == "comparison") {
-    return fmt::format(
-        "{}: max rotation {} deg, position error {} mm, {} "
-        "mm/deg",
-        result.y, with_interval(p[0]), with_interval(p[1]),
-        with_interval(p[2]));
-  }
-  if (result.law == "haptic_map") {
-    std::string s = fmt::format("{} =", result.y);
-    for (size_t k = 0; k < p.size(); ++k) {
-      s += fmt::format(" {}{}", k ? signed_term(p[k]) : with_interval(p[k]),
-                       p[k].name == "intercept" ? "" : " " + p[k].name);
-    }
-    return s;
-  }
-  return fmt::format("{} = {} {} {}", result.y, with_interval(p[0]), result.x,
-                     signed_term(p[1]));
 }
 
 }  // namespace pushlab

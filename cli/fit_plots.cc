@@ -24,18 +24,6 @@ const Color kFit{214, 39, 40};
 const Color kBand{214, 39, 40, 0.18};
 const Color kModel{44, 160, 44};
 
-// Axis labels with units, in the thesis's symbols.
-std::string axis_label(const std::string& column) {
-  if (column == "distance_mm") return "push distance P_l [mm]";
-  if (column == "alpha_deg") return "push angle α [deg]";
-  if (column == "spring_disp_mm") return "spring finger displacement [mm]";
-  if (column == "pk1") return "pk1 [PDC counts/s]";
-  if (column == "delta_deg") return "rotation δ about V_r' [deg]";
-  if (column == "trans_mm") return "translation [mm]";
-  if (column == "spring_pdc") return "spring finger PDC [counts]";
-  return column;
-}
-
 // tab10 without blue (the means) and red (the fit): orange, green, purple...
 Color sequence_color(size_t rank) {
   const int index = static_cast<int>(rank);  // 1-based
@@ -46,6 +34,7 @@ std::string law_name(const FitResult& result) {
   if (result.law == "distance") return "distance law";
   if (result.law == "direction") return "direction law";
   if (result.law == "stiffness") return "stiffness law";
+  if (result.law == "force_balance") return "force balance";
   return "haptic map Tr_H";
 }
 
@@ -161,22 +150,30 @@ void add_model_series(const FitResult& result, Panel& top) {
 // (text-only entries): the whole equation is too wide for one.
 void add_map_series(const FitResult& result, const FitCurve& curve,
                     Panel& top) {
-  top.series.push_back(line_series(curve.x, curve.mean,
-                                   "observed = fitted, δ = Tr_H · [pk1, pk2, "
-                                   "pk4, 1]ᵀ with (95 % intervals):",
-                                   kFit, 2, 1));
+  top.series.push_back(line_series(
+      curve.x, curve.mean,
+      "observed = fitted, " + law_form(result) + " (95 % intervals):", kFit, 2,
+      1));
   const auto& p = result.fit.params;
   for (size_t k = 0; k < p.size(); k += 2) {
     std::string text;
     for (size_t m = k; m < std::min(k + 2, p.size()); ++m) {
-      text += fmt::format("{}{} {:.3g} [{:.3g}, {:.3g}]", m > k ? ",   " : "",
-                          p[m].name, p[m].value + 0.0, p[m].ci_low + 0.0,
-                          p[m].ci_high + 0.0);
+      text += (m > k ? ",   " : "") + param_text(result, m);
     }
     Series entry = line_series({}, {}, text, kFit, 1, 1);
     entry.line = false;
     top.series.push_back(entry);
   }
+}
+
+// The force balance's reference: the thumb's force equal to the sum of
+// the index and ring fingers' (Fig. 4.31).
+void add_identity_series(const FitCurve& curve, Panel& top) {
+  const std::vector<double> ends{curve.x.front(), curve.x.back()};
+  top.series.push_back(line_series(
+      ends, ends,
+      "identity PDC_th = PDC_ff + PDC_rf (thesis: thumb ≈ index + ring)",
+      {0, 0, 0, 0.75}, 1.5, 3));
 }
 
 // The top panel: pushes, band, data, fit, model or map legend, in the
@@ -193,7 +190,8 @@ Panel fit_panel(const FitResult& result, const std::vector<double>& xs,
   const FitCurve curve = fit_curve(result, lo, hi);
   if (!map) add_band(curve, top);
   const std::string data_label =
-      result.by_means ? fmt::format("mean per {} ({} points)", result.x, fit.n)
+      result.by_means ? fmt::format("mean per {} ({} points)",
+                                    column_symbol(result.x).symbol, fit.n)
                       : fmt::format("pushes used (n = {}, {} left out)", fit.n,
                                     result.left_out);
   top.series.push_back(dot_series(xs, fit.y, data_label, kData, 4));
@@ -202,6 +200,7 @@ Panel fit_panel(const FitResult& result, const std::vector<double>& xs,
         curve.x, curve.mean, "fit: " + equation_text(result), kFit, 2, 1));
   }
   if (result.model) add_model_series(result, top);
+  if (result.law == "force_balance") add_identity_series(curve, top);
   if (map) add_map_series(result, curve, top);
   top.x_label = map ? "fitted δ [deg]" : axis_label(result.x);
   top.y_label = axis_label(result.y);
@@ -216,14 +215,10 @@ Panel residual_panel(const FitResult& result, const std::vector<double>& xs,
   bottom.series.push_back(dot_series(xs, fit.residuals, "", kData, 4));
   bottom.lines.push_back({0.0, false, {0, 0, 0, 0.6}, 2, ""});
   bottom.x_label = x_label;
-  bottom.y_label = "residual [" +
-                   std::string(result.y == "pk1"          ? "counts/s"
-                               : result.y == "trans_mm"   ? "mm"
-                               : result.y == "spring_pdc" ? "counts"
-                                                          : "deg") +
-                   "]";
-  bottom.title =
-      fmt::format("residuals (sd {:.3g}, R² = {:.4g})", fit.resid_sd, fit.r2);
+  bottom.y_label = fmt::format("residual [{}]", column_symbol(result.y).unit);
+  bottom.title = fmt::format("residuals (sd {} {}, R² = {:.4g})",
+                             signed_number(fit.resid_sd),
+                             column_symbol(result.y).unit, fit.r2);
   return bottom;
 }
 
@@ -254,11 +249,7 @@ std::string fit_subtitle(const FitResult& result) {
                           : "",
       map ? "" : "band and ", result.fit.dof);
   for (const DerivedQuantity& d : result.derived) {
-    sub += fmt::format("{}{} = {:.3g} {} [{}, {}]",
-                       &d == &result.derived.front() ? "\n" : "; ", d.name,
-                       d.value, d.unit,
-                       d.ci_low ? fmt::format("{:.3g}", *d.ci_low) : "−∞",
-                       d.ci_high ? fmt::format("{:.3g}", *d.ci_high) : "∞");
+    sub += (&d == &result.derived.front() ? "\n" : "; ") + derived_text(d);
   }
   return sub;
 }
@@ -280,14 +271,84 @@ void plot_fit(const std::string& png_path, const FitResult& result,
   Figure fig(png_path, 1150, 1000, 2, 1);
   std::string where;
   if (result.theta_deg)
-    where = fmt::format(", θ = {:g}°, P_l = {:g} mm", *result.theta_deg,
-                        *result.distance_mm);
+    where = fmt::format(", θ = {} deg, P_l = {} mm",
+                        signed_number(*result.theta_deg),
+                        signed_number(*result.distance_mm));
   fig.set_title(
       fmt::format("{} — {}: {} against {}{}", context.session, law_name(result),
-                  result.y, map ? "pk1, pk2, pk4" : result.x, where),
+                  column_symbol(result.y).symbol,
+                  map ? "pk1, pk2, pk4" : column_symbol(result.x).symbol,
+                  where),
       fit_subtitle(result));
   fig.draw(0, top);
   fig.draw(1, bottom);
+  fig.finish();
+}
+
+namespace {
+
+const Color kRotError{110, 110, 110};
+
+// One quantity of the attitude figure: its pushes, its mean per P_l joined
+// as the thesis draws it, and its fitted line with the 95 % band.
+void add_attitude_series(const FitResult& result, const Color& color, double lo,
+                         double hi, Panel& panel) {
+  const std::string symbol = column_symbol(result.y).symbol;
+  const std::vector<double>& px =
+      result.by_means ? result.push_x : result.fit.x;
+  const std::vector<double>& py =
+      result.by_means ? result.push_y : result.fit.y;
+  const GroupMeans means = means_by_x(px, py);
+  const FitCurve curve = fit_curve(result, lo, hi);
+  Polygon band;
+  band.x = curve.x;
+  band.y = curve.band_lo;
+  band.x.insert(band.x.end(), curve.x.rbegin(), curve.x.rend());
+  band.y.insert(band.y.end(), curve.band_hi.rbegin(), curve.band_hi.rend());
+  band.fill = with_alpha(color, 0.15);
+  panel.polygons.push_back(band);
+  panel.series.push_back(
+      dot_series(px, py, fmt::format("{} per push ({})", symbol, px.size()),
+                 with_alpha(color, 0.45), 2.5));
+  Series mean = dot_series(means.x, means.mean,
+                           fmt::format("{} mean per P_l", symbol), color, 4.5);
+  mean.line = true;
+  mean.width = 2;
+  panel.series.push_back(mean);
+  panel.series.push_back(
+      line_series(curve.x, curve.mean,
+                  "fit (95 % band): " + equation_text(result), color, 1.2, 2));
+}
+
+}  // namespace
+
+void plot_attitude(const std::string& png_path, const FitResult& delta,
+                   const FitResult& rot_err, const FitContext& context) {
+  std::vector<double> xs = delta.fit.x;
+  xs.insert(xs.end(), rot_err.fit.x.begin(), rot_err.fit.x.end());
+  std::vector<double> pushes = delta.push_x;
+  pushes.insert(pushes.end(), rot_err.push_x.begin(), rot_err.push_x.end());
+  const auto [lo, hi] = x_range(xs, pushes);
+  Panel panel;
+  panel.legend = LegendPlace::kTopLeft;
+  add_attitude_series(delta, kFit, lo, hi, panel);
+  add_attitude_series(rot_err, kRotError, lo, hi, panel);
+  panel.lines.push_back({0.0, false, {0, 0, 0, 0.5}, 1, ""});
+  panel.x_label = axis_label("distance_mm");
+  panel.y_label = "rotation δ about V_r', rotational error ε [deg]";
+  panel.x_range = std::make_pair(lo, hi);
+  const auto [ylo, yhi] = y_range(panel, lo, hi);
+  panel.y_range = std::make_pair(std::min(ylo, 0.0), yhi);
+  Figure fig(png_path, 1150, 800);
+  fig.set_title(
+      fmt::format("{} — change in the object's attitude (Fig. 4.33): δ and ε "
+                  "against P_l",
+                  context.session),
+      fmt::format(
+          "ε = sqrt(max(0, |V_r|² − δ²)): the rotation off the "
+          "expected axis V_r'; fits {}, bands 95 %",
+          delta.by_means ? "over the per-distance means" : "over all pushes"));
+  fig.draw(0, panel);
   fig.finish();
 }
 
@@ -296,7 +357,7 @@ void plot_comparison(const std::string& png_path,
   Panel panel;
   panel.legend = LegendPlace::kTopLeft;
   panel.x_label = "rotation |δ| about V_r' [deg]";
-  panel.y_label = "position error (translation) [mm]";
+  panel.y_label = "position error |Δp| [mm]";
   double x_hi = 0, y_hi = 0;
   std::string sub;
   for (size_t k = 0; k < fits.size(); ++k) {
@@ -337,14 +398,9 @@ void plot_comparison(const std::string& png_path,
     const FitParameter& per = f.fit.params[2];
     if (std::isfinite(per.value)) {
       const double end = f.fit.params[0].value * 1.08;
-      panel.series.push_back(
-          line_series({0.0, end}, {0.0, per.value * end},
-                      fmt::format("{}: {:.3g} mm/° (mean{})", f.y, per.value,
-                                  std::isnan(per.ci_low)
-                                      ? ""
-                                      : fmt::format(", 95 % [{:.3g}, {:.3g}]",
-                                                    per.ci_low, per.ci_high)),
-                      color, 1.5, 2));
+      panel.series.push_back(line_series(
+          {0.0, end}, {0.0, per.value * end},
+          fmt::format("{}: mean {}", f.y, param_text(f, 2)), color, 1.5, 2));
     }
     sub += fmt::format("{}{}", k ? "\n" : "", equation_text(f));
   }

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
 
 #include "pushlab/io/csv_reader.h"
 #include "test_support.h"
@@ -48,6 +50,44 @@ std::map<std::string, std::map<std::string, std::string>> fits(
 }
 
 double num(const std::string& s) { return std::stod(s); }
+
+// A double as a CSV cell that reads back exactly.
+std::string exact(double x) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
+// Ordinary least squares y = a x + b by closed form, with the 95 % t
+// intervals for the given t quantile (n - 2 dof).
+struct Ols {
+  double slope, intercept, se_slope, se_intercept;
+};
+Ols ols(const std::vector<double>& x, const std::vector<double>& y) {
+  const double n = x.size();
+  double mx = 0, my = 0;
+  for (size_t i = 0; i < x.size(); ++i) mx += x[i] / n, my += y[i] / n;
+  double sxy = 0, sxx = 0;
+  for (size_t i = 0; i < x.size(); ++i)
+    sxy += (x[i] - mx) * (y[i] - my), sxx += (x[i] - mx) * (x[i] - mx);
+  const double a = sxy / sxx, b = my - a * mx;
+  double ssr = 0;
+  for (size_t i = 0; i < x.size(); ++i)
+    ssr += (y[i] - a * x[i] - b) * (y[i] - a * x[i] - b);
+  const double s2 = ssr / (n - 2);
+  return {a, b, std::sqrt(s2 / sxx), std::sqrt(s2 * (1 / n + mx * mx / sxx))};
+}
+
+// fits.csv's row against the closed form: value, se and the t interval.
+void expect_param(std::map<std::string, std::string>& row, double value,
+                  double se, double t_quantile, const char* what) {
+  EXPECT_NEAR(num(row["value"]), value, 1e-7 * (1 + std::fabs(value))) << what;
+  EXPECT_NEAR(num(row["se"]), se, 1e-6 * se) << what;
+  EXPECT_NEAR(num(row["ci_low"]), value - t_quantile * se, 1e-6 * (1 + se))
+      << what;
+  EXPECT_NEAR(num(row["ci_high"]), value + t_quantile * se, 1e-6 * (1 + se))
+      << what;
+}
 
 TEST(FitCommand, MultiDistanceTableRecoversTheDistanceLaws) {
   const fs::path table = synth_table("fit-md", "multi-distance --seed 3");
@@ -246,7 +286,8 @@ TEST(FitCommand, ModelFilePutsTheHybridPredictionBesideTheDirectionLaw) {
                   (*direction)["params"]["amplitude"]["value"].get<double>(),
               1e-9);
   EXPECT_TRUE(fs::exists(out / "direction_delta_deg.png"));
-  EXPECT_NE(r.output.find("hybrid model (3.49"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("hybrid model (Eq. 3.49"), std::string::npos)
+      << r.output;
   // A bad model file is exit 2 naming it, and nothing is written.
   test::write_text(dir / "bad.yaml", "contacts: {}\n");
   const auto bad =
@@ -482,6 +523,229 @@ TEST(FitCommand, MissingCellsAreLeftOutAndCountedNeverZero) {
               1e-6 * sxy / sxx);
   const auto j = nlohmann::json::parse(test::read_text(dir / "out/fits.json"));
   EXPECT_EQ(j["fits"][0]["left_out"], 1);
+}
+
+// fingers.csv rows (formats: docs/cli.md) for one push: th, ff, mf, rf with
+// their pdc_peak ("" for an empty cell).
+std::string finger_rows(const std::string& session, int push,
+                        const std::string& th, const std::string& ff,
+                        const std::string& rf) {
+  std::string rows;
+  const std::pair<const char*, std::string> fingers[] = {
+      {"th", th}, {"ff", ff}, {"mf", "0.5"}, {"rf", rf}};
+  for (const auto& [finger, peak] : fingers) {
+    const std::string role = std::string(finger) == "ff"   ? "push"
+                             : std::string(finger) == "rf" ? "spring"
+                                                           : "other";
+    rows += session + "," + std::to_string(push) + "," + finger + "," + role +
+            ",0,1,2,0.5," + peak + ",3.1\n";
+  }
+  return rows;
+}
+
+// Runs fit and expects its exit code and a piece of its output.
+void expect_fit(const fs::path& table, const fs::path& out,
+                const std::string& args, int code, const std::string& text) {
+  const auto r = fit(table, out, args);
+  EXPECT_EQ(r.exit_code, code) << args << "\n" << r.output;
+  EXPECT_NE(r.output.find(text), std::string::npos) << text << "\n" << r.output;
+}
+
+const char kFingersHeader[] =
+    "session,push_id,finger,role,pdc_0,pdc_1,pdc_2,pdc_3,pdc_peak,t_peak\n";
+
+// Thumb = 1.0 (index + ring) + 5 plus known residuals, by closed form: the
+// pushes are matched by (session, push_id), a push with an empty rf or
+// without fingers rows is left out and counted, never taken as 0.
+TEST(FitCommand, ForceBalanceMatchesTheClosedFormOverMatchedPushes) {
+  const fs::path dir = test::fresh_dir("fit-force-balance");
+  const std::vector<double> ff{10, 15, 22, 30, 41, 50}, rf{3, 5, 4, 8, 9, 12};
+  const std::vector<double> residual{0.4, -0.3, 0.1, -0.5, 0.2, 0.1};
+  std::string pushes = "session,push_id,theta_deg,alpha_deg,distance_mm\n";
+  std::string fingers = kFingersHeader;
+  std::vector<double> x, y;
+  for (int i = 0; i < 6; ++i) {
+    pushes += "lab," + std::to_string(i) + ",-30,15,8\n";
+    x.push_back(ff[i] + rf[i]);
+    y.push_back(1.0 * x.back() + 5 + residual[i]);
+    fingers +=
+        finger_rows("lab", i, exact(y.back()), exact(ff[i]), exact(rf[i]));
+    // The same push_id in another session: must not be matched.
+    fingers += finger_rows("other", i, "900", "1", "1");
+  }
+  pushes += "lab,6,-30,15,8\nlab,7,-30,15,8\n";
+  fingers += finger_rows("lab", 6, "40", "30", "");  // rf missing
+  write(dir / "pushes.csv", pushes);
+  write(dir / "fingers.csv", fingers);
+  // By name, and with the fingers.csv beside the table by default.
+  const auto r = fit(dir / "pushes.csv", dir / "out", "--law force_balance");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto m = fits(dir / "out");
+  EXPECT_EQ(m.size(), 2u);
+  const Ols o = ols(x, y);
+  const double t4 = 2.7764451051977987;  // t_{0.975} with 4 dof
+  auto& slope = m["force_balance/th_pdc_peak/slope"];
+  expect_param(slope, o.slope, o.se_slope, t4, "slope");
+  expect_param(m["force_balance/th_pdc_peak/intercept"], o.intercept,
+               o.se_intercept, t4, "intercept");
+  EXPECT_NEAR(num(slope["value"]), 1.0, 0.02);
+  EXPECT_EQ(slope["x"], "ff_pdc_peak+rf_pdc_peak");
+  EXPECT_EQ(slope["n"], "6");
+  const auto j =
+      nlohmann::json::parse(test::read_text(dir / "out" / "fits.json"));
+  EXPECT_EQ(j["fits"][0]["left_out"], 2);
+  EXPECT_TRUE(fs::exists(dir / "out" / "force_balance_th_pdc_peak.png"));
+  const auto p =
+      nlohmann::json::parse(test::read_text(dir / "out" / "provenance.json"));
+  EXPECT_NE(p.dump().find("fingers.csv"), std::string::npos) << p.dump();
+  // --fingers names another file; --law all fits it beside the others.
+  fs::rename(dir / "fingers.csv", dir / "f.csv");
+  const auto all =
+      fit(dir / "pushes.csv", dir / "all", "--fingers " + q(dir / "f.csv"));
+  ASSERT_EQ(all.exit_code, 0) << all.output;
+  EXPECT_EQ(test::read_text(dir / "all" / "fits.csv"),
+            test::read_text(dir / "out" / "fits.csv"));
+}
+
+TEST(FitCommand, ForceBalanceWithoutFingersOrThumbIsSkippedOrExit2) {
+  const fs::path dir = test::fresh_dir("fit-force-balance-bad");
+  // pk1 for a distance law to fit beside a skipped force balance.
+  std::string pushes = "session,push_id,theta_deg,alpha_deg,distance_mm,pk1\n";
+  for (int i = 0; i < 4; ++i)
+    pushes += "lab," + std::to_string(i) + ",-30,15," + std::to_string(4 + i) +
+              "," + std::to_string(4 * i + 1 + i % 2) + "\n";
+  write(dir / "none" / "pushes.csv", pushes);
+  const fs::path table = dir / "none" / "pushes.csv";
+  // No fingers.csv beside the table: by name exit 2 naming the table and
+  // the file looked for, nothing written; under --law all skipped.
+  expect_fit(table, dir / "o1", "--law force_balance", 2,
+             table.string() +
+                 ": law force_balance: no fingers.csv beside the table (" +
+                 (dir / "none" / "fingers.csv").string() + " does not exist");
+  EXPECT_FALSE(fs::exists(dir / "o1" / "fits.csv"));
+  expect_fit(table, dir / "o1", "", 0,
+             "skipped force_balance: no fingers.csv beside");
+  // Fingers without th rows (a log without th_pdc).
+  std::string fingers = kFingersHeader;
+  for (int i = 0; i < 4; ++i) {
+    fingers += "lab," + std::to_string(i) + ",ff,push,0,1,2,0,9,3\n";
+    fingers += "lab," + std::to_string(i) + ",rf,spring,0,1,2,0,4,3\n";
+  }
+  write(dir / "no_th.csv", fingers);
+  const std::string no_th = "--fingers " + q(dir / "no_th.csv");
+  expect_fit(
+      table, dir / "o2", "--law force_balance " + no_th, 2,
+      "law force_balance: no th rows in " + (dir / "no_th.csv").string());
+  expect_fit(table, dir / "o3", no_th, 0,
+             "skipped force_balance: no th rows in");
+  const auto j =
+      nlohmann::json::parse(test::read_text(dir / "o3" / "fits.json"));
+  EXPECT_NE(j["skipped"].dump().find("force_balance: no th rows"),
+            std::string::npos);
+  // --fingers with another law; a bad finger; a finger twice: exit 2.
+  expect_fit(table, dir / "o4", "--law distance " + no_th, 2,
+             "--fingers goes with --law force_balance");
+  const char* first = "lab,0,th,other,0,1,2,0,9,3\n";
+  write(
+      dir / "bad.csv",
+      kFingersHeader + (first + std::string("lab,0,index,push,0,1,2,0,9,3\n")));
+  expect_fit(table, dir / "o5", "--fingers " + q(dir / "bad.csv"), 2,
+             "bad.csv:3: column 'finger': expected one of th ff mf rf lf, "
+             "got 'index'");
+  write(dir / "twice.csv", kFingersHeader + (first + std::string(first)));
+  expect_fit(table, dir / "o6", "--fingers " + q(dir / "twice.csv"), 2,
+             "twice.csv:3: finger th of session 'lab' push 0 is already on "
+             "line 2");
+}
+
+// rot_err_deg = sqrt(max(0, rot_deg^2 - delta_deg^2)) by hand (3-4-5
+// triangles), fitted against P_l by closed form; visual_ok = 0 and empty
+// cells leave a push out.
+TEST(FitCommand, RotationalErrorIsTheRotationOffTheExpectedAxis) {
+  const fs::path dir = test::fresh_dir("fit-rot-err");
+  write(dir / "t.csv",
+        "theta_deg,alpha_deg,distance_mm,rot_deg,delta_deg,visual_ok\n"
+        "0,0,4,2.5,1.5,1\n"      // 2
+        "0,0,5,5,3,1\n"          // 4
+        "0,0,6,5,-3,1\n"         // 4: the sign of delta does not matter
+        "0,0,7,13,12,1\n"        // 5
+        "0,0,8,3,3.0000001,1\n"  // 0: rounding, not NaN
+        "0,0,9,10,6,1\n"         // 8
+        "0,0,10,10,6,0\n"        // visual_ok = 0: left out
+        "0,0,11,,6,1\n");        // no rot_deg: left out
+  const auto r = fit(dir / "t.csv", dir / "out", "--law distance");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto m = fits(dir / "out");
+  const Ols o = ols({4, 5, 6, 7, 8, 9}, {2, 4, 4, 5, 0, 8});
+  const double t4 = 2.7764451051977987;
+  auto& slope = m["distance/rot_err_deg/slope"];
+  expect_param(slope, o.slope, o.se_slope, t4, "slope");
+  expect_param(m["distance/rot_err_deg/intercept"], o.intercept, o.se_intercept,
+               t4, "intercept");
+  EXPECT_EQ(slope["x"], "distance_mm");
+  EXPECT_EQ(slope["n"], "6");
+  EXPECT_TRUE(fs::exists(dir / "out" / "distance_rot_err_deg.png"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "distance_attitude.png"));
+  // Without a rot_deg column the law is skipped, saying why.
+  write(dir / "no_rot.csv",
+        "theta_deg,alpha_deg,distance_mm,delta_deg\n0,0,4,2\n0,0,5,3\n"
+        "0,0,6,3.5\n");
+  const auto n = fit(dir / "no_rot.csv", dir / "o2", "--law distance");
+  ASSERT_EQ(n.exit_code, 0) << n.output;
+  EXPECT_NE(n.output.find("skipped distance rot_err_deg: the table has no "
+                          "rot_deg column"),
+            std::string::npos)
+      << n.output;
+  EXPECT_FALSE(fs::exists(dir / "o2" / "distance_attitude.png"));
+}
+
+// "b = −10.6 [−11.8, −9.39] counts/s": the printed intercept, its interval
+// and fits.csv's agree in sign and value; fits.json has the same equation.
+TEST(FitCommand, NegativeInterceptPrintsItsSignedInterval) {
+  const fs::path dir = test::fresh_dir("fit-signed");
+  std::string table = "theta_deg,alpha_deg,distance_mm,pk1\n";
+  const double noise[] = {0.3, -0.2, 0.1, -0.4, 0.25, 0.05, -0.1};
+  for (int i = 0; i < 7; ++i) {
+    table += "0,0," + std::to_string(4 + i) + "," +
+             exact(3.79 * (4 + i) - 10.75 + noise[i]) + "\n";
+  }
+  write(dir / "t.csv", table);
+  const auto r = fit(dir / "t.csv", dir / "out", "--law distance");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::string line;
+  std::istringstream lines(r.output);
+  while (std::getline(lines, line) && line.rfind("distance pk1:", 0) != 0) {
+  }
+  ASSERT_EQ(line.rfind("distance pk1: pk1 = a·P_l + b; a = ", 0), 0u)
+      << r.output;
+  // U+2212 minus signs read as '-'.
+  std::string ascii = line;
+  for (size_t at; (at = ascii.find("−")) != std::string::npos;)
+    ascii.replace(at, std::string("−").size(), "-");
+  const std::string number = "(-?[0-9.]+(?:e[-+]?[0-9]+)?)";
+  std::smatch b;
+  ASSERT_TRUE(std::regex_search(ascii, b,
+                                std::regex("b = " + number + " \\[" + number +
+                                           ", " + number + "\\] counts/s \\(")))
+      << line;
+  auto m = fits(dir / "out");
+  auto& row = m["distance/pk1/intercept"];
+  ASSERT_LT(num(row["ci_high"]), 0) << "the test wants a negative interval";
+  for (int k = 1; k <= 3; ++k) {
+    const char* column[] = {"", "value", "ci_low", "ci_high"};
+    const double csv = num(row[column[k]]), printed = std::stod(b[k]);
+    EXPECT_LT(printed, 0) << column[k];
+    // Three significant digits.
+    EXPECT_NEAR(printed, csv, 0.005 * std::fabs(csv)) << column[k];
+  }
+  EXPECT_LT(std::stod(b[2]), std::stod(b[1]));
+  EXPECT_LT(std::stod(b[1]), std::stod(b[3]));
+  const auto j =
+      nlohmann::json::parse(test::read_text(dir / "out" / "fits.json"));
+  const std::string equation = j["fits"][0]["equation"];
+  EXPECT_NE(line.find(equation), std::string::npos) << equation;
+  EXPECT_EQ(j["fits"][0]["params"]["intercept"]["symbol"], "b");
+  EXPECT_EQ(j["fits"][0]["params"]["intercept"]["unit"], "counts/s");
 }
 
 }  // namespace

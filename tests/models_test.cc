@@ -10,6 +10,7 @@
 
 #include "pushlab/models/bootstrap.h"
 #include "pushlab/models/direction_fit.h"
+#include "pushlab/models/law_fits.h"
 #include "pushlab/models/linear_law.h"
 #include "pushlab/stats/linear_regression.h"
 #include "pushlab/stats/student_t.h"
@@ -239,6 +240,29 @@ std::vector<double> line_refit(const std::vector<double>& x,
   for (size_t i : pick) bx.push_back(x[i]), by.push_back(y[i]);
   const LineLaw l = fit_line_law(bx, by);
   return {l.fit.params[0].value, l.fit.params[1].value};
+}
+
+// The rotation off the expected axis per push, by hand (3-4-5 triangles):
+// the sign of delta does not matter, rounding past |V_r| is 0, visual_ok =
+// 0 or an empty rot_deg is missing.
+TEST(RotationalError, PerPushOfAHandMadeTable) {
+  const CsvTable csv = parse_csv(
+      "theta_deg,alpha_deg,distance_mm,rot_deg,delta_deg,visual_ok\n"
+      "0,0,4,5,3,1\n0,0,5,5,-3,1\n0,0,6,3,3.0000001,1\n0,0,7,13,12,1\n"
+      "0,0,8,10,6,0\n0,0,9,,6,1\n",
+      "t.csv");
+  const std::vector<double> e =
+      rotational_errors_deg(csv, read_push_table(csv));
+  ASSERT_EQ(e.size(), 6u);
+  EXPECT_NEAR(e[0], 4, 1e-12);
+  EXPECT_NEAR(e[1], 4, 1e-12);
+  EXPECT_EQ(e[2], 0);
+  EXPECT_NEAR(e[3], 5, 1e-12);
+  EXPECT_TRUE(std::isnan(e[4]));
+  EXPECT_TRUE(std::isnan(e[5]));
+  const CsvTable no_rot =
+      parse_csv("theta_deg,alpha_deg,distance_mm,delta_deg\n0,0,4,3\n", "n");
+  EXPECT_TRUE(rotational_errors_deg(no_rot, read_push_table(no_rot)).empty());
 }
 
 TEST(Bootstrap, DeterministicCloseToTheTIntervalAndSkipsDegenerateResamples) {

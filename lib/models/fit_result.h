@@ -15,9 +15,10 @@
 namespace pushlab {
 
 // A derived quantity of a fit (docs/methods.md 3): best alpha = phi, contact
-// distance P_l / A. ci_high is none when unbounded.
+// distance P_l / A. ci_high is none when unbounded. `symbol` is the
+// thesis's ("best α = φ"), `name` the key of fits.json.
 struct DerivedQuantity {
-  std::string name, unit, equation;
+  std::string name, symbol, unit, equation;
   double value = 0, se = 0;
   std::optional<double> ci_low, ci_high;
 };
@@ -42,7 +43,8 @@ struct ComparisonData {
 };
 
 struct FitResult {
-  std::string law;   // distance, direction, haptic_map, comparison
+  // distance, direction, stiffness, force_balance, haptic_map, comparison
+  std::string law;
   std::string x, y;  // column names of fits.csv
   std::string loss;  // l2, huber, cauchy
   bool by_means = false;

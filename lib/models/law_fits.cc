@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -51,7 +52,8 @@ FitResult line_result(const std::string& law, const std::string& x_name,
         if (!sequence.empty()) r.push_sequence.push_back(sequence[i]);
       }
       r.notes.push_back(
-          fmt::format("fitted over the means of {} pushes at {} distinct {}",
+          fmt::format("fitted over the means of {} pushes at {} distinct "
+                      "values of {}",
                       present, g.x.size(), x_name));
     } else {
       LineLaw l = fit_line_law(xs, ys);
@@ -110,11 +112,13 @@ std::string no_direction_group(const PushTable& table, size_t needed) {
 void add_direction_derived(FitResult& result, double pl) {
   const FitParameter& a = result.fit.params[0];
   const FitParameter& phi = result.fit.params[1];
-  result.derived.push_back({"best_alpha_deg", "deg", "alpha* = phase_deg",
-                            phi.value, phi.se, phi.ci_low, phi.ci_high});
+  result.derived.push_back({"best_alpha_deg", "best α = φ", "deg",
+                            "alpha* = phase_deg", phi.value, phi.se, phi.ci_low,
+                            phi.ci_high});
   DerivedQuantity c{"contact_distance_mm",
+                    "|b2 − b1| = P_l / A",
                     "mm",
-                    "|b2 - b1| = P_l / (amplitude in rad)",
+                    "|b2 - b1| = 180 P_l / (pi amplitude), amplitude in deg",
                     pl / (a.value * kRad),
                     pl * a.se / (a.value * a.value * kRad),
                     std::nullopt,
@@ -134,17 +138,37 @@ std::vector<std::string> push_sequences(const CsvTable& csv) {
   return out;
 }
 
-std::vector<FitResult> distance_laws(const PushTable& table, bool by_means,
-                                     const std::vector<std::string>& sequence,
+double rotational_error_deg(double rot_deg, double delta_deg) {
+  return std::sqrt(std::max(0.0, rot_deg * rot_deg - delta_deg * delta_deg));
+}
+
+std::vector<double> rotational_errors_deg(const CsvTable& csv,
+                                          const PushTable& table) {
+  const int rot = csv.column("rot_deg");
+  std::vector<double> out;
+  if (rot < 0) return out;
+  for (size_t i = 0; i < table.rows.size(); ++i) {
+    const std::optional<double> r = csv.optional_number(i, rot);
+    const std::optional<double>& d = table.rows[i].delta_deg;
+    out.push_back(r && d ? rotational_error_deg(*r, *d) : kNan);
+  }
+  return out;
+}
+
+std::vector<FitResult> distance_laws(const CsvTable& csv,
+                                     const PushTable& table, bool by_means,
                                      std::vector<std::string>& skipped) {
+  constexpr int kLaws = 4;
+  const char* names[kLaws] = {"pk1", "delta_deg", "rot_err_deg", "trans_mm"};
   std::vector<double> x;
-  std::vector<double> ys[3];
+  std::vector<double> ys[kLaws];
   for (const PushRow& p : table.rows) {
     x.push_back(p.distance_mm);
     ys[0].push_back(value_or_nan(p.pk1));
     ys[1].push_back(value_or_nan(p.delta_deg));
-    ys[2].push_back(value_or_nan(p.trans_mm));
+    ys[3].push_back(value_or_nan(p.trans_mm));
   }
+  ys[2] = rotational_errors_deg(csv, table);
   std::set<double> distances(x.begin(), x.end());
   if (distances.size() < 2) {
     throw LawUnsupported(fmt::format(
@@ -152,10 +176,15 @@ std::vector<FitResult> distance_laws(const PushTable& table, bool by_means,
         "two push distances",
         *distances.begin()));
   }
+  const std::vector<std::string> sequence = push_sequences(csv);
   std::vector<FitResult> out;
   std::vector<std::string> reasons;
-  const char* names[3] = {"pk1", "delta_deg", "trans_mm"};
-  for (int k = 0; k < 3; ++k) {
+  for (int k = 0; k < kLaws; ++k) {
+    if (ys[k].empty()) {  // rot_err_deg of a table without rot_deg
+      reasons.push_back(
+          fmt::format("{}: the table has no rot_deg column", names[k]));
+      continue;
+    }
     try {
       out.push_back(line_result("distance", "distance_mm", names[k], x, ys[k],
                                 by_means, sequence));
@@ -163,7 +192,7 @@ std::vector<FitResult> distance_laws(const PushTable& table, bool by_means,
       reasons.push_back(e.what());
     }
   }
-  // All three failing is the law failing, with every reason; one feature
+  // All failing is the law failing, with every reason; one feature
   // missing throughout (e.g. no haptic log) leaves the others.
   if (out.empty())
     throw LawUnsupported(fmt::format("{}", fmt::join(reasons, "; ")));
@@ -241,6 +270,82 @@ FitResult stiffness_law(const CsvTable& csv) {
     y.push_back(value_or_nan(csv.optional_number(i, yc)));
   }
   return line_result("stiffness", "spring_disp_mm", "spring_pdc", x, y, false);
+}
+
+namespace {
+
+// (session, push_id) -> finger -> pdc_peak (NaN when empty).
+using FingerPeaks =
+    std::map<std::pair<std::string, long long>, std::map<std::string, double>>;
+
+FingerPeaks peaks_by_push(const FingerPeakTable& fingers) {
+  FingerPeaks peaks;
+  for (const FingerPeakRow& f : fingers.rows)
+    peaks[{f.session, f.push_id}][f.finger] = value_or_nan(f.pdc_peak);
+  return peaks;
+}
+
+// The force balance needs rows of each of th, ff and rf.
+void require_balance_fingers(const FingerPeakTable& fingers) {
+  for (const char* finger : {"th", "ff", "rf"}) {
+    const bool any =
+        std::any_of(fingers.rows.begin(), fingers.rows.end(),
+                    [&](const FingerPeakRow& f) { return f.finger == finger; });
+    if (!any) {
+      throw LawUnsupported(fmt::format(
+          "no {} rows in {}: the force balance needs the pdc_peak of th, ff "
+          "and rf (extract writes a finger's rows when the BioTac log has "
+          "its {}_pdc column)",
+          finger, fingers.file, finger));
+    }
+  }
+}
+
+}  // namespace
+
+FitResult force_balance_law(const CsvTable& csv,
+                            const FingerPeakTable& fingers) {
+  require_balance_fingers(fingers);
+  const int session = csv.column("session"), push_id = csv.column("push_id");
+  if (session < 0 || push_id < 0) {
+    throw LawUnsupported(fmt::format(
+        "the table has no {} column to match the pushes of {} by (session, "
+        "push_id)",
+        session < 0 ? "session" : "push_id", fingers.file));
+  }
+  const FingerPeaks peaks = peaks_by_push(fingers);
+  std::vector<double> x, y;
+  long matched = 0;
+  for (size_t i = 0; i < csv.rows.size(); ++i) {
+    const auto it = peaks.find({csv.rows[i][session], csv.integer(i, push_id)});
+    double th = kNan, ff = kNan, rf = kNan;
+    if (it != peaks.end()) {
+      ++matched;
+      const auto& f = it->second;
+      if (f.count("th")) th = f.at("th");
+      if (f.count("ff")) ff = f.at("ff");
+      if (f.count("rf")) rf = f.at("rf");
+    }
+    x.push_back(ff + rf);  // NaN when either is missing
+    y.push_back(th);
+  }
+  if (matched == 0) {
+    throw LawUnsupported(fmt::format(
+        "no push of the table has rows in {} (matched by session and "
+        "push_id)",
+        fingers.file));
+  }
+  FitResult r = line_result("force_balance", "ff_pdc_peak+rf_pdc_peak",
+                            "th_pdc_peak", x, y, false);
+  const long unmatched = static_cast<long>(csv.rows.size()) - matched;
+  if (unmatched > 0) {
+    r.notes.push_back(fmt::format("{} push(es) without rows in {}: left out",
+                                  unmatched, fingers.file));
+  }
+  r.notes.push_back(
+      "thesis (Fig. 4.31): the thumb's contact force approximates the sum of "
+      "the index and ring fingers' (slope 1, intercept 0)");
+  return r;
 }
 
 FitResult haptic_map(const PushTable& table) {

@@ -2,9 +2,9 @@
 
 // The laws of chapters 3 and 4 fitted to a pushes.csv with their uncertainty
 // (docs/methods.md sections 3 and 5): the distance laws, the direction law,
-// the stiffness law, the haptic map Tr_H and the manipulation comparison of
-// Table 4.2, with the hybrid model's prediction and bootstrap intervals
-// added to a fit.
+// the stiffness law, the force balance, the haptic map Tr_H and the
+// manipulation comparison of Table 4.2, with the hybrid model's prediction
+// and bootstrap intervals added to a fit.
 
 #include <cstdint>
 #include <optional>
@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "pushlab/io/csv_reader.h"
+#include "pushlab/io/finger_table_reader.h"
 #include "pushlab/io/push_table_reader.h"
 #include "pushlab/models/direction_fit.h"
 #include "pushlab/models/fit_result.h"
@@ -35,12 +36,31 @@ constexpr std::uint64_t kBootstrapSeed = 20170;
 // the figure of a fit over means), empty when the table has none.
 std::vector<std::string> push_sequences(const CsvTable& csv);
 
-// pk1, delta_deg and trans_mm against distance_mm (over all pushes or over
-// the means per distance). A feature no push has is left out with its
-// reason appended to `skipped`; throws LawUnsupported when all are.
-std::vector<FitResult> distance_laws(const PushTable& table, bool by_means,
-                                     const std::vector<std::string>& sequence,
+// The rotation off the expected axis V_r' (docs/methods.md 3): with rot_deg
+// = |V_r| and delta_deg its component on V_r', sqrt(max(0, rot_deg^2 -
+// delta_deg^2)) (the max absorbs rounding when V_r lies on the axis).
+double rotational_error_deg(double rot_deg, double delta_deg);
+
+// rot_err_deg per push of the table (the rot_deg column of `csv`, the
+// delta_deg of `table`, whose rows are csv's); NaN where either is missing
+// (visual_ok = 0 makes delta_deg missing). Empty when csv has no rot_deg.
+std::vector<double> rotational_errors_deg(const CsvTable& csv,
+                                          const PushTable& table);
+
+// pk1, delta_deg, rot_err_deg and trans_mm against distance_mm (over all
+// pushes or over the means per distance). A feature no push has is left
+// out with its reason appended to `skipped`; throws LawUnsupported when all
+// are.
+std::vector<FitResult> distance_laws(const CsvTable& csv,
+                                     const PushTable& table, bool by_means,
                                      std::vector<std::string>& skipped);
+
+// The force balance of section 4.6.2 (Fig. 4.31): the thumb's peak PDC
+// against the sum of the index and ring fingers' (pdc_peak of
+// fingers.csv), over the pushes of `csv` matched by (session, push_id). A
+// push without all three values is left out and counted.
+FitResult force_balance_law(const CsvTable& csv,
+                            const FingerPeakTable& fingers);
 
 // delta_deg against alpha_deg in the (theta, P_l) group with the most pushes
 // over enough distinct alpha, narrowed to `theta` / `distance` when given;
