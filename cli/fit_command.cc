@@ -8,8 +8,9 @@
 // the outputs.
 //
 // A law the table cannot support (one distance, one push angle, no spring
-// columns, no fingers.csv) is skipped with a message under --law all and is an error (exit
-// 2) when asked for by name: never a number that only looks fine.
+// columns, no fingers.csv) is skipped with a message under --law all and is
+// an error (exit 2) when asked for by name: never a number that only looks
+// fine.
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
