@@ -188,7 +188,10 @@ void session_section(std::string& html, const fs::path& report,
         {"trans_slope", "translation slope (mm/mm) [95 % CI]"},
         {"amplitude_deg", "direction amplitude A (deg) [95 % CI]"},
         {"phase_deg", "direction phase φ = best α (deg) [95 % CI]"},
-        {"stiffness_slope", "spring stiffness (PDC per mm) [95 % CI]"}};
+        {"rot_err_slope", "rotational error ε slope (deg/mm) [95 % CI]"},
+        {"stiffness_slope", "spring stiffness (PDC per mm) [95 % CI]"},
+        {"force_balance_slope",
+         "force balance PDC_th / (PDC_ff + PDC_rf) [95 % CI]"}};
     for (const auto& [stem, label] : laws) {
       if (r.count(stem)) line(label, with_interval(r, stem));
     }

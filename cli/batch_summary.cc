@@ -35,7 +35,9 @@ constexpr FitColumn kFitColumns[] = {
     {"trans_slope", "distance", "trans_mm", "slope"},
     {"amplitude_deg", "direction", "delta_deg", "amplitude"},
     {"phase_deg", "direction", "delta_deg", "phase_deg"},
+    {"rot_err_slope", "distance", "rot_err_deg", "slope"},
     {"stiffness_slope", "stiffness", "", "slope"},
+    {"force_balance_slope", "force_balance", "", "slope"},
 };
 
 json read_json(const fs::path& path) {
