@@ -1,24 +1,12 @@
 #include "pushlab/models/bootstrap.h"
 
-#include <algorithm>
-#include <cmath>
 #include <random>
 #include <stdexcept>
 
+#include "pushlab/stats/resampling.h"
 #include "pushlab/stats/summary.h"
 
 namespace pushlab {
-namespace {
-
-// Linear interpolation between order statistics (numpy's default).
-double percentile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  const double pos = q * (v.size() - 1);
-  const size_t i = static_cast<size_t>(pos);
-  return i + 1 < v.size() ? v[i] + (pos - i) * (v[i + 1] - v[i]) : v[i];
-}
-
-}  // namespace
 
 BootstrapResult case_bootstrap(size_t points, long resamples,
                                std::uint64_t seed, const Refit& refit) {
@@ -29,14 +17,7 @@ BootstrapResult case_bootstrap(size_t points, long resamples,
   std::vector<std::vector<double>> replicates;  // per parameter
   std::vector<size_t> pick(points);
   for (long b = 0; b < resamples; ++b) {
-    // Uniform index from the top 53 bits: no implementation-defined
-    // distribution, so the same draws everywhere.
-    for (size_t& i : pick) {
-      i = std::min(
-          points - 1,
-          static_cast<size_t>(
-              std::ldexp(static_cast<double>(rng() >> 11), -53) * points));
-    }
+    for (size_t& i : pick) i = uniform_index(rng, points);
     std::vector<double> values;
     try {
       values = refit(pick);

@@ -2,6 +2,7 @@
 pushlab_library(stats
   correlation.cc
   linear_regression.cc
+  resampling.cc
   student_t.cc
   summary.cc
 )
