@@ -153,6 +153,19 @@ void Figure::set_rgb(const Color& color) {
   pls_->col0(kScratchColor);
 }
 
+void Figure::set_shared_color_bar(const ColorBar& bar) {
+  if (!pls_) throw std::logic_error("Figure: drawing after finish()");
+  shared_bar_band_ = kColorBarBand * band_scale();
+  // As tall as the grid of cells; draw_color_bar puts it right of `grid`.
+  Viewport grid;
+  grid.x0 = 0;
+  grid.x1 = 1 - shared_bar_band_;
+  grid.y0 = kBottom;
+  grid.y1 = 1 - kTitleBand - kTop;
+  pls_->schr(0, text_ * 0.9);
+  draw_color_bar(grid, bar);
+}
+
 void Figure::set_title(const std::string& title, const std::string& subtitle) {
   if (!pls_) throw std::logic_error("Figure: drawing after finish()");
   has_title_ = true;
@@ -200,7 +213,8 @@ Viewport Figure::cell_box(int index, bool title, bool x_labels,
                           bool color_bar) const {
   const int row = index / cols_, col = index % cols_;
   const double top_all = 1 - kTitleBand;
-  const double cell_h = top_all / rows_, cell_w = 1.0 / cols_;
+  const double cell_h = top_all / rows_,
+               cell_w = (1.0 - shared_bar_band_) / cols_;
   const double h = band_scale();
   Viewport v;
   v.x0 = col * cell_w + kLeft * h;
@@ -310,6 +324,13 @@ void Figure::draw_underlay(const Panel& panel,
     if (p.fill && n >= 3) {
       set_rgb(*p.fill);
       pls_->fill(static_cast<PLINT>(n), p.x.data(), p.y.data());
+    }
+    if (p.hatch > 0 && n >= 3) {
+      set_rgb(p.hatch_color);
+      pls_->width(0.8);
+      pls_->psty(p.hatch);
+      pls_->fill(static_cast<PLINT>(n), p.x.data(), p.y.data());
+      pls_->psty(0);
     }
     if (p.edge) {
       set_rgb(*p.edge);
@@ -456,23 +477,37 @@ void Figure::draw_panel_extras(const Viewport& box,
 
 std::vector<Figure::LegendEntry> Figure::legend_entries(
     const Panel& panel) const {
-  // Series, then distinct span labels, then labelled lines.
+  // Series, then distinct span and polygon labels, then labelled lines.
   std::vector<LegendEntry> entries;
   for (const Series& s : panel.series) {
     if (s.label.empty()) continue;
-    const int o =
-        (s.line ? PL_LEGEND_LINE : 0) | (s.markers ? PL_LEGEND_SYMBOL : 0);
+    // Neither line nor markers: a line of text only.
+    const int o = s.line || s.markers ? (s.line ? PL_LEGEND_LINE : 0) |
+                                            (s.markers ? PL_LEGEND_SYMBOL : 0)
+                                      : PL_LEGEND_NONE;
     entries.push_back({o, s.label, s.color, s.line_style, s.width,
                        s.dot_px > 0 ? "●" : s.marker});
   }
-  std::vector<std::string> span_labels;
-  for (const Span& s : panel.spans) {
-    if (s.label.empty() || std::find(span_labels.begin(), span_labels.end(),
-                                     s.label) != span_labels.end()) {
-      continue;
+  std::vector<std::string> box_labels;
+  auto first = [&box_labels](const std::string& label) {
+    if (label.empty() || std::find(box_labels.begin(), box_labels.end(),
+                                   label) != box_labels.end()) {
+      return false;
     }
-    span_labels.push_back(s.label);
-    entries.push_back({PL_LEGEND_COLOR_BOX, s.label, s.color, 1, 1, ""});
+    box_labels.push_back(label);
+    return true;
+  };
+  for (const Span& s : panel.spans) {
+    if (first(s.label))
+      entries.push_back({PL_LEGEND_COLOR_BOX, s.label, s.color, 1, 1, ""});
+  }
+  for (const Polygon& p : panel.polygons) {
+    if (!first(p.label)) continue;
+    // A hatched box shows its pattern; a plain one its fill.
+    entries.push_back(
+        {PL_LEGEND_COLOR_BOX, p.label,
+         p.hatch > 0 ? p.hatch_color : p.fill.value_or(Color{128, 128, 128}), 1,
+         1, "", p.hatch});
   }
   for (const RefLine& l : panel.lines) {
     if (l.label.empty()) continue;
@@ -495,7 +530,7 @@ void Figure::draw_legend(const std::vector<LegendEntry>& entries,
     texts.push_back(escape(e.text));
     text_colors.push_back(1);
     box_colors.push_back(color);
-    box_patterns.push_back(0);
+    box_patterns.push_back(e.pattern);
     box_scales.push_back(0.8);
     box_widths.push_back(1);
     line_colors.push_back(color);

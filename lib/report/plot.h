@@ -28,7 +28,8 @@ struct ColorMap {
 ColorMap viridis();         // perceptually uniform, dark (low) to yellow (high)
 ColorMap blue_white_red();  // diverging: -1 blue, 0 white, +1 red (for r)
 
-// One line and/or set of markers. A non-finite y breaks the line.
+// One line and/or set of markers (neither: a legend line of text only). A
+// non-finite y breaks the line.
 struct Series {
   std::vector<double> x, y;
   std::string label;  // empty: not in the legend
@@ -96,6 +97,12 @@ struct Polygon {
   std::optional<Color> fill;
   std::optional<Color> edge;
   double width = 1.0;
+  // > 0: PLplot's fill pattern (pat 1..8: lines at 0, 90, 45, -45, 30, -30
+  // degrees, crossed 0/90, crossed 45/-45) in hatch_color over the fill,
+  // e.g. for cells that have no value.
+  int hatch = 0;
+  Color hatch_color{90, 90, 90};
+  std::string label;  // one legend entry (a box) per distinct label
 };
 
 // Text at a point in world coordinates, drawn over the series.
@@ -191,6 +198,10 @@ class Figure {
   // Text anywhere on the page (page fractions), rotated by angle_deg.
   void text(double x, double y, const std::string& text, double scale = 1.0,
             double angle_deg = 0, double just = 0.5, Color color = {});
+  // One colour bar for every panel of the page, in a band right of the grid
+  // of cells (which narrows to make room): call it before drawing the
+  // panels, which then carry no colour bar of their own.
+  void set_shared_color_bar(const ColorBar& bar);
   // Scales all text drawn from now on (1: the default, sized for a page of
   // about 1200 px; large pages of small panels want less).
   void set_text_scale(double scale);
@@ -233,6 +244,7 @@ class Figure {
     int line_style = 1;
     double width = 1;
     std::string symbol;
+    int pattern = 0;  // a colour box's fill pattern (Polygon::hatch)
   };
   std::vector<LegendEntry> legend_entries(const Panel& panel) const;
   void draw_legend(const std::vector<LegendEntry>& entries, LegendPlace place);
@@ -251,8 +263,9 @@ class Figure {
   int width_px_, height_px_;
   int rows_, cols_;
   bool has_title_ = false;
-  double text_;                // character height factor (plschr)
-  std::vector<Color> colors_;  // cmap0 entries in use (index = position)
+  double text_;                 // character height factor (plschr)
+  double shared_bar_band_ = 0;  // page width taken by set_shared_color_bar
+  std::vector<Color> colors_;   // cmap0 entries in use (index = position)
 };
 
 }  // namespace pushlab

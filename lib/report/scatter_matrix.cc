@@ -20,6 +20,7 @@ constexpr size_t kMaxDots = 400;
 constexpr int kDensityBins = 40;
 const Color kHighlight{214, 39, 40};
 const Color kPoints{31, 119, 180};
+const Color kBuilt{120, 120, 120};  // by construction
 
 std::pair<double, double> range_of(const std::vector<double>& v) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
@@ -60,8 +61,16 @@ Panel base_panel(const std::pair<double, double>& xr,
   return p;
 }
 
+bool listed(const std::vector<std::pair<size_t, size_t>>& pairs, size_t a,
+            size_t b) {
+  for (const auto& [u, v] : pairs) {
+    if ((u == a && v == b) || (u == b && v == a)) return true;
+  }
+  return false;
+}
+
 void add_scatter(Panel& p, const std::vector<double>& x,
-                 const std::vector<double>& y) {
+                 const std::vector<double>& y, const Color& color) {
   std::vector<double> px, py;
   for (size_t i = 0; i < x.size(); ++i) {
     if (std::isnan(x[i]) || std::isnan(y[i])) continue;
@@ -72,7 +81,7 @@ void add_scatter(Panel& p, const std::vector<double>& x,
     Series s;
     s.x = std::move(px);
     s.y = std::move(py);
-    s.color = kPoints;
+    s.color = color;
     s.line = false;
     s.markers = true;
     s.dot_px = 2.6;
@@ -125,17 +134,82 @@ void add_histogram(Panel& p, const std::vector<double>& v) {
     if (counts[b] == 0) continue;
     const double a = lo + (hi - lo) * b / kBins,
                  c = lo + (hi - lo) * (b + 1) / kBins;
-    p.polygons.push_back({{a, c, c, a},
-                          {0, 0, counts[b], counts[b]},
-                          Color{150, 150, 150},
-                          Color{90, 90, 90},
-                          0.5});
+    Polygon bar;
+    bar.x = {a, c, c, a};
+    bar.y = {0, 0, counts[b], counts[b]};
+    bar.fill = Color{150, 150, 150};
+    bar.edge = Color{90, 90, 90};
+    bar.width = 0.5;
+    p.polygons.push_back(std::move(bar));
   }
 }
 
 // NaN: undefined (a constant column, or fewer than 2 complete pairs).
 std::string r_text(double r) {
   return std::isnan(r) ? "r: —" : fmt::format("r = {:.2f}", r);
+}
+
+// Below the diagonal: the pair's points, r, and a highlighted pair's line.
+void add_lower_cell(Panel& p, const ScatterMatrix& m, size_t row, size_t col,
+                    double r, bool strong, bool built) {
+  const auto& xr = *p.x_range;
+  const auto& yr = *p.y_range;
+  add_scatter(p, m.columns[col], m.columns[row], built ? kBuilt : kPoints);
+  if (strong) {
+    if (const auto line = least_squares_line(m.columns[col], m.columns[row])) {
+      Series s;
+      s.x = {xr.first, xr.second};
+      s.y = {line->intercept + line->slope * s.x[0],
+             line->intercept + line->slope * s.x[1]};
+      s.color = kHighlight;
+      s.width = 2.0;
+      p.series.push_back(s);
+    }
+  }
+  const double lx = xr.first + 0.04 * (xr.second - xr.first);
+  const double ly = yr.second - 0.12 * (yr.second - yr.first);
+  p.labels.push_back({lx, ly, r_text(r),
+                      strong  ? kHighlight
+                      : built ? Color{90, 90, 90}
+                              : Color{40, 40, 40},
+                      1.0, 0.0});
+  if (built) {
+    p.labels.push_back({lx, ly - 0.12 * (yr.second - yr.first),
+                        "by construction", Color{70, 70, 70}, 0.8, 0.0});
+  }
+}
+
+// Above the diagonal: r itself, large, on its colour; a pair related by
+// construction on a hatched grey tile instead, its r small.
+void add_upper_cell(Panel& p, double r, long pairs, bool strong, bool built) {
+  p.grid = false;
+  const auto [x0, x1] = *p.x_range;
+  const auto [y0, y1] = *p.y_range;
+  const double xm = (x0 + x1) / 2;
+  Polygon tile;
+  tile.x = {x0, x1, x1, x0};
+  tile.y = {y0, y0, y1, y1};
+  if (built) {
+    tile.fill = Color{235, 235, 235};
+    tile.hatch = 3;
+    tile.hatch_color = Color{200, 200, 200};
+  } else {
+    tile.fill =
+        std::isnan(r) ? Color{235, 235, 235} : blue_white_red().at((r + 1) / 2);
+  }
+  p.polygons.push_back(tile);
+  p.labels.push_back({xm, (y0 + y1) / 2 - 0.05 * (y1 - y0),
+                      std::isnan(r) ? "—" : fmt::format("{:.2f}", r),
+                      strong  ? Color{0, 0, 0}
+                      : built ? Color{110, 110, 110}
+                              : Color{60, 60, 60},
+                      strong ? 2.0 : (built ? 1.2 : 1.5), 0.5});
+  if (built) {
+    p.labels.push_back({xm, y0 + 0.7 * (y1 - y0), "by construction",
+                        Color{70, 70, 70}, 0.8, 0.5});
+  }
+  p.labels.push_back({xm, y0 + 0.12 * (y1 - y0), fmt::format("n = {}", pairs),
+                      Color{80, 80, 80}, 0.7, 0.5});
 }
 
 }  // namespace
@@ -155,7 +229,6 @@ void plot_scatter_matrix(const std::string& png_path, const ScatterMatrix& m) {
   const double left = 0.085, right = 0.012, bottom = 0.07, top = 0.1;
   const double cw = (1 - left - right) / k, ch = (1 - bottom - top) / k;
   const double gap = std::min(cw, ch) * 0.06;
-  const ColorMap tiles = blue_white_red();
   for (size_t row = 0; row < k; ++row) {
     for (size_t col = 0; col < k; ++col) {
       Viewport box;
@@ -167,53 +240,19 @@ void plot_scatter_matrix(const std::string& png_path, const ScatterMatrix& m) {
       p.show_x_labels = row + 1 == k;
       p.show_y_labels = col == 0 && row != 0;
       const double r = c.correlation(row, col);
-      const bool strong = row != col && std::fabs(r) >= m.highlight;
-      if (strong) {
-        p.frame_color = kHighlight;
-        p.frame_width = 3.0;
+      const bool built = row != col && listed(m.by_construction, row, col);
+      const bool strong = row != col && !built && std::fabs(r) >= m.highlight;
+      if (strong || built) {
+        p.frame_color = strong ? kHighlight : kBuilt;
+        p.frame_width = strong ? 3.0 : 2.0;
       }
-      const double xm = (ranges[col].first + ranges[col].second) / 2;
       if (row == col) {
         add_histogram(p, m.columns[col]);
         p.grid = false;
       } else if (row > col) {
-        add_scatter(p, m.columns[col], m.columns[row]);
-        if (strong) {
-          if (const auto line =
-                  least_squares_line(m.columns[col], m.columns[row])) {
-            Series s;
-            s.x = {ranges[col].first, ranges[col].second};
-            s.y = {line->intercept + line->slope * s.x[0],
-                   line->intercept + line->slope * s.x[1]};
-            s.color = kHighlight;
-            s.width = 2.0;
-            p.series.push_back(s);
-          }
-        }
-        p.labels.push_back({ranges[col].first +
-                                0.04 * (ranges[col].second - ranges[col].first),
-                            ranges[row].second -
-                                0.12 * (ranges[row].second - ranges[row].first),
-                            r_text(r), strong ? kHighlight : Color{40, 40, 40},
-                            1.0, 0.0});
+        add_lower_cell(p, m, row, col, r, strong, built);
       } else {
-        // Above the diagonal: r itself, large, on its colour.
-        p.grid = false;
-        const auto [x0, x1] = ranges[col];
-        const auto [y0, y1] = ranges[row];
-        p.polygons.push_back(
-            {{x0, x1, x1, x0},
-             {y0, y0, y1, y1},
-             std::isnan(r) ? Color{235, 235, 235} : tiles.at((r + 1) / 2),
-             std::nullopt,
-             1.0});
-        p.labels.push_back({xm, (y0 + y1) / 2 - 0.05 * (y1 - y0),
-                            std::isnan(r) ? "—" : fmt::format("{:.2f}", r),
-                            strong ? Color{0, 0, 0} : Color{60, 60, 60},
-                            strong ? 2.0 : 1.5, 0.5});
-        p.labels.push_back({xm, y0 + 0.12 * (y1 - y0),
-                            fmt::format("n = {}", c.pairs(row, col)),
-                            Color{80, 80, 80}, 0.7, 0.5});
+        add_upper_cell(p, r, c.pairs(row, col), strong, built);
       }
       fig.draw_at(box, p);
     }

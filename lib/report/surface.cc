@@ -243,4 +243,34 @@ Surface interpolate_surface(const std::vector<double>& x,
       });
 }
 
+std::vector<double> cell_edges(const std::vector<double>& centres,
+                               double step) {
+  std::vector<double> edges;
+  if (centres.empty()) return edges;
+  edges.push_back(centres.front() - step / 2);
+  for (size_t i = 1; i < centres.size(); ++i)
+    edges.push_back((centres[i - 1] + centres[i]) / 2);
+  edges.push_back(centres.back() + step / 2);
+  return edges;
+}
+
+void blank_boxes(Surface& surface, const SurfaceLattice& l,
+                 const std::vector<CellBox>& boxes) {
+  // A tolerance of a millionth of a lattice step: points on an edge are
+  // blanked whatever the rounding of the lattice.
+  const double tx = 1e-6 * (l.x1 - l.x0) / std::max(1, l.nx - 1);
+  const double ty = 1e-6 * (l.y1 - l.y0) / std::max(1, l.ny - 1);
+  for (const CellBox& b : boxes) {
+    for (int j = 0; j < l.ny; ++j) {
+      const double y = l.y_at(j);
+      if (y < b.y0 - ty || y > b.y1 + ty) continue;
+      for (int i = 0; i < l.nx; ++i) {
+        const double x = l.x_at(i);
+        if (x < b.x0 - tx || x > b.x1 + tx) continue;
+        surface.z[static_cast<size_t>(j) * l.nx + i] = kNan;
+      }
+    }
+  }
+}
+
 }  // namespace pushlab

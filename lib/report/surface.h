@@ -41,4 +41,20 @@ Surface interpolate_surface(const std::vector<double>& x,
                             const SurfaceLattice& lattice, double x_step,
                             double y_step);
 
+// An axis-aligned box of the plane: the cell of one grid position.
+struct CellBox {
+  double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+};
+
+// The edges of the cells around sorted grid positions `centres`: half-way
+// between neighbours, and half a `step` beyond the first and the last (n + 1
+// edges for n positions).
+std::vector<double> cell_edges(const std::vector<double>& centres, double step);
+
+// Blanks (NaN) the surface at every lattice point inside a box, its edges
+// included: cells that have no value, which a surface must never be
+// interpolated over.
+void blank_boxes(Surface& surface, const SurfaceLattice& lattice,
+                 const std::vector<CellBox>& boxes);
+
 }  // namespace pushlab
