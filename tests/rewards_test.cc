@@ -1,6 +1,7 @@
 // lib/rewards, lib/stats and the display surface of lib/report on cases
 // worked out by hand: the rewards of docs/methods.md section 2, grid maxima,
-// the sub-grid quadratic fit, Pearson r and covariance.
+// the sub-grid quadratic fit and its bootstrap, cells on the grid's border,
+// cells without a value, Pearson r and covariance.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,9 +14,11 @@
 #include "pushlab/rewards/reward_map.h"
 #include "pushlab/rewards/reward_settings.h"
 #include "pushlab/rewards/sensitivity.h"
+#include "pushlab/rewards/subgrid_bootstrap.h"
 #include "pushlab/rewards/subgrid_fit.h"
 #include "pushlab/stats/correlation.h"
 #include "pushlab/stats/summary.h"
+#include "reward_tables.h"
 
 namespace pushlab {
 namespace {
@@ -294,6 +297,226 @@ TEST(Sensitivity, FamilyIsEachElementPlusMinus25PercentAndTheMeanPk1) {
   EXPECT_EQ(family[6].pk_ref, (Vec3{40, -20, -2.5}));
   EXPECT_EQ(family[7].name, "pk1_mean");
   EXPECT_EQ(family[7].pk_ref, (Vec3{38.5, -20, 0}));
+}
+
+// Settings under which R_H = -|pK| and R_V = V_z: pushes with pK = 0 have
+// R_H = 0 and R_total = R_V = V_z.
+RewardSettings plain_settings() {
+  RewardSettings s;
+  s.pk_ref = {0, 0, 0};
+  s.pk_weights = {1, 1, 1};
+  s.axis = {0, 0, 1};
+  s.w_h = 1;
+  s.w_v = 1;
+  return s;
+}
+
+PushRow push_at(double theta, double alpha, std::optional<double> vz) {
+  PushRow p;
+  p.theta_deg = theta;
+  p.alpha_deg = alpha;
+  p.distance_mm = 4;
+  p.pk1 = p.pk2 = p.pk4 = 0.0;
+  if (vz) p.vr = std::array<double, 3>{0, 0, *vz};
+  return p;
+}
+
+TEST(GridMaxima, BorderIsWhereTheGridEndsOrHasNoCell) {
+  // 5 x 5 positions, (3, 3) not commanded: (1, 1) has all 8 neighbours,
+  // (2, 2) lacks one, every cell of the outer ring lies on the border.
+  GridValues g;
+  g.x = {0, 1, 2, 3, 4};
+  g.y = {0, 1, 2, 3, 4};
+  g.z.assign(25, 1.0);
+  g.z[3 * 5 + 3] = kNan;
+  EXPECT_FALSE(on_grid_border(g, 1, 1));
+  EXPECT_TRUE(on_grid_border(g, 2, 2));
+  EXPECT_FALSE(on_grid_border(g, 1, 2));
+  EXPECT_TRUE(on_grid_border(g, 0, 2));
+  EXPECT_TRUE(on_grid_border(g, 4, 4));
+  EXPECT_TRUE(on_grid_border(g, 2, 0));
+}
+
+// A 4 x 4 grid (theta, alpha = 0..45 by 15) of R_V values with a local
+// maximum inside at (15, 15) and the largest value on the border at (45, 45):
+//   theta\alpha  0    15   30   45
+//   0            0.1  0.2  0.1  0.0
+//   15           0.2  0.5  0.2  0.1
+//   30           0.1  0.2  0.3  0.4
+//   45           0.0  0.1  0.4  0.8
+// (30, 45) = 0.4 ties with (45, 30): neither is a maximum.
+const double kBorderGrid[4][4] = {{0.1, 0.2, 0.1, 0.0},
+                                  {0.2, 0.5, 0.2, 0.1},
+                                  {0.1, 0.2, 0.3, 0.4},
+                                  {0.0, 0.1, 0.4, 0.8}};
+
+TEST(RewardMap, LocalMaximaOnTheBorderAreMarked) {
+  std::vector<PushRow> pushes;
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j)
+      pushes.push_back(push_at(15.0 * i, 15.0 * j, kBorderGrid[i][j]));
+  }
+  const RewardMap m = compute_reward_map(pushes, plain_settings(), 4);
+  for (RewardKind kind : {RewardKind::kVisual, RewardKind::kCombined}) {
+    const RewardOptimum& o = m.optimum[index_of(kind)];
+    ASSERT_EQ(o.local_maxima.size(), 2u);
+    EXPECT_EQ(o.local_maxima[0].x, 15);
+    EXPECT_EQ(o.local_maxima[0].y, 15);
+    EXPECT_FALSE(o.local_maxima[0].on_border);
+    EXPECT_EQ(o.local_maxima[1].x, 45);
+    EXPECT_EQ(o.local_maxima[1].y, 45);
+    EXPECT_TRUE(o.local_maxima[1].on_border);
+    ASSERT_TRUE(o.grid);
+    EXPECT_EQ(o.grid->x, 45);
+    EXPECT_TRUE(o.grid->on_border);
+  }
+}
+
+TEST(RewardMap, CellWithoutCombinedRewardIsAbsentFromItsGrid) {
+  // 3 x 3 cells; the centre (15, 15) has R_H (its pK) but no V_r, so no
+  // R_V and no R_total, although its R_H is the largest.
+  std::vector<PushRow> pushes;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      const bool centre = i == 1 && j == 1;
+      PushRow p =
+          push_at(15.0 * i, 15.0 * j,
+                  centre ? std::nullopt : std::optional<double>(0.1 * (i + j)));
+      p.pk1 = centre ? 0.0 : 1.0;  // R_H = 0 at the centre, -1 elsewhere
+      pushes.push_back(p);
+    }
+  }
+  const RewardMap m = compute_reward_map(pushes, plain_settings(), 4);
+  const GridValues total = m.values(RewardKind::kCombined);
+  EXPECT_FALSE(total.has(1, 1));
+  EXPECT_TRUE(m.values(RewardKind::kHaptic).has(1, 1));
+  EXPECT_TRUE(m.commanded().has(1, 1));  // a cell of the grid all the same
+  EXPECT_EQ(m.cells[4].n, 1);
+  EXPECT_EQ(m.cells[4].reward[index_of(RewardKind::kCombined)].n, 0);
+  EXPECT_FALSE(m.cells[4].reward[index_of(RewardKind::kCombined)].mean);
+  // R_total = -1 + 0.1 (i + j): best at (30, 30) = -0.6; the centre is
+  // never a maximum of R_total, and is R_H's best.
+  const RewardOptimum& c = m.optimum[index_of(RewardKind::kCombined)];
+  EXPECT_EQ(c.grid->x, 30);
+  EXPECT_EQ(c.grid->y, 30);
+  EXPECT_NEAR(c.grid->value, -0.6, 1e-12);
+  for (const GridPoint& p : c.local_maxima) EXPECT_FALSE(p.i == 1 && p.j == 1);
+  EXPECT_EQ(m.optimum[index_of(RewardKind::kHaptic)].grid->x, 15);
+}
+
+TEST(Surface, CellsWithoutAValueAreBlankNeverInterpolatedOver) {
+  // A 3 x 3 grid (x = 0, 10, 30; y = 0, 10, 20) without (10, 10): the
+  // spline through the other 8 would cover it; its box [5, 20] x [5, 15]
+  // (half-way to the neighbours) is blanked.
+  const std::vector<double> xe = cell_edges({0, 10, 30}, 10);
+  EXPECT_EQ(xe, (std::vector<double>{-5, 5, 20, 35}));
+  const std::vector<double> ye = cell_edges({0, 10, 20}, 10);
+  std::vector<double> x, y, v;
+  for (double a : {0.0, 10.0, 30.0}) {
+    for (double b : {0.0, 10.0, 20.0}) {
+      if (a == 10 && b == 10) continue;
+      x.push_back(a);
+      y.push_back(b);
+      v.push_back(a + 2 * b);
+    }
+  }
+  SurfaceLattice l{36, 21, 0, 35, 0, 20};  // every unit
+  Surface s = interpolate_surface(x, y, v, l, 10, 10);
+  EXPECT_FALSE(std::isnan(s.z[10 * 36 + 10]));  // covered before blanking
+  blank_boxes(s, l, {{xe[1], xe[2], ye[1], ye[2]}});
+  for (int j = 0; j < l.ny; ++j) {
+    for (int i = 0; i < l.nx; ++i) {
+      const bool inside = i >= 5 && i <= 20 && j >= 5 && j <= 15;
+      if (inside) {
+        EXPECT_TRUE(std::isnan(s.z[j * 36 + i])) << i << "," << j;
+      }
+    }
+  }
+  EXPECT_NEAR(s.z[0 * 36 + 10], 10, 1e-9);      // (10, 0): a cell, exactly
+  EXPECT_NEAR(s.z[10 * 36 + 30], 50, 1e-9);     // (30, 10)
+  EXPECT_FALSE(std::isnan(s.z[10 * 36 + 4]));   // (4, 10): outside the box
+  EXPECT_FALSE(std::isnan(s.z[16 * 36 + 10]));  // (10, 16)
+}
+
+std::vector<PushRow> paraboloid_rows(int repeats, uint64_t seed) {
+  std::vector<PushRow> rows;
+  for (const auto& p : test::paraboloid_pushes(repeats, seed))
+    rows.push_back(push_at(p.theta_deg, p.alpha_deg, p.vz));
+  return rows;
+}
+
+TEST(SubgridBootstrap, IntervalHoldsTheTrueVertexAndShrinksWithRepeats) {
+  // Over 20 tables each of 3 and of 12 repeats: the 95 % intervals hold the
+  // vertex in 17 to 20 of them per axis (over 200 tables in 90 to 94 %:
+  // percentile intervals from a few pushes a cell run a little short), at
+  // least 16 asked; 4 times the repeats halve their width (sd / sqrt(n)),
+  // on average to at most 0.7 of it.
+  int held[2][2] = {}, tables = 20;
+  double width[2][2] = {};
+  for (int seed = 1; seed <= tables; ++seed) {
+    for (int k = 0; k < 2; ++k) {
+      RewardMap m = compute_reward_map(paraboloid_rows(k == 0 ? 3 : 12, seed),
+                                       plain_settings(), 4);
+      add_subgrid_bootstrap(m, 400, kSubgridSeed);
+      const SubgridOptimum& s =
+          m.optimum[index_of(RewardKind::kVisual)].subgrid;
+      ASSERT_EQ(s.model, "full");
+      ASSERT_TRUE(s.spread && s.spread->x && s.spread->y) << seed;
+      EXPECT_TRUE(s.spread->reason.empty());
+      EXPECT_EQ(s.spread->resamples, 400);
+      const AxisSpread& tx = *s.spread->x;
+      const AxisSpread& ty = *s.spread->y;
+      EXPECT_LT(tx.ci_low, s.x + 1e-9);
+      EXPECT_GT(tx.ci_high, s.x - 1e-9);
+      EXPECT_GT(tx.sd, 0);
+      held[k][0] += tx.ci_low <= test::kParaboloidTheta &&
+                    test::kParaboloidTheta <= tx.ci_high;
+      held[k][1] += ty.ci_low <= test::kParaboloidAlpha &&
+                    test::kParaboloidAlpha <= ty.ci_high;
+      width[k][0] += (tx.ci_high - tx.ci_low) / tables;
+      width[k][1] += (ty.ci_high - ty.ci_low) / tables;
+    }
+  }
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_GE(held[k][0], 16) << k;
+    EXPECT_GE(held[k][1], 16) << k;
+  }
+  EXPECT_LT(width[1][0], 0.7 * width[0][0]);
+  EXPECT_LT(width[1][1], 0.7 * width[0][1]);
+  EXPECT_GT(width[1][0], 0.3 * width[0][0]);  // and not to nothing
+}
+
+TEST(SubgridBootstrap, SameSeedSameIntervalsAndNoneFromSinglePushes) {
+  RewardMap a = compute_reward_map(paraboloid_rows(4, 7), plain_settings(), 4);
+  RewardMap b = a, c = a;
+  add_subgrid_bootstrap(a, 200, 11);
+  add_subgrid_bootstrap(b, 200, 11);
+  add_subgrid_bootstrap(c, 200, 12);
+  const auto& sa = *a.optimum[index_of(RewardKind::kVisual)].subgrid.spread;
+  const auto& sb = *b.optimum[index_of(RewardKind::kVisual)].subgrid.spread;
+  const auto& sc = *c.optimum[index_of(RewardKind::kVisual)].subgrid.spread;
+  EXPECT_EQ(sa.x->ci_low, sb.x->ci_low);
+  EXPECT_EQ(sa.y->ci_high, sb.y->ci_high);
+  EXPECT_EQ(sa.x->sd, sb.x->sd);
+  EXPECT_NE(sa.x->sd, sc.x->sd);
+  // One push per cell: resampling a cell cannot move its mean.
+  RewardMap one =
+      compute_reward_map(paraboloid_rows(1, 7), plain_settings(), 4);
+  add_subgrid_bootstrap(one, 200, 11);
+  const auto& s1 = *one.optimum[index_of(RewardKind::kVisual)].subgrid.spread;
+  EXPECT_FALSE(s1.x);
+  EXPECT_FALSE(s1.y);
+  EXPECT_NE(s1.reason.find("single push"), std::string::npos);
+  // A 2 x 2 grid: no sub-grid fit, no interval.
+  RewardMap small = compute_reward_map(
+      {push_at(0, 0, 0.1), push_at(0, 0, 0.2), push_at(0, 15, 0.3),
+       push_at(0, 15, 0.4), push_at(15, 0, 0.1), push_at(15, 0, 0.1),
+       push_at(15, 15, 0.0), push_at(15, 15, 0.1)},
+      plain_settings(), 4);
+  add_subgrid_bootstrap(small, 200, 11);
+  const auto& s2 = *small.optimum[index_of(RewardKind::kVisual)].subgrid.spread;
+  EXPECT_FALSE(s2.x);
+  EXPECT_NE(s2.reason.find("no sub-grid fit"), std::string::npos);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@ pushlab_library(rewards
   reward_map.cc
   reward_settings.cc
   sensitivity.cc
+  subgrid_bootstrap.cc
   subgrid_fit.cc
 )
 target_link_libraries(pushlab_rewards

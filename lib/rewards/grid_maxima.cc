@@ -8,6 +8,20 @@ bool GridValues::has(size_t i, size_t j) const {
   return i < x.size() && j < y.size() && !std::isnan(at(i, j));
 }
 
+bool on_grid_border(const GridValues& cells, size_t i, size_t j) {
+  for (int di = -1; di <= 1; ++di) {
+    for (int dj = -1; dj <= 1; ++dj) {
+      // Wraps to a huge index below 0, which has() rejects.
+      if ((di != 0 || dj != 0) && !cells.has(i + di, j + dj)) return true;
+    }
+  }
+  return false;
+}
+
+void mark_border(std::vector<GridPoint>& points, const GridValues& cells) {
+  for (GridPoint& p : points) p.on_border = on_grid_border(cells, p.i, p.j);
+}
+
 std::vector<GridPoint> local_maxima(const GridValues& g) {
   std::vector<GridPoint> maxima;
   for (size_t i = 0; i < g.x.size(); ++i) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <map>
 
@@ -10,32 +11,66 @@ namespace pushlab {
 const RewardNames& reward_names(RewardKind kind) {
   // By index_of(kind).
   static const RewardNames names[] = {
-      {"haptic", "R_H", "haptic reward R_H", "haptic_reward"},
-      {"visual", "R_V", "visual reward R_V", "visual_reward"},
-      {"combined", "R_total", "combined reward R_total", "combined_reward"}};
+      {"haptic", "R_H", "haptic reward R_H", "haptic_reward",
+       "pk1, pk2 and pk4"},
+      {"visual", "R_V", "visual reward R_V", "visual_reward", "V_r"},
+      {"combined", "R_total", "combined reward R_total", "combined_reward",
+       "R_H and R_V"}};
   return names[index_of(kind)];
 }
 
 const char* reward_key(RewardKind kind) { return reward_names(kind).key; }
 
-GridValues RewardMap::values(RewardKind kind) const {
+size_t RewardMap::lattice_index(double theta_deg, double alpha_deg) const {
+  const size_t i = std::lower_bound(thetas.begin(), thetas.end(), theta_deg) -
+                   thetas.begin();
+  const size_t j = std::lower_bound(alphas.begin(), alphas.end(), alpha_deg) -
+                   alphas.begin();
+  return i * alphas.size() + j;
+}
+
+namespace {
+
+// The lattice of a map with `value` of each cell, NaN elsewhere.
+GridValues lattice_of(
+    const RewardMap& m,
+    const std::function<std::optional<double>(const RewardCell&)>& value) {
   GridValues g;
-  g.x = thetas;
-  g.y = alphas;
-  g.z.assign(thetas.size() * alphas.size(),
+  g.x = m.thetas;
+  g.y = m.alphas;
+  g.z.assign(m.thetas.size() * m.alphas.size(),
              std::numeric_limits<double>::quiet_NaN());
-  for (const RewardCell& c : cells) {
-    const auto& s = c.reward[index_of(kind)];
-    if (!s.mean) continue;
-    const size_t i =
-        std::lower_bound(thetas.begin(), thetas.end(), c.theta_deg) -
-        thetas.begin();
-    const size_t j =
-        std::lower_bound(alphas.begin(), alphas.end(), c.alpha_deg) -
-        alphas.begin();
-    g.z[i * alphas.size() + j] = *s.mean;
+  for (const RewardCell& c : m.cells) {
+    if (const auto v = value(c))
+      g.z[m.lattice_index(c.theta_deg, c.alpha_deg)] = *v;
   }
   return g;
+}
+
+}  // namespace
+
+GridValues RewardMap::values(RewardKind kind) const {
+  return lattice_of(*this, [kind](const RewardCell& c) {
+    return c.reward[index_of(kind)].mean;
+  });
+}
+
+GridValues RewardMap::commanded() const {
+  return lattice_of(*this, [](const RewardCell& c) {
+    return std::optional<double>(static_cast<double>(c.n));
+  });
+}
+
+std::optional<double> reward_value(const PushRewards& rewards,
+                                   RewardKind kind) {
+  switch (kind) {
+    case RewardKind::kHaptic:
+      return rewards.r_h;
+    case RewardKind::kVisual:
+      return rewards.r_v;
+    default:
+      return rewards.r_total;
+  }
 }
 
 RewardMap compute_reward_map(std::vector<PushRow> pushes,
@@ -56,11 +91,11 @@ RewardMap compute_reward_map(std::vector<PushRow> pushes,
     const std::pair<double, double> key{p.theta_deg, p.alpha_deg};
     ++counts[key];
     auto& s = samples[key];
-    const std::optional<double> values[3] = {r.r_h, r.r_v, r.r_total};
-    for (int k = 0; k < 3; ++k) {
-      if (!values[k]) continue;
-      s[k].push_back(*values[k]);
-      ++m.used[k];
+    for (RewardKind kind : kRewardKinds) {
+      const std::optional<double> v = reward_value(r, kind);
+      if (!v) continue;
+      s[index_of(kind)].push_back(*v);
+      ++m.used[index_of(kind)];
     }
   }
   for (const auto& [key, n] : counts) {
@@ -77,12 +112,17 @@ RewardMap compute_reward_map(std::vector<PushRow> pushes,
     std::sort(axis->begin(), axis->end());
     axis->erase(std::unique(axis->begin(), axis->end()), axis->end());
   }
+  const GridValues grid = m.commanded();
   for (RewardKind kind : kRewardKinds) {
     const GridValues g = m.values(kind);
     RewardOptimum& o = m.optimum[index_of(kind)];
     o.grid = global_maximum(g);
     o.local_maxima = local_maxima(g);
-    if (o.grid) o.subgrid = subgrid_optimum(g, o.grid->i, o.grid->j);
+    mark_border(o.local_maxima, grid);
+    if (o.grid) {
+      o.grid->on_border = on_grid_border(grid, o.grid->i, o.grid->j);
+      o.subgrid = subgrid_optimum(g, o.grid->i, o.grid->j);
+    }
   }
   return m;
 }

@@ -26,6 +26,7 @@ struct RewardNames {
   const char* symbol;     // "R_H": messages and labels
   const char* title;      // "haptic reward R_H": figure titles
   const char* file_stem;  // "haptic_reward": the heat map haptic_reward.png
+  const char* needs;      // "V_r": what a push needs for it (figures)
 };
 const RewardNames& reward_names(RewardKind kind);
 // reward_names(kind).key.
@@ -64,7 +65,15 @@ struct RewardMap {
   }
   // Cell means on the theta x alpha lattice, NaN where none.
   GridValues values(RewardKind kind) const;
+  // The grid itself: the pushes commanded at each lattice position, NaN
+  // where none (the positions that are cells).
+  GridValues commanded() const;
+  // Position of a commanded direction in GridValues::z (i * alphas + j).
+  size_t lattice_index(double theta_deg, double alpha_deg) const;
 };
+
+// A push's value of one reward.
+std::optional<double> reward_value(const PushRewards& rewards, RewardKind kind);
 
 RewardMap compute_reward_map(std::vector<PushRow> pushes,
                              const RewardSettings& settings,
