@@ -32,7 +32,9 @@ std::string best_json(const RewardMap& map, const MapContext& context);
 // they moved.
 std::string sensitivity_csv(const std::vector<SensitivityResult>& results);
 // covariance.csv and correlation.csv: square matrices with a leading
-// "variable" column; empty where undefined.
+// "variable" column; empty where undefined. correlation.csv ends with a
+// by_construction column: the variables (;-separated) that the row's
+// correlates with by construction (docs/cli.md).
 struct CovarianceTables {
   std::vector<std::string> names;
   std::string covariance_csv, correlation_csv;
@@ -41,13 +43,19 @@ struct CovarianceTables {
 // The covariance diagram's variables (Figs. 4.15, 4.28, 4.29) over `rows`,
 // keeping only the columns that vary; NaN where a push lacks the feature.
 struct DiagramColumns {
-  std::vector<std::string> names;   // CSV names (pushes.csv's, pk1_plus_pk2)
-  std::vector<std::string> labels;  // figure labels with units
+  std::vector<std::string> names;    // CSV names (pushes.csv's, pk1_plus_pk2)
+  std::vector<std::string> symbols;  // the thesis's symbols: P_l, δ, V_z
+  std::vector<std::string> labels;   // figure labels: symbol [unit]
   std::vector<std::vector<double>> values;  // in pushes.csv's units
   std::vector<double> figure_scale;         // figure value = value x scale
-  std::vector<std::string> constant;        // left out: they do not vary
+  std::vector<std::string> constant;        // symbols left out: constant
+  // Index pairs into names whose correlation holds by construction:
+  // pk1 + pk2 with pk1 and with pk2, and δ = V_r · V_r' with each component
+  // V_k of V_r for which |V_r'_k| >= 0.5 (docs/methods.md section 2).
+  std::vector<std::pair<size_t, size_t>> by_construction;
 };
-DiagramColumns diagram_columns(const std::vector<PushRow>& rows);
+DiagramColumns diagram_columns(const std::vector<PushRow>& rows,
+                               const Vec3& expected_axis);
 CovarianceTables covariance_tables(const DiagramColumns& columns);
 
 // Figures.

@@ -26,6 +26,7 @@
 #include "pushlab/io/push_table_reader.h"
 #include "pushlab/rewards/reward_map.h"
 #include "pushlab/rewards/sensitivity.h"
+#include "pushlab/rewards/subgrid_bootstrap.h"
 #include "reward_map.h"
 #include "usage_error.h"
 
@@ -41,6 +42,8 @@ struct RewardMapArgs {
   std::optional<double> w_h, w_v, distance;
   std::string manipulation;
   bool sensitivity = false;
+  long resamples = kSubgridResamples;
+  std::uint64_t seed = kSubgridSeed;
   CommonOptions common;
 };
 
@@ -123,17 +126,36 @@ void require_grid(const std::vector<PushRow>& rows, const std::string& file,
   }
 }
 
+// ", 95 % theta [a, b], alpha [c, d]" where the bootstrap gave intervals.
+std::string interval_text(const SubgridOptimum& sub) {
+  if (!sub.spread) return "";
+  std::string text;
+  for (const auto& [name, axis] :
+       {std::pair{"theta", sub.spread->x}, std::pair{"alpha", sub.spread->y}}) {
+    if (!axis) continue;
+    text += fmt::format("{} {} [{:.2f}, {:.2f}]", text.empty() ? "" : ",", name,
+                        axis->ci_low, axis->ci_high);
+  }
+  return text.empty() ? ", no interval" : ", 95 %" + text;
+}
+
 void print_map(const RewardMap& map, const std::string& where) {
   fmt::print("P_l = {:g} mm: {} pushes in {} cells -> {}\n", map.distance_mm,
              map.pushes.size(), map.cells.size(), where);
   for (RewardKind kind : kRewardKinds) {
     const RewardOptimum& o = map.optimum[index_of(kind)];
+    const long border =
+        std::count_if(o.local_maxima.begin(), o.local_maxima.end(),
+                      [](const GridPoint& p) { return p.on_border; });
     fmt::print(
-        "  {:<8} best ({:g}, {:g}) = {:.4g}; sub-grid ({:.2f}, {:.2f}) = "
-        "{:.4g} [{}]; {} local maxima; {} of {} pushes used, {} left out\n",
-        reward_key(kind), o.grid->x, o.grid->y, o.grid->value, o.subgrid.x,
-        o.subgrid.y, o.subgrid.value, o.subgrid.model, o.local_maxima.size(),
-        map.used[index_of(kind)], map.pushes.size(), map.left_out(kind));
+        "  {:<8} best ({:g}, {:g}) = {:.4g}{}; sub-grid ({:.2f}, {:.2f}) = "
+        "{:.4g} [{}]{}; {} local maxima ({} on the border); {} of {} pushes "
+        "used, {} left out\n",
+        reward_key(kind), o.grid->x, o.grid->y, o.grid->value,
+        o.grid->on_border ? " (on the border)" : "", o.subgrid.x, o.subgrid.y,
+        o.subgrid.value, o.subgrid.model, interval_text(o.subgrid),
+        o.local_maxima.size(), border, map.used[index_of(kind)],
+        map.pushes.size(), map.left_out(kind));
   }
 }
 
@@ -260,6 +282,10 @@ int run_reward_map(const RewardMapArgs& args) {
   }
   const bool several = distances.size() > 1;
 
+  if (args.resamples == 1) {
+    throw UsageError(
+        "--bootstrap 1: expected 0 (no intervals) or at least 2 resamples");
+  }
   MapContext context{table_session_name(table),
                      settings_text(settings, defaults_only)};
   // Compute (and check) every map before writing anything.
@@ -271,6 +297,8 @@ int run_reward_map(const RewardMapArgs& args) {
     selected.insert(selected.end(), rows.begin(), rows.end());
     maps.push_back(compute_reward_map(std::move(rows), settings, d));
     require_every_reward(maps.back(), args.pushes, several);
+    if (args.resamples > 0)
+      add_subgrid_bootstrap(maps.back(), args.resamples, args.seed);
   }
 
   provenance.add_input(args.pushes);
@@ -285,6 +313,8 @@ int run_reward_map(const RewardMapArgs& args) {
                                         : nlohmann::json(nullptr));
   provenance.set_option("distances", distances);
   provenance.set_option("sensitivity", args.sensitivity);
+  provenance.set_option("bootstrap", args.resamples);
+  provenance.set_option("seed", args.seed);
 
   timer.done("read and computed " + std::to_string(table.rows.size()) +
              " pushes");
@@ -293,7 +323,7 @@ int run_reward_map(const RewardMapArgs& args) {
     write_map(out, several ? distance_dir(map.distance_mm) + "/" : "", map,
               context, args.sensitivity, args.common.quiet, timer);
   }
-  const DiagramColumns columns = diagram_columns(selected);
+  const DiagramColumns columns = diagram_columns(selected, settings.axis);
   const CovarianceTables tables = covariance_tables(columns);
   out.write_text("covariance.csv", tables.covariance_csv);
   out.write_text("correlation.csv", tables.correlation_csv);
@@ -330,6 +360,15 @@ std::function<int()> setup_reward_map_command(CLI::App& sub) {
   sub.add_flag("--sensitivity", a->sensitivity,
                "Also maps for a family of pK' (each element +-25 %, pk1' = "
                "mean pk1) and whether the best cell moves");
+  sub.add_option("--bootstrap", a->resamples,
+                 "Resamples of the pushes within each cell for the 95 % "
+                 "interval of each sub-grid optimum (0: none)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  sub.add_option("--seed", a->seed,
+                 "Seed of the sub-grid bootstrap (fixed default: the same "
+                 "intervals every run)")
+      ->capture_default_str();
   add_common_options(sub, a->common);
   return [a] { return run_reward_map(*a); };
 }

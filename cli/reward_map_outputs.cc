@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -20,22 +21,84 @@ nlohmann::json point_json(double theta, double alpha, double value) {
   return {{"theta_deg", theta}, {"alpha_deg", alpha}, {"value", value}};
 }
 
+nlohmann::json grid_point_json(const GridPoint& p) {
+  nlohmann::json j = point_json(p.x, p.y, p.value);
+  j["on_border"] = p.on_border;
+  return j;
+}
+
 nlohmann::json vec_json(const Vec3& vector) {
   return {vector[0], vector[1], vector[2]};
 }
 
+// The sub-grid optimum with its bootstrap sd and 95 % interval per axis
+// (null where there is none, and ci_reason says why).
+nlohmann::json subgrid_json(const SubgridOptimum& s) {
+  nlohmann::json j = point_json(s.x, s.y, s.value);
+  j["model"] = s.model;
+  j["cells"] = s.cells;
+  std::string reason =
+      s.spread ? s.spread->reason : "no bootstrap (--bootstrap 0)";
+  auto axis = [&](const char* name, const std::optional<AxisSpread>& a) {
+    j[std::string(name) + "_sd"] = a ? nlohmann::json(a->sd) : nullptr;
+    j[std::string(name) + "_ci"] =
+        a ? nlohmann::json{a->ci_low, a->ci_high} : nlohmann::json(nullptr);
+    if (!a && reason.empty()) {
+      reason = fmt::format("the {} fit does not estimate {}", s.model, name);
+    }
+  };
+  axis("theta", s.spread ? s.spread->x : std::nullopt);
+  axis("alpha", s.spread ? s.spread->y : std::nullopt);
+  if (s.spread) {
+    j["bootstrap"] = {{"resamples", s.spread->resamples},
+                      {"seed", s.spread->seed},
+                      {"same_cell", s.spread->same_cell}};
+  }
+  if (!reason.empty()) j["ci_reason"] = reason;
+  return j;
+}
+
+// `extra`: a last column of text per row (none when empty).
 std::string matrix_csv(const std::vector<std::string>& names,
-                       const Eigen::MatrixXd& matrix) {
+                       const Eigen::MatrixXd& matrix,
+                       const std::string& extra_name = "",
+                       const std::vector<std::string>& extra = {}) {
   std::vector<std::string> header{"variable"};
   header.insert(header.end(), names.begin(), names.end());
+  if (!extra_name.empty()) header.push_back(extra_name);
   CsvWriter w(header);
   for (size_t i = 0; i < names.size(); ++i) {
     w.cell(names[i]);
     // NaN (undefined) is written as an empty field by format_number.
     for (size_t j = 0; j < names.size(); ++j) w.cell(matrix(i, j));
+    if (!extra_name.empty()) w.cell(extra[i]);
     w.end_row();
   }
   return w.text();
+}
+
+// The pairs of `names` that are related by their definitions
+// (DiagramColumns::by_construction).
+std::vector<std::pair<size_t, size_t>> by_construction_pairs(
+    const std::vector<std::string>& names, const Vec3& expected_axis) {
+  auto at = [&](const std::string& name) -> std::optional<size_t> {
+    const auto it = std::find(names.begin(), names.end(), name);
+    if (it == names.end()) return std::nullopt;
+    return static_cast<size_t>(it - names.begin());
+  };
+  std::vector<std::pair<std::string, std::string>> related{
+      {"pk1_plus_pk2", "pk1"}, {"pk1_plus_pk2", "pk2"}};
+  const char* const components[3] = {"vr_x", "vr_y", "vr_z"};
+  for (int k = 0; k < 3; ++k) {
+    if (std::fabs(expected_axis[k]) >= 0.5)
+      related.push_back({"delta_deg", components[k]});
+  }
+  std::vector<std::pair<size_t, size_t>> pairs;
+  for (const auto& [a, b] : related) {
+    const auto i = at(a), j = at(b);
+    if (i && j) pairs.push_back({*i, *j});
+  }
+  return pairs;
 }
 
 }  // namespace
@@ -87,15 +150,21 @@ std::string best_json(const RewardMap& map, const MapContext& context) {
     nlohmann::json r;
     // Every reward has at least one push here: the command stops earlier
     // (exit 2) when one has none.
-    r["grid"] = point_json(o.grid->x, o.grid->y, o.grid->value);
-    r["subgrid"] = point_json(o.subgrid.x, o.subgrid.y, o.subgrid.value);
-    r["subgrid"]["model"] = o.subgrid.model;
-    r["subgrid"]["cells"] = o.subgrid.cells;
+    r["grid"] = grid_point_json(*o.grid);
+    r["subgrid"] = subgrid_json(o.subgrid);
     nlohmann::json maxima = nlohmann::json::array();
     for (const GridPoint& p : o.local_maxima) {
-      maxima.push_back(point_json(p.x, p.y, p.value));
+      maxima.push_back(grid_point_json(p));
     }
     r["local_maxima"] = maxima;
+    // Cells whose pushes all lack this reward: drawn as missing.
+    nlohmann::json without = nlohmann::json::array();
+    for (const RewardCell& c : map.cells) {
+      if (c.reward[index_of(kind)].mean) continue;
+      without.push_back(
+          {{"theta_deg", c.theta_deg}, {"alpha_deg", c.alpha_deg}, {"n", c.n}});
+    }
+    r["cells_without_value"] = without;
     j[reward_key(kind)] = r;
   }
   return j.dump(2) + "\n";
@@ -123,35 +192,35 @@ std::string sensitivity_csv(const std::vector<SensitivityResult>& results) {
   return w.text();
 }
 
-DiagramColumns diagram_columns(const std::vector<PushRow>& rows) {
+DiagramColumns diagram_columns(const std::vector<PushRow>& rows,
+                               const Vec3& expected_axis) {
   struct Spec {
     const char* name;
-    const char* label;
+    const char* symbol;
+    const char* unit;
     std::function<double(const PushRow&)> value;
     double figure_scale = 1.0;
   };
   auto opt = [](const std::optional<double>& v) { return v.value_or(kNan); };
   auto vr = [](const PushRow& p, int k) { return p.vr ? (*p.vr)[k] : kNan; };
-  // The figure shows V_r in mrad (readable ticks); the CSVs keep rad.
+  // The figure shows V_r in degrees, as every angle; the CSVs keep rad.
+  constexpr double kDeg = 180.0 / M_PI;
   const std::vector<Spec> specs{
-      {"distance_mm", "P_l [mm]",
+      {"distance_mm", "P_l", "mm",
        [](const PushRow& p) { return p.distance_mm; }},
-      {"theta_deg", "θ [deg]", [](const PushRow& p) { return p.theta_deg; }},
-      {"alpha_deg", "α [deg]", [](const PushRow& p) { return p.alpha_deg; }},
-      {"pk1", "pk1 [counts/s]", [&](const PushRow& p) { return opt(p.pk1); }},
-      {"pk2", "pk2 [counts/s]", [&](const PushRow& p) { return opt(p.pk2); }},
-      {"pk4", "pk4 [counts]", [&](const PushRow& p) { return opt(p.pk4); }},
-      {"pk1_plus_pk2", "pk1 + pk2 [counts/s]",
+      {"theta_deg", "θ", "deg", [](const PushRow& p) { return p.theta_deg; }},
+      {"alpha_deg", "α", "deg", [](const PushRow& p) { return p.alpha_deg; }},
+      {"pk1", "pk1", "counts/s", [&](const PushRow& p) { return opt(p.pk1); }},
+      {"pk2", "pk2", "counts/s", [&](const PushRow& p) { return opt(p.pk2); }},
+      {"pk4", "pk4", "counts", [&](const PushRow& p) { return opt(p.pk4); }},
+      {"pk1_plus_pk2", "pk1 + pk2", "counts/s",
        [](const PushRow& p) {
          return p.pk1 && p.pk2 ? *p.pk1 + *p.pk2 : kNan;
        }},
-      {"vr_x", "V_x [mrad]", [&](const PushRow& p) { return vr(p, 0); },
-       1000.0},
-      {"vr_y", "V_y [mrad]", [&](const PushRow& p) { return vr(p, 1); },
-       1000.0},
-      {"vr_z", "V_z [mrad]", [&](const PushRow& p) { return vr(p, 2); },
-       1000.0},
-      {"delta_deg", "δ [deg]",
+      {"vr_x", "V_x", "deg", [&](const PushRow& p) { return vr(p, 0); }, kDeg},
+      {"vr_y", "V_y", "deg", [&](const PushRow& p) { return vr(p, 1); }, kDeg},
+      {"vr_z", "V_z", "deg", [&](const PushRow& p) { return vr(p, 2); }, kDeg},
+      {"delta_deg", "δ", "deg",
        [&](const PushRow& p) { return opt(p.delta_deg); }},
   };
   DiagramColumns out;
@@ -167,21 +236,33 @@ DiagramColumns diagram_columns(const std::vector<PushRow>& rows) {
       varies = varies || v.back() != first;
     }
     if (!varies) {
-      out.constant.push_back(spec.name);
+      out.constant.push_back(spec.symbol);
       continue;
     }
     out.names.push_back(spec.name);
-    out.labels.push_back(spec.label);
+    out.symbols.push_back(spec.symbol);
+    out.labels.push_back(fmt::format("{} [{}]", spec.symbol, spec.unit));
     out.values.push_back(std::move(v));
     out.figure_scale.push_back(spec.figure_scale);
   }
+  out.by_construction = by_construction_pairs(out.names, expected_axis);
   return out;
 }
 
 CovarianceTables covariance_tables(const DiagramColumns& columns) {
   const CorrelationMatrix c = correlation_matrix(columns.values);
+  std::vector<std::string> built(columns.names.size());
+  for (size_t i = 0; i < columns.names.size(); ++i) {
+    for (size_t j = 0; j < columns.names.size(); ++j) {
+      for (const auto& [a, b] : columns.by_construction) {
+        if ((a == i && b == j) || (a == j && b == i)) {
+          built[i] += (built[i].empty() ? "" : ";") + columns.names[j];
+        }
+      }
+    }
+  }
   return {columns.names, matrix_csv(columns.names, c.covariance),
-          matrix_csv(columns.names, c.correlation)};
+          matrix_csv(columns.names, c.correlation, "by_construction", built)};
 }
 
 }  // namespace pushlab

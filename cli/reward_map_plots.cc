@@ -23,6 +23,10 @@ const Color kOutline{0, 0, 0};
 const Color kHalo{255, 255, 255};
 const Color kCell{20, 20, 20};
 const Color kMissing{150, 150, 150};
+const Color kBorderMaximum{255, 165, 0};
+// A sensitivity panel whose own values span less than this fraction of the
+// shared colour scale shows next to nothing on it: a note in it says so.
+constexpr double kFlatOnSharedScale = 0.2;
 
 std::string reward_units(RewardKind kind, const RewardSettings& settings) {
   switch (kind) {
@@ -34,6 +38,15 @@ std::string reward_units(RewardKind kind, const RewardSettings& settings) {
       return fmt::format("R_total = {:g} R_H + {:g} R_V [1]", settings.w_h,
                          settings.w_v);
   }
+}
+
+// The smallest and largest finite value (inf, -inf for none).
+std::pair<double, double> finite_range(const std::vector<double>& values) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (double v : values) {
+    if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+  }
+  return {lo, hi};
 }
 
 // The smallest spacing of sorted distinct values (the grid step), or
@@ -62,76 +75,224 @@ std::string cell_text(double theta, double alpha) {
   return fmt::format("({:g}, {:g})", theta, alpha);
 }
 
-// One heat-map panel of `values` (cell means on map's lattice): the smooth
-// surface, every cell, the local maxima, the best cell and the sub-grid
-// optimum. `compact` drops the per-item legend (small multiples).
-Panel heatmap_panel(const RewardMap& map, RewardKind kind,
-                    const RewardOptimum& optimum, bool compact,
-                    std::string* method = nullptr) {
-  const double ht = step_of(map.thetas, step_of(map.alphas, 1.0));
-  const double ha = step_of(map.alphas, ht);
-  const double t0 = map.thetas.front() - ht / 2,
-               t1 = map.thetas.back() + ht / 2;
-  const double a0 = map.alphas.front() - ha / 2,
-               a1 = map.alphas.back() + ha / 2;
+// The (theta, alpha) extent of a map: grid steps and the lattice's ends,
+// half a step beyond the outer cells.
+struct MapExtent {
+  double ht = 1, ha = 1, t0 = 0, t1 = 1, a0 = 0, a1 = 1;
+};
 
+MapExtent extent_of(const RewardMap& map) {
+  MapExtent e;
+  e.ht = step_of(map.thetas, step_of(map.alphas, 1.0));
+  e.ha = step_of(map.alphas, e.ht);
+  e.t0 = map.thetas.front() - e.ht / 2;
+  e.t1 = map.thetas.back() + e.ht / 2;
+  e.a0 = map.alphas.front() - e.ha / 2;
+  e.a1 = map.alphas.back() + e.ha / 2;
+  return e;
+}
+
+// The lattice positions without a value of `kind`: hatched boxes (legend:
+// why), which the surface is blanked over. `compact`: no legend labels.
+std::vector<Polygon> missing_cells(const RewardMap& map, RewardKind kind,
+                                   const MapExtent& e, bool compact,
+                                   std::vector<CellBox>& boxes) {
+  const std::vector<double> te = cell_edges(map.thetas, e.ht),
+                            ae = cell_edges(map.alphas, e.ha);
+  const GridValues values = map.values(kind), grid = map.commanded();
+  std::vector<Polygon> out;
+  for (size_t i = 0; i < map.thetas.size(); ++i) {
+    for (size_t j = 0; j < map.alphas.size(); ++j) {
+      if (values.has(i, j)) continue;
+      const CellBox b{te[i], te[i + 1], ae[j], ae[j + 1]};
+      boxes.push_back(b);
+      Polygon p;
+      p.x = {b.x0, b.x1, b.x1, b.x0};
+      p.y = {b.y0, b.y0, b.y1, b.y1};
+      p.edge = kMissing;
+      if (grid.has(i, j)) {
+        p.fill = Color{225, 225, 225};
+        p.hatch = 3;
+        p.label =
+            fmt::format("no {} (needs {}): not interpolated",
+                        reward_names(kind).symbol, reward_names(kind).needs);
+      } else {
+        p.fill = Color{255, 255, 255};
+        p.hatch = 4;
+        p.hatch_color = Color{170, 170, 170};
+        p.label = "no push commanded here";
+      }
+      if (compact) p.label.clear();
+      out.push_back(std::move(p));
+    }
+  }
+  return out;
+}
+
+// The raster of the cell means: a smooth surface through the cells that
+// have a value, blank over those that have none.
+Raster surface_raster(const RewardMap& map, RewardKind kind, const MapExtent& e,
+                      const std::vector<CellBox>& blank, std::string* method) {
   std::vector<double> xs, ys, vs;
-  Series cells, missing;
   for (const RewardCell& c : map.cells) {
-    const auto& s = c.reward[index_of(kind)];
-    if (s.mean) {
+    if (const auto& mean = c.reward[index_of(kind)].mean) {
       xs.push_back(c.theta_deg);
       ys.push_back(c.alpha_deg);
-      vs.push_back(*s.mean);
-      cells.x.push_back(c.theta_deg);
-      cells.y.push_back(c.alpha_deg);
-    } else {
-      missing.x.push_back(c.theta_deg);
-      missing.y.push_back(c.alpha_deg);
+      vs.push_back(*mean);
     }
   }
   // About 16 lattice points per grid step (~5 px), within a sensible size.
   SurfaceLattice lattice;
-  lattice.nx = std::clamp(static_cast<int>((t1 - t0) / ht * 16) + 1, 40, 320);
-  lattice.ny = std::clamp(static_cast<int>((a1 - a0) / ha * 16) + 1, 40, 320);
-  lattice.x0 = t0;
-  lattice.x1 = t1;
-  lattice.y0 = a0;
-  lattice.y1 = a1;
-  const Surface surface = interpolate_surface(xs, ys, vs, lattice, ht, ha);
+  lattice.nx =
+      std::clamp(static_cast<int>((e.t1 - e.t0) / e.ht * 16) + 1, 40, 320);
+  lattice.ny =
+      std::clamp(static_cast<int>((e.a1 - e.a0) / e.ha * 16) + 1, 40, 320);
+  lattice.x0 = e.t0;
+  lattice.x1 = e.t1;
+  lattice.y0 = e.a0;
+  lattice.y1 = e.a1;
+  Surface surface = interpolate_surface(xs, ys, vs, lattice, e.ht, e.ha);
+  blank_boxes(surface, lattice, blank);
   if (method) *method = surface.method;
 
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (double v : surface.z) {
-    if (!std::isnan(v)) lo = std::min(lo, v), hi = std::max(hi, v);
-  }
+  auto [lo, hi] = finite_range(surface.z);
   for (double v : vs) lo = std::min(lo, v), hi = std::max(hi, v);
   if (!(hi > lo)) lo -= 0.5, hi += 0.5;
-
-  Panel p;
-  p.x_label = "θ [deg]";
-  p.y_label = "α [deg]";
-  p.x_range = std::make_pair(t0, t1);
-  p.y_range = std::make_pair(a0, a1);
-  p.x_tick = ht;
-  p.y_tick = ha;
-  p.grid = false;
   Raster r;
   r.nx = lattice.nx;
   r.ny = lattice.ny;
   // Lattice points are the centres of the raster's cells.
-  const double dx = (t1 - t0) / std::max(1, lattice.nx - 1),
-               dy = (a1 - a0) / std::max(1, lattice.ny - 1);
-  r.x0 = t0 - dx / 2;
-  r.x1 = t1 + dx / 2;
-  r.y0 = a0 - dy / 2;
-  r.y1 = a1 + dy / 2;
-  r.z = surface.z;
+  const double dx = (e.t1 - e.t0) / std::max(1, lattice.nx - 1),
+               dy = (e.a1 - e.a0) / std::max(1, lattice.ny - 1);
+  r.x0 = e.t0 - dx / 2;
+  r.x1 = e.t1 + dx / 2;
+  r.y0 = e.a0 - dy / 2;
+  r.y1 = e.a1 + dy / 2;
+  r.z = std::move(surface.z);
   r.z_min = lo;
   r.z_max = hi;
-  p.raster = r;
-  p.color_bar = ColorBar{reward_units(kind, map.settings), r.map, lo, hi};
+  return r;
+}
 
+std::string angle_pair(double theta, double alpha, int decimals) {
+  return fmt::format("({:.{}f}°, {:.{}f}°)", theta, decimals, alpha, decimals);
+}
+
+// The local maxima, inside the grid and on its border (where a maximum may
+// be one only because the grid ends), each with its value beside it.
+void add_maxima(Panel& p, const RewardOptimum& optimum, const MapExtent& e,
+                bool compact) {
+  const double big = compact ? 0.75 : 1.0;
+  std::vector<double> mx, my, bx, by;
+  for (const GridPoint& m : optimum.local_maxima) {
+    (m.on_border ? bx : mx).push_back(m.x);
+    (m.on_border ? by : my).push_back(m.y);
+    p.labels.push_back({m.x + 0.12 * e.ht, m.y + 0.22 * e.ha,
+                        fmt::format("{:.3g}", m.value), kOutline,
+                        compact ? 0.7 : 0.85, 0.0});
+  }
+  if (!mx.empty()) {
+    p.series.push_back(marks(mx, my,
+                             compact ? "" : "local maximum inside the grid",
+                             kMaximum, kOutline, "▲", 1.6 * big));
+  }
+  if (!bx.empty()) {
+    p.series.push_back(
+        marks(bx, by,
+              compact ? ""
+                      : "local maximum on the border (maybe only as the grid "
+                        "ends)",
+              kBorderMaximum, kOutline, "◆", 1.6 * big));
+  }
+}
+
+// The error cross of a sub-grid optimum: a bar per interval, capped, NaN
+// between the pieces.
+void cross_lines(const SubgridOptimum& sub, const MapExtent& e,
+                 std::vector<double>& x, std::vector<double>& y) {
+  const double ct = 0.08 * e.ht, ca = 0.08 * e.ha;  // half a cap
+  auto piece = [&](std::initializer_list<double> px,
+                   std::initializer_list<double> py) {
+    x.insert(x.end(), px);
+    y.insert(y.end(), py);
+    x.push_back(kNan);
+    y.push_back(kNan);
+  };
+  if (const auto& t = sub.spread->x) {
+    piece({t->ci_low, t->ci_high}, {sub.y, sub.y});
+    for (double end : {t->ci_low, t->ci_high})
+      piece({end, end}, {sub.y - ca, sub.y + ca});
+  }
+  if (const auto& a = sub.spread->y) {
+    piece({sub.x, sub.x}, {a->ci_low, a->ci_high});
+    for (double end : {a->ci_low, a->ci_high})
+      piece({sub.x - ct, sub.x + ct}, {end, end});
+  }
+}
+
+// The sub-grid optimum and, where the bootstrap gave one, its 95 % interval
+// as an error cross (a white halo under a black line).
+void add_subgrid(Panel& p, const SubgridOptimum& sub, const MapExtent& e,
+                 bool compact) {
+  const double big = compact ? 0.75 : 1.0;
+  const auto& spread = sub.spread;
+  const bool cross = spread && (spread->x || spread->y);
+  if (cross) {
+    std::vector<double> x, y;
+    cross_lines(sub, e, x, y);
+    p.series.push_back(line_series(x, y, "", kHalo, compact ? 3.5 : 5.0));
+    p.series.push_back(line_series(x, y, "", kOutline, compact ? 1.5 : 2.0));
+  }
+  p.series.push_back(
+      marks({sub.x}, {sub.y},
+            compact ? ""
+                    : fmt::format("sub-grid optimum {} = {:.3g}",
+                                  angle_pair(sub.x, sub.y, 1), sub.value),
+            kOutline, kHalo, "✚", 1.3 * big));
+  if (compact) return;
+  // Legend only (no points): the cross, or why there is none.
+  if (cross) {
+    p.series.push_back(line_series(
+        {}, {},
+        fmt::format("its 95 % interval ({} bootstraps of the pushes)",
+                    spread->resamples),
+        kOutline, 2.0));
+  } else if (spread && !spread->reason.empty()) {
+    Series why;
+    why.line = false;
+    why.label = "no interval: " + spread->reason;
+    p.series.push_back(why);
+  }
+}
+
+// One heat-map panel of a reward (cell means on map's lattice): the smooth
+// surface, every cell, cells without a value, the local maxima, the best
+// cell and the sub-grid optimum. `compact` drops the per-item legend (small
+// multiples).
+Panel heatmap_panel(const RewardMap& map, RewardKind kind, bool compact,
+                    std::string* method = nullptr) {
+  const RewardOptimum& optimum = map.optimum[index_of(kind)];
+  const MapExtent e = extent_of(map);
+  std::vector<CellBox> blank;
+  Panel p;
+  p.polygons = missing_cells(map, kind, e, compact, blank);
+  p.raster = surface_raster(map, kind, e, blank, method);
+  p.color_bar = ColorBar{reward_units(kind, map.settings), p.raster->map,
+                         p.raster->z_min, p.raster->z_max};
+  p.x_label = "θ [deg]";
+  p.y_label = "α [deg]";
+  p.x_range = std::make_pair(e.t0, e.t1);
+  p.y_range = std::make_pair(e.a0, e.a1);
+  p.x_tick = e.ht;
+  p.y_tick = e.ha;
+  p.grid = false;
+
+  Series cells;
+  for (const RewardCell& c : map.cells) {
+    if (!c.reward[index_of(kind)].mean) continue;
+    cells.x.push_back(c.theta_deg);
+    cells.y.push_back(c.alpha_deg);
+  }
   cells.label = compact ? "" : "grid cell (mean over its pushes)";
   cells.color = kCell;
   cells.line = false;
@@ -139,41 +300,17 @@ Panel heatmap_panel(const RewardMap& map, RewardKind kind,
   cells.dot_px = compact ? 2.5 : 3.5;
   cells.marker_outline = kHalo;
   p.series.push_back(cells);
-  const double big = compact ? 0.75 : 1.0;
-  if (!missing.x.empty()) {
-    p.series.push_back(marks(missing.x, missing.y,
-                             compact ? "" : "cell without this reward",
-                             kMissing, std::nullopt, "○", 1.2));
-  }
-  std::vector<double> mx, my;
-  for (const GridPoint& m : optimum.local_maxima) {
-    mx.push_back(m.x);
-    my.push_back(m.y);
-  }
-  p.series.push_back(marks(mx, my,
-                           compact ? "" : "local maximum (8-neighbourhood)",
-                           kMaximum, kOutline, "▲", 1.6 * big));
+  add_maxima(p, optimum, e, compact);
   if (optimum.grid) {
     const GridPoint& b = *optimum.grid;
-    const SubgridOptimum& sub = optimum.subgrid;
-    p.series.push_back(marks({b.x}, {b.y},
-                             compact
-                                 ? ""
-                                 : fmt::format("best cell {} = {:.3g}",
-                                               cell_text(b.x, b.y), b.value),
-                             kBest, kOutline, "★", 2.4 * big));
     p.series.push_back(marks(
-        {sub.x}, {sub.y},
-        compact ? ""
-                : fmt::format("sub-grid optimum ({:.1f}, {:.1f}) = {:.3g}",
-                              sub.x, sub.y, sub.value),
-        kOutline, kHalo, "✚", 1.3 * big));
-  }
-  // The value of each local maximum beside it.
-  for (const GridPoint& m : optimum.local_maxima) {
-    p.labels.push_back({m.x + 0.12 * ht, m.y + 0.22 * ha,
-                        fmt::format("{:.3g}", m.value), kOutline,
-                        compact ? 0.7 : 0.85, 0.0});
+        {b.x}, {b.y},
+        compact
+            ? ""
+            : fmt::format("best cell {} = {:.3g}{}", angle_pair(b.x, b.y, 0),
+                          b.value, b.on_border ? ", on the border" : ""),
+        kBest, kOutline, "★", 2.4 * (compact ? 0.75 : 1.0)));
+    add_subgrid(p, optimum.subgrid, e, compact);
   }
   p.legend = compact ? LegendPlace::kNone : LegendPlace::kBelow;
   return p;
@@ -184,7 +321,9 @@ std::string counts_text(const RewardMap& map, RewardKind kind) {
   return fmt::format(
       "{} pushes in {} cells, {} left out{}", map.pushes.size(),
       map.cells.size(), out,
-      out > 0 ? fmt::format(" ({})", left_out_reason(kind)) : "");
+      out > 0 ? fmt::format(" ({} needs {})", reward_names(kind).symbol,
+                            reward_names(kind).needs)
+              : "");
 }
 
 }  // namespace
@@ -192,8 +331,7 @@ std::string counts_text(const RewardMap& map, RewardKind kind) {
 void plot_reward_heatmap(const std::string& png_path, const RewardMap& map,
                          RewardKind kind, const MapContext& context) {
   std::string method;
-  const Panel panel =
-      heatmap_panel(map, kind, map.optimum[index_of(kind)], false, &method);
+  const Panel panel = heatmap_panel(map, kind, false, &method);
   Figure fig(png_path, 1150, 900);
   fig.set_title(
       fmt::format("{} — {} over push directions, P_l = {:g} mm",
@@ -265,7 +403,7 @@ void plot_rotation_axes(const std::string& png_path, const RewardMap& map,
       a.label = "a push's V_r (colour: its R_total)";
     } else {
       a.color = kMissing;
-      a.label = "no R_total (haptic features missing)";
+      a.label = "no R_total (no R_H: pK = [pk1, pk2, pk4] incomplete)";
     }
     p.arrows.push_back(a);
   }
@@ -304,11 +442,23 @@ void plot_covariance_diagram(const std::string& png_path,
   std::string constant;
   for (const auto& c : columns.constant)
     constant += (constant.empty() ? "" : ", ") + c;
+  // The pairs related by definition: δ = V_r · V_r' with the components
+  // along V_r', pk1 + pk2 with its terms.
+  std::string built;
+  for (const auto& [a, b] : columns.by_construction) {
+    built += fmt::format("{}{} with {}", built.empty() ? "" : ", ",
+                         columns.symbols[a], columns.symbols[b]);
+  }
   m.subtitle = fmt::format(
       "{} pushes; Pearson r over each pair's complete rows; |r| ≥ 0.8 "
-      "framed red with its least-squares line{}",
-      pushes, constant.empty() ? "" : "; constant, left out: " + constant);
+      "framed red with its least-squares line{}{}",
+      pushes, constant.empty() ? "" : "; constant, left out: " + constant,
+      built.empty() ? ""
+                    : "\ngrey, hatched, never highlighted: related by "
+                      "construction (δ = V_r · V_r', pk1 + pk2), no finding: " +
+                          built);
   m.labels = columns.labels;
+  m.by_construction = columns.by_construction;
   m.columns = columns.values;
   for (size_t k = 0; k < m.columns.size(); ++k) {
     for (double& v : m.columns[k]) v *= columns.figure_scale[k];
@@ -344,18 +494,45 @@ void plot_sensitivity_overview(const std::string& png_path,
                   results.front().map.distance_mm),
       fmt::format(
           "best combined cell moved in {} of {} members ({} by more "
-          "than one cell); ★ best R_H cell, ▲ R_H local maxima, titles: best "
-          "R_total cell\n{}",
+          "than one cell); ★ best R_H cell, ▲ R_H local maxima (◆ on the "
+          "grid's border), ✚ sub-grid optimum, hatched: no R_H (dark) or no "
+          "push (light); titles: best R_total cell\n{}",
           moved, n - 1, far, context.settings));
+  // One colour scale for every member, so that the panels compare; a
+  // member whose values vary over little of it says so in its panel.
+  std::vector<Panel> panels;
+  std::vector<std::pair<double, double>> own;
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const SensitivityResult& r : results) {
+    panels.push_back(heatmap_panel(r.map, RewardKind::kHaptic, true));
+    own.push_back(finite_range(panels.back().raster->z));
+    lo = std::min(lo, own.back().first);
+    hi = std::max(hi, own.back().second);
+  }
+  if (!(hi > lo)) lo -= 0.5, hi += 0.5;
+  fig.set_shared_color_bar(
+      ColorBar{"R_H [1], one scale for every panel", viridis(), lo, hi});
   for (int i = 0; i < n; ++i) {
     const SensitivityResult& r = results[i];
-    Panel p = heatmap_panel(r.map, RewardKind::kHaptic,
-                            r.map.optimum[index_of(RewardKind::kHaptic)], true);
+    Panel& p = panels[i];
+    const auto [a, b] = own[i];
     const auto& cb = r.map.optimum[index_of(RewardKind::kCombined)].grid;
     p.title = fmt::format("{} → best {}{}", r.member.description,
                           cb ? cell_text(cb->x, cb->y) : "—",
                           r.combined_moved ? " moved" : "");
-    p.color_bar->label = "R_H [1]";
+    if (b > a && b - a < kFlatOnSharedScale * (hi - lo)) {
+      // In the white band above the cells, where the surface ends.
+      p.labels.push_back(
+          {(p.x_range->first + p.x_range->second) / 2,
+           p.y_range->second - 0.3 * (p.y_tick > 0 ? p.y_tick : 1),
+           fmt::format("R_H {:.3g} to {:.3g} only: flat on the "
+                       "shared scale",
+                       a, b),
+           kOutline, 0.8, 0.5});
+    }
+    p.raster->z_min = lo;
+    p.raster->z_max = hi;
+    p.color_bar.reset();
     fig.draw(i, p);
   }
   fig.finish();

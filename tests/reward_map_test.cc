@@ -4,6 +4,7 @@
 // generated sessions (table-only and one extracted) the best combined cell
 // against the session's true best, with the pK' sensitivity of Figs. 4.18
 // and 4.23.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -16,6 +17,7 @@
 #include "pushlab/synth/motion_model.h"
 #include "pushlab/synth/session_generator.h"
 #include "pushlab/synth/timeline.h"
+#include "reward_tables.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;
@@ -122,9 +124,27 @@ TEST(RewardMap, HandTableGivesTheHandComputedGrid) {
   EXPECT_EQ(best["combined"]["grid"]["theta_deg"], 0.0);
   EXPECT_EQ(best["combined"]["grid"]["alpha_deg"], 15.0);
   EXPECT_NEAR(best["combined"]["grid"]["value"].get<double>(), -1, 1e-12);
-  // A 2 x 2 grid has no 3-point neighbourhood: the sub-grid is the cell.
+  // A 2 x 2 grid has no 3-point neighbourhood: the sub-grid is the cell,
+  // without an interval; every cell lies on the border.
   EXPECT_EQ(best["combined"]["subgrid"]["model"], "none");
   EXPECT_EQ(best["combined"]["subgrid"]["alpha_deg"], 15.0);
+  EXPECT_TRUE(best["combined"]["subgrid"]["theta_ci"].is_null());
+  EXPECT_TRUE(best["combined"]["subgrid"]["alpha_sd"].is_null());
+  EXPECT_NE(best["combined"]["subgrid"]["ci_reason"].get<std::string>().find(
+                "no sub-grid fit"),
+            std::string::npos);
+  EXPECT_EQ(best["combined"]["grid"]["on_border"], true);
+  EXPECT_EQ(best["haptic"]["local_maxima"][0]["on_border"], true);
+  // Cells without a reward are listed (and drawn as missing): (15, 0) has
+  // no V_r, (15, 15) no pK; R_total lacks both.
+  EXPECT_EQ(best["haptic"]["cells_without_value"],
+            nlohmann::json::parse(
+                R"([{"theta_deg": 15.0, "alpha_deg": 15.0, "n": 1}])"));
+  EXPECT_EQ(best["visual"]["cells_without_value"],
+            nlohmann::json::parse(
+                R"([{"theta_deg": 15.0, "alpha_deg": 0.0, "n": 1}])"));
+  EXPECT_EQ(best["combined"]["cells_without_value"].size(), 2u);
+  EXPECT_EQ(best["combined"]["cells_without_value"][1]["alpha_deg"], 15.0);
   // Left out and counted: E (haptic), D (visual), both (combined).
   EXPECT_EQ(best["pushes"]["total"], 5);
   EXPECT_EQ(best["pushes"]["haptic"]["used"], 4);
@@ -142,12 +162,14 @@ TEST(RewardMap, HandTableGivesTheHandComputedGrid) {
     EXPECT_EQ(png.substr(1, 3), "PNG") << f;
   }
   // The covariance diagram's tables: the columns that vary (P_l is
-  // constant), pk1 + pk2 among them, square, with a leading name column.
+  // constant), pk1 + pk2 among them, square, with a leading name column
+  // and the trailing by_construction column.
   const CsvTable c = read_csv((out / "correlation.csv").string());
   EXPECT_EQ(c.header.front(), "variable");
+  EXPECT_EQ(c.header.back(), "by_construction");
   EXPECT_EQ(c.column("distance_mm"), -1);
   EXPECT_GE(c.column("pk1_plus_pk2"), 0);
-  EXPECT_EQ(c.rows.size() + 1, c.header.size());
+  EXPECT_EQ(c.rows.size() + 2, c.header.size());
   const auto prov = read_json(out / "provenance.json");
   EXPECT_EQ(prov["command"], "reward-map");
   EXPECT_EQ(prov["inputs"][0]["path"], table.string());
@@ -234,6 +256,141 @@ TEST(RewardMap, BadInputExitsTwoNamingFileLineAndColumn) {
       reward_map(dir / "none.csv", dir / "none-out", "--manipulation yaw");
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.output.find("none.csv"), std::string::npos);
+}
+
+// A 4 x 4 grid (theta, alpha = 0..45 by 15) of V_z (= R_V, and R_total
+// with pK = pK' = 0) with a local maximum inside at (15, 15) = 0.5 and the
+// largest value on the border at (45, 45) = 0.8; no other cell exceeds all
+// its neighbours ((30, 45) = 0.4 ties with (45, 30)).
+TEST(RewardMap, BestJsonMarksMaximaOnTheBorder) {
+  const double vz[4][4] = {{0.1, 0.2, 0.1, 0.0},
+                           {0.2, 0.5, 0.2, 0.1},
+                           {0.1, 0.2, 0.3, 0.4},
+                           {0.0, 0.1, 0.4, 0.8}};
+  std::string text =
+      "theta_deg,alpha_deg,distance_mm,pk1,pk2,pk4,vr_x,vr_y,vr_z\n";
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j)
+      text += fmt::format("{},{},4,0,0,0,0,0,{}\n", 15 * i, 15 * j, vz[i][j]);
+  }
+  const fs::path dir = test::fresh_dir("rm-border");
+  test::write_text(dir / "pushes.csv", text);
+  const auto r = reward_map(dir / "pushes.csv", dir / "out",
+                            std::string(kHandOptions) + " -q");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto best = read_json(dir / "out" / "best.json");
+  for (const char* reward : {"visual", "combined"}) {
+    const auto& m = best[reward]["local_maxima"];
+    ASSERT_EQ(m.size(), 2u) << reward;
+    EXPECT_EQ(m[0]["theta_deg"], 15.0);
+    EXPECT_EQ(m[0]["alpha_deg"], 15.0);
+    EXPECT_EQ(m[0]["on_border"], false);
+    EXPECT_EQ(m[1]["theta_deg"], 45.0);
+    EXPECT_EQ(m[1]["alpha_deg"], 45.0);
+    EXPECT_EQ(m[1]["on_border"], true);
+    EXPECT_EQ(best[reward]["grid"]["theta_deg"], 45.0);
+    EXPECT_EQ(best[reward]["grid"]["on_border"], true);
+  }
+}
+
+// The pairs of docs/methods.md section 2 and nothing else: pk1 + pk2 with
+// pk1 and pk2, and delta with the components of V_r along V_r'.
+TEST(RewardMap, CorrelationCsvFlagsExactlyThePairsThatHoldByConstruction) {
+  // Every feature varies over these four pushes (P_l does not).
+  const fs::path dir = test::fresh_dir("rm-by-construction");
+  test::write_text(dir / "pushes.csv",
+                   "theta_deg,alpha_deg,distance_mm,pk1,pk2,pk4,vr_x,vr_y,"
+                   "vr_z,delta_deg\n"
+                   "0,0,4,1,2,0,0.01,-0.02,0.03,1.1\n"
+                   "0,15,4,3,1,1,0.02,-0.05,0.01,2.9\n"
+                   "15,0,4,2,5,0,-0.01,-0.01,0.04,0.6\n"
+                   "15,15,4,6,2,2,0.03,-0.03,0.02,1.7\n");
+  int run = 0;
+  auto flags = [&](const std::string& axis) {
+    const fs::path out = dir / ("out" + std::to_string(run++));
+    const auto r = reward_map(
+        dir / "pushes.csv", out,
+        "--pk-ref 0,0,0 --pk-weights 1,1,1 --wh 1 --wv 10 -q --axis " + axis);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    const CsvTable c = read_csv((out / "correlation.csv").string());
+    std::map<std::string, std::string> by;
+    const int col = c.require_column("by_construction");
+    for (size_t i = 0; i < c.rows.size(); ++i)
+      by[c.rows[i][0]] = c.rows[i][col];
+    return by;
+  };
+  std::map<std::string, std::string> z{{"theta_deg", ""},
+                                       {"alpha_deg", ""},
+                                       {"pk1", "pk1_plus_pk2"},
+                                       {"pk2", "pk1_plus_pk2"},
+                                       {"pk4", ""},
+                                       {"pk1_plus_pk2", "pk1;pk2"},
+                                       {"vr_x", ""},
+                                       {"vr_y", ""},
+                                       {"vr_z", "delta_deg"},
+                                       {"delta_deg", "vr_z"}};
+  EXPECT_EQ(flags("0,0,1"), z);  // yaw-like: delta = V_z (rad -> deg)
+  auto y = z;
+  y["vr_z"] = "";
+  y["vr_y"] = "delta_deg";
+  y["delta_deg"] = "vr_y";
+  EXPECT_EQ(flags("0,-1,0"), y);  // pitch: delta = -V_y
+  auto yz = y;
+  yz["vr_z"] = "delta_deg";
+  yz["delta_deg"] = "vr_y;vr_z";
+  EXPECT_EQ(flags("0,0.6,0.8"), yz);  // both components count
+}
+
+// The sub-grid interval in best.json: from the pushes of a paraboloid
+// table (reward_tables.h), holding its vertex, the same bytes with the
+// fixed default seed, other intervals with another seed.
+TEST(RewardMap, SubgridIntervalIsSeededAndHoldsTheTrueOptimum) {
+  std::string text =
+      "theta_deg,alpha_deg,distance_mm,pk1,pk2,pk4,vr_x,vr_y,vr_z\n";
+  for (const auto& p : test::paraboloid_pushes(4, 1))
+    text += fmt::format("{},{},4,0,0,0,0,0,{:.17g}\n", p.theta_deg, p.alpha_deg,
+                        p.vz);
+  const fs::path dir = test::fresh_dir("rm-bootstrap");
+  test::write_text(dir / "pushes.csv", text);
+  const std::string options = std::string(kHandOptions) + " -q";
+  ASSERT_EQ(reward_map(dir / "pushes.csv", dir / "a", options).exit_code, 0);
+  ASSERT_EQ(reward_map(dir / "pushes.csv", dir / "b", options).exit_code, 0);
+  ASSERT_EQ(reward_map(dir / "pushes.csv", dir / "c", options + " --seed 2")
+                .exit_code,
+            0);
+  const std::string a = test::read_text(dir / "a" / "best.json");
+  EXPECT_EQ(a, test::read_text(dir / "b" / "best.json"));
+  const auto best = nlohmann::json::parse(a);
+  const auto& sub = best["visual"]["subgrid"];
+  EXPECT_EQ(sub["model"], "full");
+  EXPECT_EQ(sub["bootstrap"]["seed"], 1);
+  EXPECT_EQ(sub["bootstrap"]["resamples"], 1000);
+  EXPECT_FALSE(sub.contains("ci_reason"));
+  const double t0 = sub["theta_ci"][0], t1 = sub["theta_ci"][1];
+  const double a0 = sub["alpha_ci"][0], a1 = sub["alpha_ci"][1];
+  EXPECT_LT(t0, test::kParaboloidTheta);
+  EXPECT_GT(t1, test::kParaboloidTheta);
+  EXPECT_LT(a0, test::kParaboloidAlpha);
+  EXPECT_GT(a1, test::kParaboloidAlpha);
+  EXPECT_LT(t1 - t0, 10);  // within the cell's neighbourhood, not all of it
+  EXPECT_GT(sub["theta_sd"].get<double>(), 0);
+  const auto other = read_json(dir / "c" / "best.json")["visual"]["subgrid"];
+  EXPECT_EQ(other["bootstrap"]["seed"], 2);
+  EXPECT_NE(other["theta_ci"], sub["theta_ci"]);
+  EXPECT_EQ(read_json(dir / "a" / "provenance.json")["options"]["seed"], 1);
+  // --bootstrap 0: none, and said so; 1 resample is no interval at all.
+  ASSERT_EQ(
+      reward_map(dir / "pushes.csv", dir / "d", options + " --bootstrap 0")
+          .exit_code,
+      0);
+  const auto none = read_json(dir / "d" / "best.json")["visual"]["subgrid"];
+  EXPECT_TRUE(none["theta_ci"].is_null());
+  EXPECT_NE(none["ci_reason"].get<std::string>().find("--bootstrap 0"),
+            std::string::npos);
+  const auto one =
+      reward_map(dir / "pushes.csv", dir / "e", options + " --bootstrap 1");
+  EXPECT_EQ(one.exit_code, 2);
+  EXPECT_NE(one.output.find("--bootstrap 1"), std::string::npos);
 }
 
 TEST(RewardMap, OneMapPerDistanceUnlessOneIsPicked) {
