@@ -8,6 +8,7 @@ add_executable(pushlab
   batch_session.cc
   batch_summary.cc
   check_command.cc
+  covariance_command.cc
   command_table.cc
   extract_command.cc
   extract_plots.cc

@@ -64,6 +64,11 @@ std::vector<BatchStep> plan_for_session(const SessionManifest& m) {
     // over the per-distance means.
     fit("fit", false);
     fit("fit-means", true);
+    // Fig. 4.15: the covariance diagram, over all pushes and per sequence.
+    steps.push_back(
+        {"covariance",
+         {"covariance", pushes, "-o", in_report("covariance"), "--manipulation",
+          m.manipulation, "--axis", axis_text(m.expected_axis)}});
   } else if (e == "hybrid-direction" || e == "hybrid-distance") {
     fit("fit", false);
   }

@@ -4,6 +4,7 @@ namespace pushlab {
 
 std::function<int()> setup_batch_command(CLI::App& sub);
 std::function<int()> setup_check_command(CLI::App& sub);
+std::function<int()> setup_covariance_command(CLI::App& sub);
 std::function<int()> setup_extract_command(CLI::App& sub);
 std::function<int()> setup_fit_command(CLI::App& sub);
 std::function<int()> setup_info_command(CLI::App& sub);
@@ -26,6 +27,9 @@ const std::vector<CommandSpec>& command_table() {
        setup_check_command},
       {"reward-map", "Haptic, visual and combined rewards over push directions",
        setup_reward_map_command},
+      {"covariance",
+       "The covariance diagram of a push table, per sequence as well",
+       setup_covariance_command},
       {"fit", "Fit the distance, direction and stiffness laws with uncertainty",
        setup_fit_command},
       {"model", "Predictions of the analytic push-and-support models (ch. 3)",

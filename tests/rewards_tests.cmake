@@ -2,3 +2,4 @@
 pushlab_test(rewards_test rewards_test.cc)
 target_link_libraries(rewards_test PRIVATE pushlab_rewards pushlab_stats)
 pushlab_test(reward_map_test reward_map_test.cc SESSIONS "RewardMapSessions.*")
+pushlab_test(covariance_command_test covariance_command_test.cc)
