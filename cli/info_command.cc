@@ -36,8 +36,11 @@ void print_overview(const Session& session) {
   const SessionManifest& m = session.manifest;
   const VideoSummary& v = session.video;
   fmt::print("session       {}  ({})\n", m.name, session.dir);
-  fmt::print("experiment    {}, manipulation {}, support {}, push finger {}\n",
-             m.experiment, m.manipulation, m.support_model, m.push_finger);
+  fmt::print(
+      "experiment    {}, manipulation {}, support {}, push finger {}{}\n",
+      m.experiment, m.manipulation, m.support_model, m.push_finger,
+      m.spring_finger ? ", spring finger " + *m.spring_finger : "");
+  if (m.group) fmt::print("group         {}\n", *m.group);
   const double t0 =
       std::min(v.t_first, session.biotac.t.front() + m.biotac.clock_offset_s);
   const double t1 =

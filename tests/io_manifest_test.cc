@@ -46,7 +46,29 @@ TEST(IoManifest, MinimalManifestGetsDocumentedDefaults) {
             (std::vector<std::string>{"ff", "mf", "rf", "lf", "th"}));
   EXPECT_EQ(m.timing.samples_s[2], 3.5);
   EXPECT_EQ(m.camera, "camera.yaml");
+  EXPECT_FALSE(m.spring_finger.has_value());
+  EXPECT_FALSE(m.group.has_value());
   EXPECT_TRUE(m.notes_yaml.empty());
+}
+
+TEST(IoManifest, SpringFingerAndGroupAreReadAndLeftOutWhenUnset) {
+  const auto dir = test_dir("manifest-spring-group");
+  write_text(dir / "session.yaml",
+             std::string(kMinimal) + "spring_finger: rf\ngroup: box-a-day-3\n");
+  const SessionManifest m = read_session_manifest(dir.string());
+  EXPECT_EQ(m.spring_finger, std::optional<std::string>("rf"));
+  EXPECT_EQ(m.group, std::optional<std::string>("box-a-day-3"));
+  // Unset, the writer leaves both keys out (an absent key means none).
+  SessionManifest none = m;
+  none.spring_finger.reset();
+  none.group.reset();
+  write_session_manifest((dir / "session.yaml").string(), none);
+  const std::string text = testing::read_text(dir / "session.yaml");
+  EXPECT_EQ(text.find("\nspring_finger:"), std::string::npos) << text;
+  EXPECT_EQ(text.find("\ngroup:"), std::string::npos) << text;
+  const SessionManifest r = read_session_manifest(dir.string());
+  EXPECT_FALSE(r.spring_finger.has_value());
+  EXPECT_FALSE(r.group.has_value());
 }
 
 TEST(IoManifest, WriterRoundTripsEveryField) {
@@ -60,6 +82,8 @@ TEST(IoManifest, WriterRoundTripsEveryField) {
   m.biotac.fingers = {"th", "ff"};
   m.video.start_time = 1e-7;
   m.notes_yaml = "operator: ana\nruns: [1, 2]";
+  m.spring_finger = "rf";
+  m.group = "box a: day 3";  // needs quoting
   const auto dir = test_dir("manifest-roundtrip");
   write_session_manifest((dir / "session.yaml").string(), m);
   const std::string first = testing::read_text(dir / "session.yaml");
@@ -69,6 +93,8 @@ TEST(IoManifest, WriterRoundTripsEveryField) {
   EXPECT_EQ(r.manipulation, m.manipulation);
   EXPECT_EQ(r.support_model, m.support_model);
   EXPECT_EQ(r.push_finger, m.push_finger);
+  EXPECT_EQ(r.spring_finger, m.spring_finger);
+  EXPECT_EQ(r.group, m.group);
   EXPECT_EQ(r.expected_axis, m.expected_axis);
   EXPECT_EQ(r.camera, m.camera);
   EXPECT_EQ(r.video.file, m.video.file);
@@ -139,6 +165,25 @@ TEST(IoManifest, RejectsBadValuesNamingTheKey) {
        "key 'biotac.fingers[1]': finger 'ff' listed twice"},
       {base + "timing:\n  samples_s: [0, 2, 1, 3]\n",
        "key 'timing.samples_s': expected strictly increasing values"},
+      {base + "spring_finger: xx\n",
+       "key 'spring_finger': expected one of th | ff | mf | rf | lf, got "
+       "'xx' (line 10)"},
+      {base + "spring_finger: th\n",
+       "key 'spring_finger': expected a finger other than push_finger, got "
+       "'th' for both (line 10)"},
+      {base + "spring_finger:\n",
+       "key 'spring_finger': expected one of th | ff | mf | rf | lf, got "
+       "nothing"},
+      {base + "spring_finger: [rf]\n",
+       "key 'spring_finger': expected one of th | ff | mf | rf | lf, got a "
+       "list"},
+      {base + "group: ''\n",
+       "key 'group': expected a non-empty string, got '' (line 10)"},
+      {base + "group: {a: 1}\n",
+       "key 'group': expected a non-empty string, got a mapping"},
+      {base + "group:\n",
+       "key 'group': expected a non-empty string, got "
+       "nothing"},
       {"pushlab_session: 1\nexperiment: density: x\n",
        "session.yaml:2: YAML syntax error: illegal map value"},
       {"pushlab_session: 1\nexperiment: [density\n",

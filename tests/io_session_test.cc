@@ -191,6 +191,14 @@ const Malformed kCases[] = {
      },
      {"biotac.csv: missing column 'mf_pdc' for push_finger mf (PDC columns "
       "present: ff, th)"}},
+    {"spring-finger-absent",
+     {},
+     [](const fs::path& d) {
+       replace_in(d / "session.yaml", "push_finger: ff",
+                  "push_finger: ff\nspring_finger: rf");
+     },
+     {"biotac.csv: missing column 'rf_pdc' for spring_finger rf (named by ",
+      "session.yaml key 'spring_finger'; PDC columns present: ff, th)"}},
     {"calibration-size",
      {},
      [](const fs::path& d) {
@@ -348,6 +356,20 @@ INSTANTIATE_TEST_SUITE_P(Io, IoMalformedSession, ::testing::ValuesIn(kCases),
                            std::replace(n.begin(), n.end(), '-', '_');
                            return n;
                          });
+
+TEST(IoSession, InfoAcceptsSpringFingerWithItsPdcAndGroup) {
+  const fs::path dir = make_session("session-spring");
+  replace_in(dir / "session.yaml", "push_finger: ff",
+             "push_finger: ff\nspring_finger: th\ngroup: box-a");
+  const auto r = run_pushlab("info '" + dir.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("push finger ff, spring finger th"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("group         box-a"), std::string::npos) << r.out;
+  const Session s = open_session(dir.string());
+  EXPECT_EQ(s.manifest.spring_finger, std::optional<std::string>("th"));
+  EXPECT_EQ(s.manifest.group, std::optional<std::string>("box-a"));
+}
 
 TEST(IoSession, MissingDirectoryIsAnErrorNamingIt) {
   const auto r = run_pushlab("info /nonexistent/session/dir");

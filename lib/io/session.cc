@@ -26,6 +26,33 @@ std::string session_file(const std::string& dir, const std::string& relative,
   return path;
 }
 
+// The spring finger's PDC is what spring_pdc is made of: a log without it
+// cannot give what session.yaml promises.
+void check_spring_finger(const std::string& dir, const SessionManifest& m,
+                         const BiotacLog& log) {
+  if (!m.spring_finger || log.pdc.count(*m.spring_finger)) return;
+  const std::string& finger = *m.spring_finger;
+  std::string column = finger + "_pdc";
+  if (log.ros_form) {
+    const auto& order = m.biotac.fingers;
+    const auto it = std::find(order.begin(), order.end(), finger);
+    column = it == order.end()
+                 ? column + " (not in biotac.fingers)"
+                 : fmt::format("field.tactiles{}.pdc", it - order.begin());
+  }
+  std::string have;
+  for (const auto& entry : log.pdc) {
+    have += (have.empty() ? "" : ", ") + entry.first;
+  }
+  throw_in_file(
+      log.file,
+      fmt::format("missing column '{}' for spring_finger {} (named "
+                  "by {} key 'spring_finger'; PDC columns present: "
+                  "{})",
+                  column, finger, (fs::path(dir) / "session.yaml").string(),
+                  have.empty() ? "none" : have));
+}
+
 }  // namespace
 
 Session open_session(const std::string& dir,
@@ -40,6 +67,7 @@ Session open_session(const std::string& dir,
   s.pushes = read_push_log(session_file(dir, m.pushes, "pushes"));
   s.biotac = read_biotac_log(session_file(dir, m.biotac.file, "biotac.file"),
                              m.biotac.fingers, m.push_finger);
+  check_spring_finger(dir, m, s.biotac);
 
   // The constructor decodes the first frame, which gives the frame size.
   VideoSourceOptions video_options;

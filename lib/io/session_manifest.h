@@ -16,6 +16,10 @@ struct SessionManifest {
   std::string manipulation;   // yaw | pitch
   std::string support_model;  // single | hybrid | enhanced | virtual-frame
   std::string push_finger;    // th ff mf rf lf
+  // The spring-support finger (not push_finger); its zeroed PDC is spring_pdc.
+  std::optional<std::string> spring_finger;
+  // Sessions with the same group are compared (enhanced vs virtual-frame).
+  std::optional<std::string> group;
   std::array<double, 3> expected_axis{0, 0, -1};
   std::string camera = "camera.yaml";
 

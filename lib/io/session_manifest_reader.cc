@@ -4,6 +4,9 @@
 // tag.id, tag.size_m, video.file. Everything else has a default:
 //   name              the session directory's name
 //   support_model     single
+//   spring_finger     none (one of th ff mf rf lf other than push_finger;
+//                     open_session checks the log has its PDC column)
+//   group             none (a non-empty string)
 //   expected_axis     [0, 0, -1]
 //   camera            camera.yaml
 //   video.timestamps  none (t_i = start_time + i / fps)
@@ -211,6 +214,18 @@ void parse_top_level(const YAML::Node& root, const ManifestParser& parser,
   manifest.push_finger =
       parser.choice(required(parser, root, "push_finger", "push_finger"),
                     "push_finger", finger_names());
+  if (root["spring_finger"]) {
+    const YAML::Node node = root["spring_finger"];
+    manifest.spring_finger =
+        parser.choice(node, "spring_finger", finger_names());
+    if (*manifest.spring_finger == manifest.push_finger) {
+      parser.fail("spring_finger", node,
+                  fmt::format("expected a finger other than push_finger, got "
+                              "'{}' for both",
+                              manifest.push_finger));
+    }
+  }
+  if (root["group"]) manifest.group = parser.text(root["group"], "group");
   if (root["expected_axis"]) {
     auto axis = parser.numbers<3>(root["expected_axis"], "expected_axis");
     const double norm =
@@ -320,10 +335,11 @@ SessionManifest parse_manifest(const YAML::Node& root,
                                const ManifestParser& parser,
                                const std::string& dir_name) {
   SessionManifest m;
-  parser.check_keys(root, "",
-                    {"pushlab_session", "name", "experiment", "manipulation",
-                     "support_model", "push_finger", "expected_axis", "camera",
-                     "video", "tag", "biotac", "pushes", "timing", "notes"});
+  parser.check_keys(
+      root, "",
+      {"pushlab_session", "name", "experiment", "manipulation", "support_model",
+       "push_finger", "spring_finger", "group", "expected_axis", "camera",
+       "video", "tag", "biotac", "pushes", "timing", "notes"});
   parse_top_level(root, parser, dir_name, m);
   parse_video(required(parser, root, "video", "video"), parser, m.video);
   parse_tag(required(parser, root, "tag", "tag"), parser, m.tag);

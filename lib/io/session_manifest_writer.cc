@@ -1,7 +1,8 @@
 // Writes session.yaml with every key explicit, in the order of
 // docs/session-format.md. Numbers use the shortest text that reads back to the
 // same double, so writing and reading again gives the same manifest.
-// video.timestamps is the only key left out when unset (no value means none).
+// video.timestamps, spring_finger and group are left out when unset (no value
+// means none).
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -36,6 +37,10 @@ void write_session_manifest(const std::string& path, const SessionManifest& m) {
   out << YAML::Key << "manipulation" << YAML::Value << m.manipulation;
   out << YAML::Key << "support_model" << YAML::Value << m.support_model;
   out << YAML::Key << "push_finger" << YAML::Value << m.push_finger;
+  if (m.spring_finger) {
+    out << YAML::Key << "spring_finger" << YAML::Value << *m.spring_finger;
+  }
+  if (m.group) out << YAML::Key << "group" << YAML::Value << *m.group;
   out << YAML::Key << "expected_axis" << YAML::Value;
   emit_numbers(out, m.expected_axis);
   out << YAML::Key << "camera" << YAML::Value << m.camera;
