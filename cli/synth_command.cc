@@ -64,6 +64,8 @@ int run_synth(SynthArgs& a) {
   provenance.set_option("tag_id", o.tag_id);
   provenance.set_option("distractor", o.distractor);
   provenance.set_option("pushes", o.max_pushes);
+  provenance.set_option(
+      "group", o.group ? nlohmann::json(*o.group) : nlohmann::json(nullptr));
 
   check_synth_options(o);
   OutputDir out(a.out);
@@ -138,6 +140,9 @@ std::function<int()> setup_synth_command(CLI::App& sub) {
   sub.add_option("--pushes", a->synth.max_pushes,
                  "Only the protocol's first N pushes (0: all)")
       ->check(CLI::NonNegativeNumber);
+  sub.add_option("--group", a->synth.group,
+                 "session.yaml group (default: generated-<manipulation> for "
+                 "enhanced and virtual-frame, none for the others)");
   sub.add_flag("--no-distractor", a->no_distractor,
                "Leave out the second tag of another id");
   add_common_options(sub, a->common);

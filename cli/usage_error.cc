@@ -20,6 +20,7 @@ std::string option_for_field(const std::string& field) {
       {"occlusion", "--occlusion"},
       {"variation", "--variation"},
       {"tag_id", "--tag-id"},
+      {"group", "--group"},
   };
   const auto it = kOptions.find(field);
   return it == kOptions.end() ? field : it->second;

@@ -68,6 +68,9 @@ void check_synth_options(const SynthOptions& options) {
     throw SettingError::of(
         "tag_id", fmt::format("expected 0..500, got {}", options.tag_id));
   }
+  if (options.group && options.group->empty()) {
+    throw SettingError::of("group", "expected a non-empty name");
+  }
 }
 
 namespace {
@@ -193,6 +196,13 @@ SessionManifest make_manifest(const SynthOptions& options,
   m.manipulation = protocol.manipulation;
   m.support_model = protocol.support_model;
   m.push_finger = protocol.push_finger;
+  if (!protocol.spring_finger.empty()) m.spring_finger = protocol.spring_finger;
+  // Table 4.2 compares an enhanced with a virtual-frame session of one group.
+  m.group = options.group;
+  if (!m.group && (options.experiment == "enhanced" ||
+                   options.experiment == "virtual-frame")) {
+    m.group = "generated-" + protocol.manipulation;
+  }
   m.expected_axis = {protocol.expected_axis[0], protocol.expected_axis[1],
                      protocol.expected_axis[2]};
   m.camera = "camera.yaml";

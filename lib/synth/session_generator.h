@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "pushlab/io/output_dir.h"
@@ -31,6 +32,9 @@ struct SynthOptions {
   double tag_size_m = 0.040;
   bool distractor = true;
   int max_pushes = 0;  // > 0: only the protocol's first N pushes
+  // session.yaml group; unset: generated-<manipulation> for the compared
+  // experiments (enhanced, virtual-frame), none for the others.
+  std::optional<std::string> group;
   bool progress = true;
 };
 
