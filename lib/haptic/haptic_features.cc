@@ -47,20 +47,26 @@ std::optional<double> pdc_at(const PdcSignal& signal, double t,
   return signal.pdc[a] + w * (signal.pdc[b] - signal.pdc[a]);
 }
 
-std::optional<double> pdc_baseline(const PdcSignal& signal, double from,
-                                   double to, const HapticOptions& options) {
+bool pdc_covers(const PdcSignal& signal, double from, double to,
+                const HapticOptions& options) {
   const std::vector<double>& ts = signal.t;
   const size_t lo = std::lower_bound(ts.begin(), ts.end(), from) - ts.begin();
   const size_t hi = std::upper_bound(ts.begin(), ts.end(), to) - ts.begin();
-  if (lo >= hi) return std::nullopt;
-  // The window must be covered: no stretch over max_gap_s without a sample.
+  if (lo >= hi) return false;
   double worst = std::max(ts[lo] - from, to - ts[hi - 1]);
+  for (size_t i = lo + 1; i < hi; ++i)
+    worst = std::max(worst, ts[i] - ts[i - 1]);
+  return worst <= options.max_gap_s;
+}
+
+std::optional<double> pdc_baseline(const PdcSignal& signal, double from,
+                                   double to, const HapticOptions& options) {
+  if (!pdc_covers(signal, from, to, options)) return std::nullopt;
+  const std::vector<double>& ts = signal.t;
+  const size_t lo = std::lower_bound(ts.begin(), ts.end(), from) - ts.begin();
+  const size_t hi = std::upper_bound(ts.begin(), ts.end(), to) - ts.begin();
   double sum = 0;
-  for (size_t i = lo; i < hi; ++i) {
-    sum += signal.pdc[i];
-    if (i > lo) worst = std::max(worst, ts[i] - ts[i - 1]);
-  }
-  if (worst > options.max_gap_s) return std::nullopt;
+  for (size_t i = lo; i < hi; ++i) sum += signal.pdc[i];
   return sum / static_cast<double>(hi - lo);
 }
 

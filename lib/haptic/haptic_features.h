@@ -33,9 +33,13 @@ struct HapticOptions {
 std::optional<double> pdc_at(const PdcSignal& signal, double t,
                              const HapticOptions& options = {});
 
-// Mean PDC over [from, to] (both ends included). Missing when no sample lies
-// there, or when the window is not covered without a gap over max_gap_s
-// (including its two ends).
+// Whether samples cover [from, to] with no stretch over max_gap_s without
+// one, the two ends included (false when no sample lies there).
+bool pdc_covers(const PdcSignal& signal, double from, double to,
+                const HapticOptions& options = {});
+
+// Mean PDC over [from, to] (both ends included). Missing when the window is
+// not covered (pdc_covers).
 std::optional<double> pdc_baseline(const PdcSignal& signal, double from,
                                    double to,
                                    const HapticOptions& options = {});
