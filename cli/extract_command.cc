@@ -1,6 +1,7 @@
 // pushlab extract SESSION -o OUT: re-tracks the tag, computes the per-push
-// features of docs/methods.md section 1 and writes track.csv, pushes.csv, the
-// figures and provenance.json (docs/cli.md).
+// features of docs/methods.md section 1 and writes track.csv, pushes.csv,
+// fingers.csv, series.csv, signals.csv, the figures and provenance.json
+// (docs/cli.md).
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -11,7 +12,9 @@
 #include "command.h"
 #include "extract.h"
 #include "extract_plots.h"
+#include "pushlab/features/finger_tables.h"
 #include "pushlab/features/push_features.h"
+#include "pushlab/features/push_series.h"
 #include "pushlab/io/input_error.h"
 #include "pushlab/io/output_dir.h"
 #include "pushlab/io/progress.h"
@@ -105,9 +108,17 @@ int run_extract(const ExtractArgs& a) {
   provenance.set_option("track_smooth", track_options.smooth);
   provenance.set_option("track_min_margin", track_options.min_margin);
 
+  SeriesOptions series_options;
+  series_options.features = options;
+  const SessionSeries series = compute_session_series(
+      session.manifest, session.biotac, track, features, series_options);
+
   OutputDir out(a.out);
   out.write_text("track.csv", track_table_csv(track));
   out.write_text("pushes.csv", push_table_csv(features));
+  out.write_text("fingers.csv", finger_table_csv(features));
+  out.write_text("series.csv", series_table_csv(series));
+  out.write_text("signals.csv", signals_table_csv(series));
   plot_session_signals(out.path("signals.png").string(), session, track,
                        features);
   if (a.plots) {

@@ -1,4 +1,6 @@
 pushlab_test(haptic_features_test haptic_features_test.cc)
+pushlab_test(finger_features_test finger_features_test.cc)
+pushlab_test(finger_sessions_test finger_sessions_test.cc LABEL sessions)
 pushlab_test(push_features_test push_features_test.cc SESSIONS "SessionFeatures.*")
 pushlab_test(extract_test extract_test.cc LABEL sessions)
 # The accuracy sweep over every experiment type; the image-directory session

@@ -377,9 +377,14 @@ TEST(SessionFeatures, PushPartlyOutsideTheRecordingIsFlaggedOthersAreNot) {
   EXPECT_EQ(csv.rows[row][csv.require_column("haptic_ok")], "0");
   EXPECT_EQ(csv.rows[row][csv.require_column("visual_ok")], "0");
   EXPECT_EQ(csv.rows[0][csv.require_column("visual_ok")], "1");
-  // Carried columns follow the standard ones, in push-log order.
+  // The spring finger's peak is missing too.
+  EXPECT_EQ(csv.rows[row][csv.require_column("spring_pdc")], "");
+  EXPECT_NE(csv.rows[0][csv.require_column("spring_pdc")], "");
+  // spring_pdc (the session has a spring finger) follows the standard
+  // columns, then the carried ones in push-log order.
   EXPECT_EQ(csv.header.back(), "spring_disp_mm");
-  EXPECT_EQ(csv.header[push_table_columns().size()], "repeat");
+  EXPECT_EQ(csv.header[push_table_columns().size()], "spring_pdc");
+  EXPECT_EQ(csv.header[push_table_columns().size() + 1], "repeat");
 }
 
 }  // namespace

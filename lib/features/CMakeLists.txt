@@ -1,7 +1,10 @@
 # Depends on lib/track only through track.h (the Track data type); the
 # tracker itself (pushlab_track) is not linked.
 pushlab_library(features
+  finger_features.cc
+  finger_tables.cc
   push_features.cc
+  push_series.cc
   rotation.cc
 )
 target_link_libraries(pushlab_features

@@ -46,6 +46,35 @@ std::pair<size_t, size_t> frames_between(const Track& track, double from,
 
 }  // namespace
 
+std::optional<ReferencePose> reference_pose(
+    const Track& track, double t0, const SessionManifest::Timing& timing,
+    double lead_s) {
+  // Rotation average of the tracked frames just before t0.
+  std::vector<Eigen::Matrix3d> rotations;
+  Eigen::Vector3d p_sum = Eigen::Vector3d::Zero();
+  const auto [rlo, rhi] = frames_between(track, t0 - lead_s, t0);
+  for (size_t i = rlo; i < rhi; ++i) {
+    if (!track.frames[i].detected) continue;
+    rotations.push_back(track.frames[i].rotation);
+    p_sum += track.frames[i].position_m;
+  }
+  if (rotations.empty()) {
+    const auto [lo, hi] =
+        frames_between(track, t0 + timing.window_s[0], t0 + timing.window_s[1]);
+    for (size_t i = lo; i < hi; ++i) {
+      if (!track.frames[i].detected) continue;
+      rotations.push_back(track.frames[i].rotation);
+      p_sum = track.frames[i].position_m;
+      break;
+    }
+  }
+  if (rotations.empty()) return std::nullopt;
+  ReferencePose ref;
+  ref.rotation = chordal_mean_rotation(rotations);
+  ref.position_m = p_sum / static_cast<double>(rotations.size());
+  return ref;
+}
+
 VisualFeatures compute_visual_features(const Track& track, double t0,
                                        const SessionManifest::Timing& timing,
                                        const Eigen::Vector3d& expected_axis,
@@ -73,27 +102,11 @@ VisualFeatures compute_visual_features(const Track& track, double t0,
     return v;
   }
 
-  // Reference pose: rotation average of the tracked frames just before t0.
-  std::vector<Eigen::Matrix3d> ref_rotations;
-  Eigen::Vector3d p_sum = Eigen::Vector3d::Zero();
-  const auto [rlo, rhi] =
-      frames_between(track, t0 - options.reference_lead_s, t0);
-  for (size_t i = rlo; i < rhi; ++i) {
-    if (!track.frames[i].detected) continue;
-    ref_rotations.push_back(track.frames[i].rotation);
-    p_sum += track.frames[i].position_m;
-  }
-  if (ref_rotations.empty()) {
-    for (size_t i = lo; i < hi; ++i) {
-      if (!track.frames[i].detected) continue;
-      ref_rotations.push_back(track.frames[i].rotation);
-      p_sum = track.frames[i].position_m;
-      break;
-    }
-  }
-  if (ref_rotations.empty()) return v;
-  v.r_ref = chordal_mean_rotation(ref_rotations);
-  v.p_ref = p_sum / static_cast<double>(ref_rotations.size());
+  const std::optional<ReferencePose> ref =
+      reference_pose(track, t0, timing, options.reference_lead_s);
+  if (!ref) return v;
+  v.r_ref = ref->rotation;
+  v.p_ref = ref->position_m;
 
   // Precision weights from the window's typical per-axis sd.
   Eigen::Vector3d weight = Eigen::Vector3d::Ones();
@@ -165,8 +178,10 @@ SessionFeatures compute_session_features(const SessionManifest& manifest,
   SessionFeatures out;
   out.session = manifest.name;
   out.carried_columns = pushes.carried_columns;
+  out.spring_finger = manifest.spring_finger;
   const PdcSignal signal =
       pdc_signal(biotac, manifest.push_finger, manifest.biotac.clock_offset_s);
+  const std::vector<FingerSignal> fingers = finger_signals(manifest, biotac);
   const Eigen::Vector3d axis(manifest.expected_axis[0],
                              manifest.expected_axis[1],
                              manifest.expected_axis[2]);
@@ -180,6 +195,10 @@ SessionFeatures compute_session_features(const SessionManifest& manifest,
     f.push = p;
     f.haptic = compute_haptic_features(signal, p.t_start, manifest.timing,
                                        options.haptic);
+    for (const FingerSignal& finger : fingers) {
+      f.fingers.push_back(compute_finger_features(
+          finger, p.t_start, manifest.timing, options.haptic));
+    }
     const auto next = std::upper_bound(starts.begin(), starts.end(), p.t_start);
     const std::optional<double> limit =
         next != starts.end() ? std::optional<double>(*next) : std::nullopt;
@@ -211,6 +230,14 @@ SessionFeatures compute_session_features(const SessionManifest& manifest,
   return out;
 }
 
+const FingerFeatures* find_finger(const PushFeatures& push,
+                                  const std::string& finger) {
+  for (const FingerFeatures& f : push.fingers) {
+    if (f.finger == finger) return &f;
+  }
+  return nullptr;
+}
+
 std::string push_table_csv(const SessionFeatures& features) {
   // The optional push-log columns the reader knows by name come first, as in
   // `pushlab synth --table-only`: repeat, label, spring_disp_mm (if given).
@@ -219,6 +246,7 @@ std::string push_table_csv(const SessionFeatures& features) {
     has_spring = has_spring || f.push.spring_disp_mm.has_value();
   }
   std::vector<std::string> header = push_table_columns();
+  if (features.spring_finger) header.push_back("spring_pdc");
   header.insert(header.end(), {"repeat", "label"});
   if (has_spring) header.push_back("spring_disp_mm");
   header.insert(header.end(), features.carried_columns.begin(),
@@ -259,6 +287,10 @@ std::string push_table_csv(const SessionFeatures& features) {
         .cell(h.haptic_ok ? 1 : 0)
         .cell(v.visual_ok ? 1 : 0)
         .cell(flag(f.slip));
+    if (features.spring_finger) {
+      const FingerFeatures* spring = find_finger(f, *features.spring_finger);
+      csv.cell(spring ? spring->pdc_peak : std::nullopt);
+    }
     if (p.repeat) {
       csv.cell(*p.repeat);
     } else {

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "pushlab/features/finger_features.h"
 #include "pushlab/haptic/haptic_features.h"
 #include "pushlab/io/push_log.h"
 #include "pushlab/io/session.h"
@@ -45,6 +46,17 @@ struct VisualFeatures {
   std::optional<double> return_deg;
 };
 
+// A push's reference pose R_ref, p_ref (docs/methods.md section 1): the
+// chordal mean of the tracked frames in [t0 - lead_s, t0], else the first
+// tracked frame in window_s; missing when neither has one.
+struct ReferencePose {
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // object in camera
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
+};
+std::optional<ReferencePose> reference_pose(
+    const Track& track, double t0, const SessionManifest::Timing& timing,
+    double lead_s);
+
 // V_r and the rest from the (already smoothed) track, for a push starting at
 // t0. R_ref is the chordal mean of the tracked frames in [t0 - 0.5, t0], else
 // the first tracked frame in the window. t* maximises
@@ -67,13 +79,16 @@ struct PushFeatures {
   // 1: pk4 > slip_pk4 or the pose did not return; missing when neither
   // criterion could say yes and one could not be evaluated.
   std::optional<bool> slip;
+  // Every finger of the log, th ff mf rf lf (fingers.csv).
+  std::vector<FingerFeatures> fingers;
 };
 
 struct SessionFeatures {
   std::string session;  // manifest name
   std::vector<std::string> carried_columns;
-  std::optional<double> slip_pk4;    // the threshold used
-  std::vector<PushFeatures> pushes;  // in push-log order
+  std::optional<std::string> spring_finger;  // its pdc_peak is spring_pdc
+  std::optional<double> slip_pk4;            // the threshold used
+  std::vector<PushFeatures> pushes;          // in push-log order
 };
 
 // Features of every push of the session. A push whose window is partly
@@ -91,7 +106,12 @@ inline SessionFeatures compute_session_features(
                                   session.pushes, track, options);
 }
 
-// pushes.csv: the columns of push_table_columns(), then the push log's
+// The fingers.csv row of `finger` for this push, or null.
+const FingerFeatures* find_finger(const PushFeatures& push,
+                                  const std::string& finger);
+
+// pushes.csv: the columns of push_table_columns(), spring_pdc when the
+// session has a spring finger, then the push log's
 // repeat, label and (when any push has it) spring_disp_mm, then its other
 // carried columns in their order (the layout of `synth --table-only`).
 std::string push_table_csv(const SessionFeatures& features);

@@ -1,0 +1,18 @@
+#pragma once
+
+#include <string>
+
+#include "pushlab/features/push_features.h"
+#include "pushlab/features/push_series.h"
+
+namespace pushlab {
+
+// fingers.csv: session,push_id,finger,role,pdc_0..pdc_3,pdc_peak,t_peak, one
+// row per push (push-log order) and finger (th ff mf rf lf, those logged).
+std::string finger_table_csv(const SessionFeatures& features);
+// series.csv: push_id,t_rel,<f>_pdc...,yaw_deg,pitch_deg,roll_deg.
+std::string series_table_csv(const SessionSeries& series);
+// signals.csv: t,<f>_pdc...,yaw_deg,pitch_deg,roll_deg.
+std::string signals_table_csv(const SessionSeries& series);
+
+}  // namespace pushlab
