@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include "pushlab/features/rotation.h"
 #include "pushlab/haptic/haptic_features.h"
@@ -35,6 +36,53 @@ void angle_series(const Track& track, const Eigen::Matrix3d& reference,
   }
 }
 
+// Each sample of `pdc` minus the baseline of the push whose stretch holds it
+// (from its baseline window to the next push's), NaN before the first; the
+// line breaks where the baseline switches. `baselines` as (t_start, value).
+std::vector<double> zeroed_by_push(
+    const PdcSignal& pdc, std::vector<std::pair<double, double>> baselines,
+    double baseline_from_s) {
+  std::vector<double> zeroed(pdc.t.size(), kNan);
+  std::sort(baselines.begin(), baselines.end());
+  for (size_t i = 0; i < pdc.t.size(); ++i) {
+    const double from_next = pdc.t[i] - baseline_from_s;
+    auto it = std::upper_bound(baselines.begin(), baselines.end(),
+                               std::make_pair(from_next, 1e300));
+    if (it != baselines.begin()) zeroed[i] = pdc.pdc[i] - std::prev(it)->second;
+  }
+  for (const auto& [t_start, baseline] : baselines) {
+    const double at = t_start + baseline_from_s;
+    const size_t i =
+        std::lower_bound(pdc.t.begin(), pdc.t.end(), at) - pdc.t.begin();
+    if (i > 0 && i < zeroed.size()) zeroed[i - 1] = kNan;
+  }
+  return zeroed;
+}
+
+// The other fingers of the log, zeroed like the push finger, as thin lines
+// in a colour of their own.
+void add_other_fingers(Panel& panel, const Session& session,
+                       const SessionFeatures& features) {
+  const SessionManifest& m = session.manifest;
+  const std::map<std::string, int> colors{
+      {"th", 4}, {"ff", 9}, {"mf", 7}, {"rf", 6}, {"lf", 8}};
+  for (const FingerSignal& finger : finger_signals(m, session.biotac)) {
+    if (finger.role == "push") continue;
+    std::vector<std::pair<double, double>> baselines;
+    for (const PushFeatures& p : features.pushes) {
+      const FingerFeatures* f = find_finger(p, finger.finger);
+      if (f && f->baseline) baselines.push_back({p.push.t_start, *f->baseline});
+    }
+    Series line{
+        finger.signal.t,
+        zeroed_by_push(finger.signal, baselines, m.timing.baseline_s[0]),
+        finger.role == "spring" ? finger.finger + " (spring)" : finger.finger,
+        palette_color(colors.at(finger.finger))};
+    line.width = 0.7;
+    panel.series.push_back(std::move(line));
+  }
+}
+
 std::string push_title(const PushFeatures& p) {
   return fmt::format("push {}: θ = {:g}°, α = {:g}°, P_l = {:g} mm",
                      p.push.push_id, p.push.theta_deg, p.push.alpha_deg,
@@ -48,27 +96,6 @@ void plot_session_signals(const std::string& png_path, const Session& session,
   const SessionManifest& m = session.manifest;
   const PdcSignal pdc =
       pdc_signal(session.biotac, m.push_finger, m.biotac.clock_offset_s);
-  // Zeroed: each stretch minus the baseline of the push it belongs to.
-  std::vector<double> zeroed(pdc.t.size(), kNan);
-  std::vector<std::pair<double, double>> starts;  // t_start, baseline
-  for (const PushFeatures& p : features.pushes) {
-    if (p.haptic.baseline)
-      starts.push_back({p.push.t_start, *p.haptic.baseline});
-  }
-  std::sort(starts.begin(), starts.end());
-  for (size_t i = 0; i < pdc.t.size(); ++i) {
-    const double from_next = pdc.t[i] - m.timing.baseline_s[0];
-    auto it = std::upper_bound(starts.begin(), starts.end(),
-                               std::make_pair(from_next, 1e300));
-    if (it != starts.begin()) zeroed[i] = pdc.pdc[i] - std::prev(it)->second;
-  }
-  // Break the line where the baseline switches to the next push's.
-  for (const auto& [t_start, baseline] : starts) {
-    const double at = t_start + m.timing.baseline_s[0];
-    const size_t i =
-        std::lower_bound(pdc.t.begin(), pdc.t.end(), at) - pdc.t.begin();
-    if (i > 0 && i < zeroed.size()) zeroed[i - 1] = kNan;
-  }
   std::vector<Span> spans;
   for (const PushFeatures& p : features.pushes) {
     spans.push_back({p.push.t_start + m.timing.window_s[0],
@@ -79,8 +106,9 @@ void plot_session_signals(const std::string& png_path, const Session& session,
 
   Figure fig(png_path, 1500, 1000, 3, 1);
   fig.set_title(
-      fmt::format("{} — push finger {} and object rotation", m.name,
-                  m.push_finger),
+      fmt::format("{} — push finger {}{} and object rotation", m.name,
+                  m.push_finger,
+                  m.spring_finger ? ", spring finger " + *m.spring_finger : ""),
       fmt::format("{} experiment, {} manipulation, {} pushes", m.experiment,
                   m.manipulation, features.pushes.size()));
 
@@ -96,11 +124,18 @@ void plot_session_signals(const std::string& png_path, const Session& session,
   fig.draw(0, raw);
 
   Panel zero;
-  zero.title = "zeroed PDC (minus each push's baseline)";
+  zero.title = "zeroed PDC of every finger (minus each push's baseline)";
   zero.y_label = "ΔPDC (counts)";
   zero.spans = spans;
-  zero.series.push_back(
-      {pdc.t, zeroed, m.push_finger + " PDC − baseline", palette_color(0)});
+  std::vector<std::pair<double, double>> baselines;
+  for (const PushFeatures& p : features.pushes) {
+    if (p.haptic.baseline)
+      baselines.push_back({p.push.t_start, *p.haptic.baseline});
+  }
+  zero.series.push_back({pdc.t,
+                         zeroed_by_push(pdc, baselines, m.timing.baseline_s[0]),
+                         m.push_finger + " (push)", palette_color(0)});
+  add_other_fingers(zero, session, features);
   Series samples;
   samples.label = "samples p(s_i)";
   samples.color = palette_color(3);
