@@ -251,6 +251,26 @@ TEST(FitCommand, ExtractedMultiDistanceSessionRecoversTheSlopes) {
   EXPECT_GT(num(m["distance/trans_mm/slope"]["ci_high"]), trans);
 }
 
+// A hybrid-distance table (synth --table-only, with spring_pdc as extract
+// writes it) recovers the stiffness law the generator draws from,
+// PDC = 6.76 x - 7 (lib/synth/motion_model.cc): both in their 95 % intervals.
+TEST(FitCommand, HybridDistanceTableRecoversTheStiffnessLaw) {
+  const fs::path table = synth_table("fit-stiff", "hybrid-distance --seed 2");
+  const CsvTable t = read_csv(table.string());
+  EXPECT_EQ(t.header.at(t.require_column("slip") + 1), "spring_pdc");
+  const fs::path out = test::fresh_dir("fit-stiff-out");
+  const auto r = fit(table, out, "--law stiffness");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto m = fits(out);
+  auto& slope = m["stiffness/spring_pdc/slope"];
+  auto& intercept = m["stiffness/spring_pdc/intercept"];
+  EXPECT_EQ(slope["n"], "21");
+  EXPECT_LT(num(slope["ci_low"]), 6.76);
+  EXPECT_GT(num(slope["ci_high"]), 6.76);
+  EXPECT_LT(num(intercept["ci_low"]), -7.0);
+  EXPECT_GT(num(intercept["ci_high"]), -7.0);
+}
+
 // The hybrid model (Eq. 3.49) beside the fitted direction law: A = S_p /
 // |C1 C2| (deg) at the fitted P_l, phase 0.
 TEST(FitCommand, ModelFilePutsTheHybridPredictionBesideTheDirectionLaw) {

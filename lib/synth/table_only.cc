@@ -22,6 +22,10 @@ void generate_table(const SynthOptions& o, OutputDir& out) {
   std::mt19937_64 rng(o.seed);
   const Timeline timeline(protocol, o.duration_scale, o.variation, rng);
   std::mt19937_64 measurement_rng(o.seed ^ 0x5DEECE66DULL);
+  // spring_pdc's own stream and distribution (which keeps a spare draw): the
+  // other columns stay what they were before the column existed.
+  std::mt19937_64 spring_rng(o.seed ^ 0x9E3779B97F4A7C15ULL);
+  std::normal_distribution<double> spring_normal(0.0, 1.0);
   std::normal_distribution<double> normal(0.0, 1.0);
   const Eigen::Vector3d axis(protocol.expected_axis[0],
                              protocol.expected_axis[1],
@@ -31,6 +35,7 @@ void generate_table(const SynthOptions& o, OutputDir& out) {
   const bool has_spring = !protocol.spring_finger.empty();
 
   std::vector<std::string> header = push_table_columns();
+  if (has_spring) header.push_back("spring_pdc");
   header.insert(header.end(), {"repeat", "label"});
   if (has_spring) header.push_back("spring_disp_mm");
   CsvWriter w(header);
@@ -76,9 +81,12 @@ void generate_table(const SynthOptions& o, OutputDir& out) {
         .cell(1.0)
         .cell(1)
         .cell(1)
-        .cell(static_cast<long long>(r.slip))
-        .cell(static_cast<long long>(p.plan.repeat))
-        .cell(p.plan.label);
+        .cell(static_cast<long long>(r.slip));
+    // Extract's spring_pdc: the drawn value with ~0.3 counts of PDC noise.
+    if (has_spring) {
+      w.cell(r.spring_pdc + 0.3 * n * spring_normal(spring_rng));
+    }
+    w.cell(static_cast<long long>(p.plan.repeat)).cell(p.plan.label);
     if (has_spring) w.cell(std::round(r.spring_disp_mm * 1000) / 1000);
     w.end_row();
   }
