@@ -61,7 +61,10 @@ GroupComparison compare_pair(const fs::path& report, const std::string& group,
                              const SessionOutcome& enhanced,
                              const SessionOutcome& virtual_frame,
                              const BatchOptions& options) {
-  GroupComparison c{group, enhanced.id, virtual_frame.id};
+  GroupComparison c;
+  c.group = group;
+  c.enhanced = enhanced.id;
+  c.virtual_frame = virtual_frame.id;
   c.dir = (fs::path("groups") / folder_name(group) /
            (enhanced.id + "--" + virtual_frame.id))
               .string();
@@ -111,7 +114,8 @@ std::vector<GroupComparison> compare_groups(
   std::vector<GroupComparison> comparisons;
   for (const auto& [group, members] : groups) {
     if (members.first.empty() || members.second.empty()) {
-      GroupComparison c{group};
+      GroupComparison c;
+      c.group = group;
       c.error = members.first.empty() ? "no enhanced session in the group"
                                       : "no virtual-frame session in the group";
       if (!members.first.empty()) c.enhanced = members.first.front()->id;

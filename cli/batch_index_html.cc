@@ -67,7 +67,21 @@ std::string url(const std::string& relative) {
 std::vector<std::string> figures(const fs::path& session_report) {
   std::vector<std::string> found;
   if (!fs::is_directory(session_report)) return found;
-  for (const char* step : {"extract", "reward-map", "fit"}) {
+  // The steps' folders in the order of a plan, then any other but thumbs/.
+  std::vector<std::string> steps{"extract",       "reward-map", "covariance",
+                                 "fit",           "fit-means",  "simulate",
+                                 "repeatability", "robustness"};
+  std::vector<std::string> others;
+  for (const auto& e : fs::directory_iterator(session_report)) {
+    const std::string name = e.path().filename().string();
+    if (e.is_directory() && name != "thumbs" &&
+        std::find(steps.begin(), steps.end(), name) == steps.end()) {
+      others.push_back(name);
+    }
+  }
+  std::sort(others.begin(), others.end());
+  steps.insert(steps.end(), others.begin(), others.end());
+  for (const std::string& step : steps) {
     const fs::path dir = session_report / step;
     if (!fs::is_directory(dir)) continue;
     std::vector<std::string> here;

@@ -120,6 +120,7 @@ SessionOutcome run_batch_session(const BatchSession& session,
     s = open_session(session.dir, open);
     outcome.experiment = s.manifest.experiment;
     outcome.manipulation = s.manifest.manipulation;
+    outcome.group = s.manifest.group.value_or("");
   } catch (const std::exception& e) {
     fs::remove_all(out);
     fs::create_directories(out);

@@ -328,6 +328,66 @@ TEST(Batch, SessionAxisReachesTheRewardMap) {
   EXPECT_NEAR(grid["value"].get<double>(), best, 1e-9);
 }
 
+// Table 4.2 through batch: the enhanced and the virtual-frame session of one
+// group are compared; a group without its pair is listed, not compared.
+TEST(Batch, GroupsPairEnhancedWithVirtualFrameSessions) {
+  const fs::path dir = test::fresh_dir("batch-groups");
+  const std::pair<const char*, const char*> sessions[] = {
+      {"enh", "enhanced --fps 10 --seed 41 --group box-a"},
+      {"vf", "virtual-frame --fps 10 --seed 42 --group box-a"},
+      {"lonely", "enhanced --pushes 8 --fps 10 --seed 43 --group box-b"},
+  };
+  for (const auto& [name, recipe] : sessions) {
+    fs::create_directories(dir / "archive");
+    fs::copy(test::generated_session(std::string("batch-") + name, recipe),
+             dir / "archive" / name, fs::copy_options::recursive);
+  }
+  const test::RunResult r = test::run(batch_in(dir, "archive -o report -j 2"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const CsvTable groups = read_csv((dir / "report/groups.csv").string());
+  ASSERT_EQ(groups.rows.size(), 2u);
+  const auto at = [&](size_t row, const char* column) {
+    return groups.rows[row][groups.require_column(column)];
+  };
+  EXPECT_EQ(at(0, "group"), "box-a");
+  EXPECT_EQ(at(0, "enhanced"), "enh");
+  EXPECT_EQ(at(0, "virtual_frame"), "vf");
+  EXPECT_EQ(at(0, "status"), "ok");
+  EXPECT_EQ(at(1, "group"), "box-b");
+  EXPECT_EQ(at(1, "status"), "not compared");
+  EXPECT_EQ(at(1, "error"), "no virtual-frame session in the group");
+  EXPECT_EQ(at(1, "enhanced_max_rotation_deg"), "");
+
+  // Independently: each sequence's largest |delta|, averaged over sequences.
+  for (const auto& [id, table] :
+       {std::pair<std::string, std::string>{"enh", "enhanced"},
+        {"vf", "virtual_frame"}}) {
+    SCOPED_TRACE(id);
+    const CsvTable t =
+        read_csv((dir / "report" / id / "extract/pushes.csv").string());
+    std::map<long, double> largest;
+    for (size_t row = 0; row < t.rows.size(); ++row) {
+      const auto delta = t.optional_number(row, t.require_column("delta_deg"));
+      if (!delta) continue;
+      double& m = largest[static_cast<long>(
+          t.number(row, t.require_column("sequence")))];
+      m = std::max(m, std::fabs(*delta));
+    }
+    ASSERT_EQ(largest.size(), 2u);
+    const double mean =
+        (largest.begin()->second + largest.rbegin()->second) / 2;
+    EXPECT_NEAR(std::stod(at(0, (table + "_max_rotation_deg").c_str())), mean,
+                1e-6 * mean);
+  }
+  // The generator's maxima (Table 4.2): enhanced 18 deg, virtual frame 12.
+  EXPECT_NEAR(std::stod(at(0, "enhanced_max_rotation_deg")), 18, 2);
+  EXPECT_NEAR(std::stod(at(0, "virtual_frame_max_rotation_deg")), 12, 2);
+  EXPECT_TRUE(fs::exists(dir / "report" / at(0, "dir") / "fit/fits.csv"));
+  EXPECT_NE(test::read_text(dir / "report/index.html")
+                .find("Enhanced vs virtual frame (Table 4.2)"),
+            std::string::npos);
+}
+
 TEST(Batch, RerunRecomputesNothingUntilAnInputChangesOrForce) {
   const fs::path root = batch_root();
   const fs::path copy = test::fresh_dir("batch-rerun");
