@@ -5,6 +5,7 @@ pushlab_library(io
   child_process.cc
   csv_reader.cc
   csv_writer.cc
+  extract_series_reader.cc
   finger_table_reader.cc
   input_error.cc
   luma_decoder.cc
