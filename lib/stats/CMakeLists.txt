@@ -1,9 +1,14 @@
-# General statistics shared by the analysis stages (reward-map, fit).
+# General statistics shared by the analysis stages (reward-map, fit,
+# repeatability, robustness).
 pushlab_library(stats
   correlation.cc
   linear_regression.cc
+  pointwise.cc
+  repeatability.cc
   resampling.cc
+  robust.cc
   student_t.cc
   summary.cc
 )
-target_link_libraries(pushlab_stats PUBLIC Eigen3::Eigen)
+target_link_libraries(pushlab_stats PUBLIC pushlab_io Eigen3::Eigen
+                                     PRIVATE fmt::fmt)
