@@ -1,6 +1,8 @@
 # Depends on lib/track only through track.h (the Track data type); the
 # tracker itself (pushlab_track) is not linked.
 pushlab_library(features
+  disturbance_segments.cc
+  disturbances.cc
   finger_features.cc
   finger_tables.cc
   push_features.cc
@@ -8,4 +10,5 @@ pushlab_library(features
   rotation.cc
 )
 target_link_libraries(pushlab_features
-  PUBLIC pushlab_io pushlab_haptic Eigen3::Eigen)
+  PUBLIC pushlab_io pushlab_haptic pushlab_stats Eigen3::Eigen
+  PRIVATE fmt::fmt)
