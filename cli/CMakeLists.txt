@@ -22,9 +22,13 @@ add_executable(pushlab
   learn_plots.cc
   model_command.cc
   merge_command.cc
+  repeatability_command.cc
+  repeatability_plots.cc
   reward_map_command.cc
   reward_map_outputs.cc
   reward_map_plots.cc
+  robustness_command.cc
+  robustness_plots.cc
   simulate_command.cc
   simulate_plots.cc
   synth_command.cc

@@ -10,7 +10,9 @@ std::function<int()> setup_fit_command(CLI::App& sub);
 std::function<int()> setup_info_command(CLI::App& sub);
 std::function<int()> setup_model_command(CLI::App& sub);
 std::function<int()> setup_merge_command(CLI::App& sub);
+std::function<int()> setup_repeatability_command(CLI::App& sub);
 std::function<int()> setup_reward_map_command(CLI::App& sub);
+std::function<int()> setup_robustness_command(CLI::App& sub);
 std::function<int()> setup_synth_command(CLI::App& sub);
 std::function<int()> setup_simulate_command(CLI::App& sub);
 std::function<int()> setup_learn_command(CLI::App& sub);
@@ -32,6 +34,11 @@ const std::vector<CommandSpec>& command_table() {
        setup_covariance_command},
       {"fit", "Fit the distance, direction and stiffness laws with uncertainty",
        setup_fit_command},
+      {"repeatability",
+       "Spread of the features over each direction's repeats (4.3)",
+       setup_repeatability_command},
+      {"robustness", "Disturbances of the grasp and the pushes (4.7)",
+       setup_robustness_command},
       {"model", "Predictions of the analytic push-and-support models (ch. 3)",
        setup_model_command},
       {"batch", "Run every session of an archive into one report",
