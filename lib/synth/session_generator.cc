@@ -709,6 +709,23 @@ std::string truth_pushes(const Timeline& timeline,
   return truth.text();
 }
 
+// truth/disturbances.csv: the pokes (section 4.7), each with the push it
+// falls in; header only for experiments without pokes.
+std::string truth_disturbances(const Timeline& timeline) {
+  CsvWriter truth({"t", "kind", "push_id"});
+  for (const Poke& poke : timeline.pokes()) {
+    truth.cell(poke.t).cell(poke.during_grasp ? "grasp" : "push");
+    std::string push_id;
+    for (const auto& p : timeline.pushes()) {
+      if (!poke.during_grasp && poke.t >= p.t_start && poke.t < p.t_end)
+        push_id = std::to_string(p.push_id);
+    }
+    truth.cell(push_id);
+    truth.end_row();
+  }
+  return truth.text();
+}
+
 }  // namespace
 
 Protocol synth_protocol(const SynthOptions& options) {
@@ -766,6 +783,7 @@ void generate_session(const SynthOptions& options, OutputDir& out) {
   signals.frame_position_m = poses.position;
   out.write_text("truth/pushes.csv",
                  truth_pushes(timeline, manifest, signals, has_spring));
+  out.write_text("truth/disturbances.csv", truth_disturbances(timeline));
 }
 
 }  // namespace pushlab
