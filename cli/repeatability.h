@@ -15,7 +15,7 @@ struct RepeatCurves {
   std::string session;
   std::string push_finger;  // whose PDC is drawn
   const CommandRepeatability* command = nullptr;
-  std::vector<const PushSeries*> repeats;
+  std::vector<const PushCurves*> repeats;
 };
 
 // OUT/repeats_<theta>_<alpha>_<P_l>.png: the push finger's zeroed PDC and

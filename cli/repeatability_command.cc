@@ -118,7 +118,7 @@ void plot_commands(const RepeatabilityArgs& a, const std::string& session,
     curves.command = &c;
     curves.repeats.clear();
     for (size_t r : c.rows) {
-      const PushSeries* s = series.find(ids[r]);
+      const PushCurves* s = series.find(ids[r]);
       if (!s) {
         throw_in_file(
             series_file,

@@ -17,11 +17,11 @@ const Color kBand{90, 90, 90, 0.25};
 
 // Every repeat's channel on one grid spanning all of them.
 std::vector<GridCurve> on_common_grid(
-    const std::vector<const PushSeries*>& repeats, size_t channel,
+    const std::vector<const PushCurves*>& repeats, size_t channel,
     std::vector<double>& t) {
   long from = std::numeric_limits<long>::max(),
        to = std::numeric_limits<long>::min();
-  for (const PushSeries* p : repeats) {
+  for (const PushCurves* p : repeats) {
     if (p->series.grid.empty()) continue;
     from = std::min(from, p->series.grid.front());
     to = std::max(to, p->series.grid.back());
@@ -31,7 +31,7 @@ std::vector<GridCurve> on_common_grid(
   if (from > to) return curves;
   for (long k = from; k <= to; ++k)
     t.push_back(static_cast<double>(k) / kSeriesRate);
-  for (const PushSeries* p : repeats) {
+  for (const PushCurves* p : repeats) {
     GridCurve c(t.size());
     for (size_t i = 0; i < p->series.grid.size(); ++i)
       c[p->series.grid[i] - from] = p->series.values[channel][i];

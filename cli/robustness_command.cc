@@ -166,7 +166,7 @@ std::string describe(const Disturbance& d, size_t index) {
 
 // Push windows end where series.csv ends minus its 2 s (docs/cli.md).
 double window_end(const PushSeriesTable& series) {
-  for (const PushSeries& p : series.pushes) {
+  for (const PushCurves& p : series.pushes) {
     if (!p.series.grid.empty())
       return p.series.time(p.series.grid.size() - 1) - 2.0;
   }

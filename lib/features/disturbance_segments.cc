@@ -15,7 +15,7 @@ namespace {
 
 struct Scheduled {
   const PushCommand* command;
-  const PushSeries* series;
+  const PushCurves* series;
   // t_rel at which the next push's series starts (its own segment ends).
   double until_rel = INFINITY;
 };
@@ -97,7 +97,7 @@ std::vector<Scheduled> schedule(const PushLog& pushes,
                                 const PushSeriesTable& series) {
   std::vector<Scheduled> out;
   for (const PushCommand& p : pushes.pushes) {
-    const PushSeries* s = series.find(p.push_id);
+    const PushCurves* s = series.find(p.push_id);
     if (!s || s->series.grid.empty()) {
       throw_in_file(series.file,
                     fmt::format("no rows for push_id {} of {}; expected every "

@@ -29,7 +29,7 @@ struct GridSeries {
   }
 };
 
-struct PushSeries {
+struct PushCurves {
   long long push_id = 0;
   GridSeries series;  // t_rel
 };
@@ -37,8 +37,8 @@ struct PushSeries {
 struct PushSeriesTable {
   std::string file;
   SeriesChannels channels;
-  std::vector<PushSeries> pushes;  // file order
-  const PushSeries* find(long long push_id) const;
+  std::vector<PushCurves> pushes;  // file order
+  const PushCurves* find(long long push_id) const;
 };
 
 struct SignalTable {

@@ -80,8 +80,8 @@ void append_row(const CsvTable& t, size_t row, size_t first, long k,
 
 }  // namespace
 
-const PushSeries* PushSeriesTable::find(long long push_id) const {
-  for (const PushSeries& p : pushes) {
+const PushCurves* PushSeriesTable::find(long long push_id) const {
+  for (const PushCurves& p : pushes) {
     if (p.push_id == push_id) return &p;
   }
   return nullptr;
