@@ -154,23 +154,25 @@ void plot_repeats(const std::string& png_path, const RepeatCurves& curves,
       fmt::format("{} — {} repeats at P_d = ({:g}, {:g}), P_l = {:g} mm",
                   curves.session, curves.repeats.size(), c.theta_deg,
                   c.alpha_deg, c.distance_mm),
-      fmt::format("thin: each push; thick: their mean; shaded: mean ± 1 sd; "
-                  "P_DC zeroed at each push's baseline, attitude relative to "
-                  "its reference pose\n{}",
+      fmt::format("thin: each push, thick: their mean, shaded: mean ± 1 sd\n{}",
                   cv_line(c)));
   const auto finger = std::find(channels.fingers.begin(),
                                 channels.fingers.end(), curves.push_finger);
   const size_t pdc = static_cast<size_t>(finger - channels.fingers.begin());
   Panel haptic = repeats_panel(
-      curves, pdc, fmt::format("(a) push finger {} P_DC", curves.push_finger),
+      curves, pdc,
+      fmt::format("(a) push finger {}: P_DC minus the push's baseline",
+                  curves.push_finger),
       "ΔP_DC (counts)", true, false);
   fig.draw(0, haptic);
-  const char* names[3] = {"(b) yaw", "(c) pitch", "(d) roll"};
+  const char* angles[3] = {"yaw", "pitch", "roll"};
   for (size_t a = 0; a < 3; ++a) {
-    fig.draw(
-        static_cast<int>(a + 1),
-        repeats_panel(curves, channels.attitude + a, names[a],
-                      fmt::format("{} (deg)", names[a] + 4), false, a == 2));
+    fig.draw(static_cast<int>(a + 1),
+             repeats_panel(curves, channels.attitude + a,
+                           fmt::format("({}) {} relative to the push's "
+                                       "reference pose",
+                                       static_cast<char>('b' + a), angles[a]),
+                           fmt::format("{} (deg)", angles[a]), false, a == 2));
   }
 }
 

@@ -309,7 +309,11 @@ TEST(RobustnessCommand, FindsTheGraspAndThePushPoke) {
   for (const char* png :
        {"robustness.png", "disturbance_1.png", "disturbance_2.png"})
     EXPECT_GT(fs::file_size(out / png), 10000u) << png;
-  EXPECT_TRUE(fs::exists(out / "thresholds.csv"));
+  // Same inputs, same bytes.
+  const fs::path again = test::fresh_dir("robust-cmd-again");
+  ASSERT_EQ(robustness(dir, again).exit_code, 0);
+  for (const char* csv : {"disturbances.csv", "thresholds.csv"})
+    EXPECT_EQ(test::read_text(out / csv), test::read_text(again / csv)) << csv;
 }
 
 TEST(RobustnessCommand, NoPokeWritesTheHeaderOnlyAndSaysSo) {
