@@ -335,11 +335,7 @@ Disturbance Characterizer::operator()(size_t segment_index,
     if (d.felt[f]) d.fingers.push_back(channels_.fingers[f]);
   }
   recovery(residual, peak_at, attitude, attitude_at, onset, segment, d);
-  long after = onset;
-  for (size_t c = 0; c < nc; ++c) {
-    if (d.felt[c]) after = std::max(after, peak_at[c]);
-  }
-  offsets(segment, residual, after, d);
+  offsets(segment, residual, onset, d);
   return d;
 }
 
@@ -394,8 +390,9 @@ void Characterizer::recovery(const Curves& residual,
   d.recovery_s = segment.time(latest) - d.t;
 }
 
-// The level of the segment's last post_s (when it begins after every peak,
-// `after`) against the level before; the
+// The level of the segment's last post_s (when it begins after the onset,
+// `after`: what the disturbance left at the end of its stretch, a slip's
+// offset still growing there included) against the level before; the
 // grasp held when the attitude came back within attitude_back_deg and no
 // support finger was left pressing less than before (beyond its band).
 void Characterizer::offsets(const ResidualSegment& segment,
