@@ -71,6 +71,9 @@ std::vector<BatchStep> plan_for_session(const SessionManifest& m) {
           m.manipulation, "--axis", axis_text(m.expected_axis)}});
   } else if (e == "hybrid-direction" || e == "hybrid-distance") {
     fit("fit", false);
+  } else if (e == "repeatability" || e == "robustness") {
+    // Sections 4.3 and 4.7, from extract's series and signals.
+    steps.push_back({e, {e, in_report("extract"), "-o", in_report(e)}});
   }
   return steps;
 }
