@@ -196,6 +196,16 @@ void session_section(std::string& html, const fs::path& report,
                        reward_names(RewardKind::kCombined).symbol),
            best_text(r));
     }
+    if (r.count("repeat_commands")) {
+      line("repeated commands; largest CV of pk1, δ",
+           fmt::format("{}; {}, {}", number(r, "repeat_commands"),
+                       percent(r, "pk1_cv_max"), percent(r, "delta_cv_max")));
+    }
+    if (r.count("disturbances")) {
+      line("disturbances found (grasp held)",
+           fmt::format("{} ({})", number(r, "disturbances"),
+                       number(r, "disturbances_held")));
+    }
     const std::pair<const char*, const char*> laws[] = {
         {"pk1_slope", "pk1 slope (counts/s per mm) [95 % CI]"},
         {"delta_slope", "δ slope (deg/mm) [95 % CI]"},

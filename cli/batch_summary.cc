@@ -155,6 +155,41 @@ void read_fits(const fs::path& file, std::map<std::string, json>& row) {
   }
 }
 
+// Repeatability (section 4.3): the commands and the largest CV of pk1 and
+// of delta over them.
+void read_repeatability(const fs::path& file,
+                        std::map<std::string, json>& row) {
+  const CsvTable t = read_csv(file.string());
+  const int feature = t.require_column("feature"), cv = t.require_column("cv");
+  long commands = 0;
+  std::map<std::string, double> largest;
+  for (size_t r = 0; r < t.rows.size(); ++r) {
+    const std::string& name = t.rows[r][feature];
+    commands += name == "pk1";
+    if (name != "pk1" && name != "delta_deg") continue;
+    if (const auto v = t.optional_number(r, cv)) {
+      const auto [it, fresh] = largest.emplace(name, *v);
+      if (!fresh) it->second = std::max(it->second, *v);
+    }
+  }
+  row["repeat_commands"] = commands;
+  if (largest.count("pk1")) row["pk1_cv_max"] = largest["pk1"];
+  if (largest.count("delta_deg")) row["delta_cv_max"] = largest["delta_deg"];
+}
+
+// Robustness (section 4.7): the disturbances found and how many the grasp
+// held.
+void read_disturbances(const fs::path& file, std::map<std::string, json>& row) {
+  const CsvTable t = read_csv(file.string());
+  const int held = t.require_column("held");
+  long count = 0;
+  for (size_t r = 0; r < t.rows.size(); ++r) {
+    count += t.optional_number(r, held).value_or(0) == 1;
+  }
+  row["disturbances"] = static_cast<long>(t.rows.size());
+  row["disturbances_held"] = count;
+}
+
 std::string cell_text(const json& v) {
   if (v.is_string()) return v.get<std::string>();
   if (v.is_boolean()) return v.get<bool>() ? "1" : "0";
@@ -182,7 +217,12 @@ const std::vector<std::string>& summary_columns() {
                                "best_theta_deg",
                                "best_alpha_deg",
                                "best_distance_mm",
-                               "best_r_total"};
+                               "best_r_total",
+                               "repeat_commands",
+                               "pk1_cv_max",
+                               "delta_cv_max",
+                               "disturbances",
+                               "disturbances_held"};
     for (const FitColumn& f : kFitColumns) {
       c.push_back(f.stem);
       c.push_back(std::string(f.stem) + "_ci_low");
@@ -210,6 +250,10 @@ std::map<std::string, json> summary_row(const fs::path& session_report) {
   attempt(session_report / "extract" / "track.csv", read_track);
   attempt(session_report / "reward-map", read_best);
   attempt(session_report / "fit" / "fits.csv", read_fits);
+  attempt(session_report / "repeatability" / "repeatability.csv",
+          read_repeatability);
+  attempt(session_report / "robustness" / "disturbances.csv",
+          read_disturbances);
   return row;
 }
 
