@@ -4,4 +4,6 @@
 pushlab_test(repeatability_test repeatability_test.cc)
 target_link_libraries(repeatability_test PRIVATE pushlab_stats)
 pushlab_test(disturbances_test disturbances_test.cc)
-pushlab_test(analyses_sessions_test analyses_sessions_test.cc LABEL sessions)
+# Whole generated sessions through extract: Release only (every extract under
+# the sanitizers already computes the series and signals these read).
+pushlab_test(analyses_sessions_test analyses_sessions_test.cc LABEL slow)

@@ -15,7 +15,11 @@ namespace pushlab {
 namespace {
 
 fs::path file(const std::string& name, const std::string& text) {
-  const fs::path p = test::fresh_dir("extract-series") / name;
+  // One folder per test: ctest runs this file's tests in parallel, and
+  // fresh_dir empties the folder.
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path p =
+      test::fresh_dir(std::string("extract-series-") + info->name()) / name;
   test::write_text(p, text);
   return p;
 }

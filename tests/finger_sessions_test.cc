@@ -183,6 +183,30 @@ TEST(FingerSessions, StiffnessLawFromTheExtractedTable) {
   EXPECT_LT(value("slope", "ci_high") - value("slope", "ci_low"), 0.5 * 6.76);
 }
 
+// Fig. 4.31 from the extracted session: the generator's fixed thumb carries
+// push + spring (lib/synth/timeline.cc), a slope of 1 with no intercept.
+TEST(FingerSessions, ForceBalanceFromTheExtractedTable) {
+  const fs::path pushes = extracted_hybrid_distance() / "x" / "pushes.csv";
+  const fs::path out = test::fresh_dir("fingers-force-balance");
+  const test::RunResult r = test::run(test::pushlab() + " fit " + q(pushes) +
+                                      " --law force_balance -q -o " + q(out));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const CsvTable fits = read_csv((out / "fits.csv").string());
+  std::map<std::string, size_t> row;
+  for (size_t i = 0; i < fits.rows.size(); ++i) {
+    EXPECT_EQ(fits.rows[i][fits.require_column("law")], "force_balance");
+    row[fits.rows[i][fits.require_column("param")]] = i;
+  }
+  auto value = [&](const char* param, const char* column) {
+    return fits.number(row.at(param), fits.require_column(column));
+  };
+  EXPECT_EQ(value("slope", "n"), 21);
+  EXPECT_LT(value("slope", "ci_low"), 1.0);
+  EXPECT_GT(value("slope", "ci_high"), 1.0);
+  EXPECT_LT(value("slope", "ci_high") - value("slope", "ci_low"), 0.2);
+  EXPECT_TRUE(fs::exists(out / "force_balance_th_pdc_peak.png"));
+}
+
 TEST(FingerSessions, SeriesAndSignalsCoverTheirGrids) {
   const fs::path session = hybrid_distance_session();
   const fs::path out = extracted_hybrid_distance() / "x";
