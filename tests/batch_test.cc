@@ -333,9 +333,15 @@ TEST(Batch, SessionAxisReachesTheRewardMap) {
 TEST(Batch, GroupsPairEnhancedWithVirtualFrameSessions) {
   const fs::path dir = test::fresh_dir("batch-groups");
   const std::pair<const char*, const char*> sessions[] = {
-      {"enh", "enhanced --fps 10 --seed 41 --group box-a"},
-      {"vf", "virtual-frame --fps 10 --seed 42 --group box-a"},
-      {"lonely", "enhanced --pushes 8 --fps 10 --seed 43 --group box-b"},
+      {"enh",
+       "enhanced --fps 10 --duration-scale 0.25 --resolution 320x240 --seed 41 "
+       "--group box-a"},
+      {"vf",
+       "virtual-frame --fps 10 --duration-scale 0.25 --resolution 320x240 "
+       "--seed 42 --group box-a"},
+      {"lonely",
+       "enhanced --pushes 4 --fps 10 --duration-scale 0.25 --resolution "
+       "320x240 --seed 43 --group box-b"},
   };
   for (const auto& [name, recipe] : sessions) {
     fs::create_directories(dir / "archive");

@@ -12,10 +12,10 @@ namespace {
 // Grid index of the first instant at or after t (last_index: at or before);
 // a hair of slack keeps t = k / 50 itself on the grid.
 long first_index(double t) {
-  return static_cast<long>(std::ceil(t * kSeriesRateHz - 1e-6));
+  return static_cast<long>(std::ceil(t * kSeriesRate - 1e-6));
 }
 long last_index(double t) {
-  return static_cast<long>(std::floor(t * kSeriesRateHz + 1e-6));
+  return static_cast<long>(std::floor(t * kSeriesRate + 1e-6));
 }
 
 // R_0: the chordal mean of the tracked frames within span_s of the first.
@@ -108,9 +108,9 @@ SessionSeries compute_session_series(const SessionManifest& manifest,
   const auto& timing = manifest.timing;
 
   const long k_from =
-      std::lround(kSeriesRateHz * (timing.baseline_s[0] - options.lead_s));
+      std::lround(kSeriesRate * (timing.baseline_s[0] - options.lead_s));
   const long k_to =
-      std::lround(kSeriesRateHz * (timing.window_s[1] + options.tail_s));
+      std::lround(kSeriesRate * (timing.window_s[1] + options.tail_s));
   for (const PushFeatures& push : features.pushes) {
     const double t0 = push.push.t_start;
     std::vector<std::optional<double>> baselines;
@@ -125,7 +125,7 @@ SessionSeries compute_session_series(const SessionManifest& manifest,
     PushSeries series;
     series.push_id = push.push.push_id;
     for (long k = k_from; k <= k_to; ++k) {
-      const double t_rel = static_cast<double>(k) / kSeriesRateHz;
+      const double t_rel = static_cast<double>(k) / kSeriesRate;
       series.rows.push_back(grid_row(t0 + t_rel, t_rel, fingers, baselines,
                                      track, r_ref, options));
     }
@@ -143,7 +143,7 @@ SessionSeries compute_session_series(const SessionManifest& manifest,
       first_rotation(track, options.first_frames_s);
   const std::vector<std::optional<double>> raw(fingers.size(), 0.0);
   for (long k = first_index(t_first); k <= last_index(t_last); ++k) {
-    const double t = static_cast<double>(k) / kSeriesRateHz;
+    const double t = static_cast<double>(k) / kSeriesRate;
     out.signals.push_back(grid_row(t, t, fingers, raw, track, r_0, options));
   }
   return out;

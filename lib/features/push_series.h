@@ -7,12 +7,14 @@
 
 #include "pushlab/features/finger_features.h"
 #include "pushlab/features/push_features.h"
+#include "pushlab/io/extract_series.h"
 #include "pushlab/track/track.h"
 
 namespace pushlab {
 
-// series.csv and signals.csv sample everything on one grid: t = k / 50 s.
-constexpr double kSeriesRateHz = 50;
+// series.csv and signals.csv sample everything on one grid, t = k /
+// kSeriesRate (pushlab/io/extract_series.h: their writer and their readers
+// share it).
 
 struct SeriesOptions {
   // The instant rule and the reference pose's lead, as for pushes.csv.
