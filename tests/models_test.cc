@@ -25,9 +25,9 @@ using test::run;
 std::vector<double> python_numbers(const std::string& script) {
   // One folder per test: ctest runs the tests of this file in parallel.
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const auto dir = test::fresh_dir(std::string("models_python_") +
-                                   info->test_suite_name() + "_" +
-                                   info->name());
+  const auto dir =
+      test::fresh_dir(std::string("models_python_") + info->test_suite_name() +
+                      "_" + info->name());
   test::write_text(dir / "ref.py", script);
   const test::RunResult r =
       run("/usr/bin/python3 " + (dir / "ref.py").string());
