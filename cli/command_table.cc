@@ -32,7 +32,7 @@ const std::vector<CommandSpec>& command_table() {
       {"covariance",
        "The covariance diagram of a push table, per sequence as well",
        setup_covariance_command},
-      {"fit", "Fit the distance, direction and stiffness laws with uncertainty",
+      {"fit", "Fit the laws (distance, direction, stiffness, force balance)",
        setup_fit_command},
       {"repeatability",
        "Spread of the features over each direction's repeats (4.3)",
