@@ -158,20 +158,33 @@ TEST(FingerSessions, FixedFingerCarriesPushAndSpring) {
   }
 }
 
-TEST(FingerSessions, StiffnessLawFromTheExtractedTable) {
-  const fs::path pushes = extracted_hybrid_distance() / "x" / "pushes.csv";
-  const fs::path out = test::fresh_dir("fingers-stiffness");
-  const test::RunResult r = test::run(test::pushlab() + " fit " + q(pushes) +
-                                      " --law stiffness -q -o " + q(out));
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  const CsvTable fits = read_csv((out / "fits.csv").string());
+// `pushlab fit --law LAW` of the extracted session into `out`: fits.csv's
+// rows, all of LAW, by parameter.
+struct LawFit {
+  CsvTable fits;
   std::map<std::string, size_t> row;
-  for (size_t i = 0; i < fits.rows.size(); ++i) {
-    EXPECT_EQ(fits.rows[i][fits.require_column("law")], "stiffness");
-    row[fits.rows[i][fits.require_column("param")]] = i;
-  }
-  auto value = [&](const char* param, const char* column) {
+  double value(const char* param, const char* column) const {
     return fits.number(row.at(param), fits.require_column(column));
+  }
+};
+LawFit fit_extracted(const std::string& law, const fs::path& out) {
+  const fs::path pushes = extracted_hybrid_distance() / "x" / "pushes.csv";
+  const test::RunResult r = test::run(test::pushlab() + " fit " + q(pushes) +
+                                      " --law " + law + " -q -o " + q(out));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  LawFit fit{read_csv((out / "fits.csv").string()), {}};
+  for (size_t i = 0; i < fit.fits.rows.size(); ++i) {
+    EXPECT_EQ(fit.fits.rows[i][fit.fits.require_column("law")], law);
+    fit.row[fit.fits.rows[i][fit.fits.require_column("param")]] = i;
+  }
+  return fit;
+}
+
+TEST(FingerSessions, StiffnessLawFromTheExtractedTable) {
+  const fs::path out = test::fresh_dir("fingers-stiffness");
+  const LawFit fit = fit_extracted("stiffness", out);
+  const auto value = [&](const char* param, const char* column) {
+    return fit.value(param, column);
   };
   EXPECT_EQ(value("slope", "n"), 21);
   // The law the generator draws from: PDC = 6.76 x - 7.
@@ -186,19 +199,10 @@ TEST(FingerSessions, StiffnessLawFromTheExtractedTable) {
 // Fig. 4.31 from the extracted session: the generator's fixed thumb carries
 // push + spring (lib/synth/timeline.cc), a slope of 1 with no intercept.
 TEST(FingerSessions, ForceBalanceFromTheExtractedTable) {
-  const fs::path pushes = extracted_hybrid_distance() / "x" / "pushes.csv";
   const fs::path out = test::fresh_dir("fingers-force-balance");
-  const test::RunResult r = test::run(test::pushlab() + " fit " + q(pushes) +
-                                      " --law force_balance -q -o " + q(out));
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  const CsvTable fits = read_csv((out / "fits.csv").string());
-  std::map<std::string, size_t> row;
-  for (size_t i = 0; i < fits.rows.size(); ++i) {
-    EXPECT_EQ(fits.rows[i][fits.require_column("law")], "force_balance");
-    row[fits.rows[i][fits.require_column("param")]] = i;
-  }
-  auto value = [&](const char* param, const char* column) {
-    return fits.number(row.at(param), fits.require_column(column));
+  const LawFit fit = fit_extracted("force_balance", out);
+  const auto value = [&](const char* param, const char* column) {
+    return fit.value(param, column);
   };
   EXPECT_EQ(value("slope", "n"), 21);
   EXPECT_LT(value("slope", "ci_low"), 1.0);
