@@ -30,6 +30,14 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil)
 # PLplot's CMake package config is broken on Debian; pkg-config works.
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)
+# ROS bags: Debian's rosbag_storage (catkin config; its CMake needs Debian's
+# python, not a pyenv one first on PATH) and the ROS core it builds on.
+if(EXISTS /usr/bin/python3 AND NOT Python3_EXECUTABLE)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "python for the ROS configs")
+endif()
+find_package(rosbag_storage REQUIRED)
+pkg_check_modules(ROSCORE REQUIRED rostime roscpp_serialization cpp_common)
+find_package(BZip2 REQUIRED)
 
 # Version and source revision go into every provenance.json.
 execute_process(COMMAND git rev-parse --short=12 HEAD

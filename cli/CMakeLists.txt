@@ -16,6 +16,7 @@ add_executable(pushlab
   fit_equations.cc
   fit_outputs.cc
   fit_plots.cc
+  bag_info.cc
   info_command.cc
   learn_command.cc
   learn_outputs.cc

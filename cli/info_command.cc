@@ -8,6 +8,7 @@
 #include <map>
 #include <set>
 
+#include "bag_info.h"
 #include "command.h"
 #include "pushlab/io/session.h"
 
@@ -172,9 +173,16 @@ std::function<int()> setup_info_command(CLI::App& sub) {
     CommonOptions common;
   };
   auto options = std::make_shared<Options>();
-  sub.add_option("SESSION", options->session, "Session directory")->required();
+  sub.add_option("SESSION", options->session,
+                 "Session directory, or a ROS bag (.bag) to list its topics")
+      ->required();
   add_common_options(sub, options->common);
   return [options] {
+    std::error_code ec;
+    if (fs::is_regular_file(options->session, ec) &&
+        fs::path(options->session).extension() == ".bag") {
+      return print_bag_info(options->session);
+    }
     const Session session = open_session(options->session);
     for (const auto& warning : session.warnings) spdlog::warn("{}", warning);
     for (const auto& c : session.coverage) {

@@ -48,6 +48,17 @@ inline std::filesystem::path build_dir() {
       .parent_path();
 }
 
+// The source tree: the build tree's include/pushlab links to its lib/.
+inline std::filesystem::path source_dir() {
+  return std::filesystem::canonical(build_dir() / "include" / "pushlab")
+      .parent_path();
+}
+
+// Real recordings written by other people's tools (tests/data/real/README.md).
+inline std::filesystem::path real_data(const std::string& name) {
+  return source_dir() / "tests" / "data" / "real" / name;
+}
+
 inline std::string pushlab() {
   return (build_dir() / "cli" / "pushlab").string();
 }

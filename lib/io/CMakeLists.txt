@@ -1,4 +1,6 @@
 pushlab_library(io
+  bag_reader.cc
+  bag_scan.cc
   biotac_reader.cc
   camera_reader.cc
   camera_writer.cc
@@ -14,6 +16,8 @@ pushlab_library(io
   provenance.cc
   push_log_reader.cc
   push_table_reader.cc
+  ros_message.cc
+  ros_msg_definition.cc
   read_ahead.cc
   session.cc
   session_manifest_reader.cc
@@ -25,3 +29,9 @@ target_link_libraries(pushlab_io
   PUBLIC opencv_core opencv_imgcodecs opencv_videoio opencv_imgproc
          nlohmann_json::nlohmann_json fmt::fmt
   PRIVATE yaml-cpp OpenSSL::Crypto PkgConfig::LIBAV)
+# rosbag_storage's headers are private to the bag reader: no pushlab header
+# includes them.
+target_include_directories(pushlab_io SYSTEM PRIVATE
+  ${rosbag_storage_INCLUDE_DIRS} ${ROSCORE_INCLUDE_DIRS})
+target_link_libraries(pushlab_io PRIVATE
+  ${rosbag_storage_LIBRARIES} ${ROSCORE_LINK_LIBRARIES} BZip2::BZip2)

@@ -13,8 +13,9 @@ namespace {
 
 class Hasher {
  public:
-  Hasher() : ctx_(EVP_MD_CTX_new(), &EVP_MD_CTX_free) {
-    EVP_DigestInit_ex(ctx_.get(), EVP_sha256(), nullptr);
+  explicit Hasher(const EVP_MD* md = EVP_sha256())
+      : ctx_(EVP_MD_CTX_new(), &EVP_MD_CTX_free) {
+    EVP_DigestInit_ex(ctx_.get(), md, nullptr);
   }
   void update(const void* data, size_t n) {
     EVP_DigestUpdate(ctx_.get(), data, n);
@@ -58,6 +59,12 @@ FileDigest digest_file(const std::string& path) {
 
 std::string sha256_hex(const std::string& bytes) {
   Hasher hasher;
+  hasher.update(bytes.data(), bytes.size());
+  return hasher.hex();
+}
+
+std::string md5_hex(const std::string& bytes) {
+  Hasher hasher(EVP_md5());
   hasher.update(bytes.data(), bytes.size());
   return hasher.hex();
 }

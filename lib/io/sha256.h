@@ -12,5 +12,7 @@ struct FileDigest {
 };
 FileDigest digest_file(const std::string& path);
 std::string sha256_hex(const std::string& bytes);
+// Hex MD5: only for ROS message-type sums, which are defined as MD5.
+std::string md5_hex(const std::string& bytes);
 
 }  // namespace pushlab
