@@ -118,6 +118,31 @@ TEST(IoManifest, WriterRoundTripsEveryField) {
   EXPECT_EQ(testing::read_text(dir / "session.yaml"), first);
 }
 
+TEST(IoManifest, BagStreamsRoundTrip) {
+  SessionManifest m = testing::test_manifest(testing::SessionOptions{});
+  m.bag = SessionManifest::Bag{"run 3.bag", "receive"};
+  m.camera_topic = "/camera/camera_info";
+  m.video.topic = "/camera/image_raw";
+  m.biotac.topic = "/rh/tactile";
+  m.pushes_topic = "/pushlab/push";
+  const auto dir = test_dir("manifest-bag");
+  write_session_manifest((dir / "session.yaml").string(), m);
+  const SessionManifest r = read_session_manifest(dir.string());
+  ASSERT_TRUE(r.bag);
+  EXPECT_EQ(r.bag->file, "run 3.bag");
+  EXPECT_EQ(r.bag->time, "receive");
+  EXPECT_EQ(r.camera_topic, m.camera_topic);
+  EXPECT_EQ(r.video.topic, m.video.topic);
+  EXPECT_EQ(r.biotac.topic, m.biotac.topic);
+  EXPECT_EQ(r.pushes_topic, m.pushes_topic);
+  // A bag with files for every stream is allowed: the topics are optional.
+  write_text(dir / "session.yaml", std::string(kMinimal) + "bag: r.bag\n");
+  const SessionManifest files = read_session_manifest(dir.string());
+  EXPECT_EQ(files.bag->time, "header");
+  EXPECT_FALSE(files.video.topic);
+  EXPECT_EQ(files.video.file, "v.mp4");
+}
+
 TEST(IoManifest, NotesAreFreeFormAndAxisIsNormalised) {
   const auto dir = test_dir("manifest-notes");
   write_text(dir / "session.yaml",
@@ -141,7 +166,7 @@ TEST(IoManifest, RejectsBadValuesNamingTheKey) {
        "push_finger: th\nvideo:\n  file: v.mp4\n  fsp: 30\ntag:\n  id: 3\n"
        "  size_m: 0.02\n",
        "key 'video.fsp': unknown key (allowed here: file, timestamps, fps, "
-       "start_time) (line 7)"},
+       "start_time, topic) (line 7)"},
       {"pushlab_session: 2\nexperiment: density\nmanipulation: pitch\n"
        "push_finger: th\nvideo:\n  file: v.mp4\ntag:\n  id: 3\n  size_m: "
        "0.02\n",
@@ -184,6 +209,20 @@ TEST(IoManifest, RejectsBadValuesNamingTheKey) {
       {base + "group:\n",
        "key 'group': expected a non-empty string, got "
        "nothing"},
+      {base + "biotac:\n  topic: /rh/tactile\n",
+       "key 'biotac.topic': '/rh/tactile' is a topic of a bag, but "
+       "session.yaml names no bag; expected `bag: FILE.bag`"},
+      {base + "camera: {topic: /cam/info, extra: 1}\n",
+       "key 'camera.extra': unknown key (allowed here: topic)"},
+      {base + "bag:\n  file: r.bag\n  time: stamp\n",
+       "key 'bag.time': expected one of header | receive, got 'stamp'"},
+      {base + "bag: r.bag\nbiotac:\n  file: b.csv\n  topic: /rh/tactile\n",
+       "key 'biotac.topic': expected biotac.file or biotac.topic, not both"},
+      {"pushlab_session: 1\nexperiment: density\nmanipulation: pitch\n"
+       "push_finger: th\nbag: r.bag\nvideo:\n  topic: /cam/image\n"
+       "  fps: 30\ntag:\n  id: 3\n  size_m: 1\n",
+       "key 'video.fps': not allowed with video.topic: the bag's messages "
+       "give the frames and their times"},
       {"pushlab_session: 1\nexperiment: density: x\n",
        "session.yaml:2: YAML syntax error: illegal map value"},
       {"pushlab_session: 1\nexperiment: [density\n",

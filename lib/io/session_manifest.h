@@ -22,12 +22,24 @@ struct SessionManifest {
   std::optional<std::string> group;
   std::array<double, 3> expected_axis{0, 0, -1};
   std::string camera = "camera.yaml";
+  // camera: {topic: ...}: the first sensor_msgs/CameraInfo of the bag.
+  std::optional<std::string> camera_topic;
+
+  // A ROS 1 bag that streams may come from (`topic` keys below).
+  struct Bag {
+    std::string file;
+    // Stream times: each message's header.stamp, or the bag's receive time.
+    std::string time = "header";  // header | receive
+  };
+  std::optional<Bag> bag;
 
   struct Video {
     std::string file = "video.mp4";
     std::optional<std::string> timestamps;
     double fps = 30;
     double start_time = 0;
+    // sensor_msgs/Image or CompressedImage topic of the bag, instead of file.
+    std::optional<std::string> topic;
   } video;
 
   struct Tag {
@@ -41,9 +53,13 @@ struct SessionManifest {
     std::string file = "biotac.csv";
     double clock_offset_s = 0;
     std::vector<std::string> fingers{"ff", "mf", "rf", "lf", "th"};
+    // sr_robot_msgs/BiotacAll topic of the bag, instead of file.
+    std::optional<std::string> topic;
   } biotac;
 
   std::string pushes = "pushes.csv";
+  // pushes: {topic: ...}: one message per push command, from the bag.
+  std::optional<std::string> pushes_topic;
 
   struct Timing {
     std::array<double, 2> baseline_s{-0.3, 0.0};

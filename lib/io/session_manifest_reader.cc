@@ -15,6 +15,9 @@
 //   biotac.file       biotac.csv, clock_offset_s 0,
 //   biotac.fingers    [ff, mf, rf, lf, th] (Shadow hand order)
 //   pushes            pushes.csv
+//   bag               none; with it, video, camera, biotac and pushes may
+//                     each name a `topic` of the bag instead of a file
+//   bag.time          header (each message's header.stamp) | receive
 //   timing            baseline_s [-0.3, 0], samples_s [0, 1.7, 3.5, 7],
 //                     window_s [0, 7]
 // A key given with no value (YAML null) is an error, except `notes`.
@@ -26,6 +29,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <set>
 
 #include "pushlab/io/csv_reader.h"
@@ -238,13 +242,76 @@ void parse_top_level(const YAML::Node& root, const ManifestParser& parser,
     for (double& a : axis) a /= norm;
     manifest.expected_axis = axis;
   }
-  if (root["camera"]) manifest.camera = parser.text(root["camera"], "camera");
+}
+
+// `key: {topic: NAME}` for a stream read from the bag; a scalar is a file.
+std::optional<std::string> topic_of(const YAML::Node& node,
+                                    const ManifestParser& parser,
+                                    const std::string& key) {
+  if (!node.IsMap()) return std::nullopt;
+  parser.check_keys(node, key, {"topic"});
+  return parser.text(required(parser, node, "topic", key + ".topic"),
+                     key + ".topic");
+}
+
+void parse_bag(const YAML::Node& root, const ManifestParser& parser,
+               SessionManifest& m) {
+  if (root["bag"]) {
+    const YAML::Node bag = root["bag"];
+    SessionManifest::Bag out;
+    if (bag.IsMap()) {
+      parser.check_keys(bag, "bag", {"file", "time"});
+      out.file =
+          parser.text(required(parser, bag, "file", "bag.file"), "bag.file");
+      if (bag["time"]) {
+        out.time =
+            parser.choice(bag["time"], "bag.time", {"header", "receive"});
+      }
+    } else {
+      out.file = parser.text(bag, "bag");
+    }
+    m.bag = out;
+  }
+  if (root["camera"]) {
+    m.camera_topic = topic_of(root["camera"], parser, "camera");
+    if (!m.camera_topic) m.camera = parser.text(root["camera"], "camera");
+  }
+  if (root["pushes"]) {
+    m.pushes_topic = topic_of(root["pushes"], parser, "pushes");
+    if (!m.pushes_topic) m.pushes = parser.text(root["pushes"], "pushes");
+  }
+  // A topic without a bag to read it from is a manifest error, here.
+  const std::pair<const std::optional<std::string>*, const char*> topics[] = {
+      {&m.camera_topic, "camera.topic"},
+      {&m.video.topic, "video.topic"},
+      {&m.biotac.topic, "biotac.topic"},
+      {&m.pushes_topic, "pushes.topic"}};
+  for (const auto& [topic, key] : topics) {
+    if (*topic && !m.bag) {
+      parser.fail(key, root,
+                  fmt::format("'{}' is a topic of a bag, but session.yaml "
+                              "names no bag; expected `bag: FILE.bag`",
+                              **topic));
+    }
+  }
 }
 
 void parse_video(const YAML::Node& video, const ManifestParser& parser,
                  SessionManifest::Video& out) {
   parser.check_keys(video, "video",
-                    {"file", "timestamps", "fps", "start_time"});
+                    {"file", "timestamps", "fps", "start_time", "topic"});
+  if (video["topic"]) {
+    // Frames and their times both come from the bag's messages.
+    for (const char* key : {"file", "timestamps", "fps", "start_time"}) {
+      if (video[key]) {
+        parser.fail(std::string("video.") + key, video[key],
+                    "not allowed with video.topic: the bag's messages give "
+                    "the frames and their times");
+      }
+    }
+    out.topic = parser.text(video["topic"], "video.topic");
+    return;
+  }
   out.file =
       parser.text(required(parser, video, "file", "video.file"), "video.file");
   if (video["timestamps"]) {
@@ -279,8 +346,14 @@ void parse_tag(const YAML::Node& tag, const ManifestParser& parser,
 
 void parse_biotac(const YAML::Node& biotac, const ManifestParser& parser,
                   SessionManifest::Biotac& out) {
-  parser.check_keys(biotac, "biotac", {"file", "clock_offset_s", "fingers"});
+  parser.check_keys(biotac, "biotac",
+                    {"file", "topic", "clock_offset_s", "fingers"});
+  if (biotac["file"] && biotac["topic"]) {
+    parser.fail("biotac.topic", biotac["topic"],
+                "expected biotac.file or biotac.topic, not both");
+  }
   if (biotac["file"]) out.file = parser.text(biotac["file"], "biotac.file");
+  if (biotac["topic"]) out.topic = parser.text(biotac["topic"], "biotac.topic");
   if (biotac["clock_offset_s"]) {
     out.clock_offset_s =
         parser.number(biotac["clock_offset_s"], "biotac.clock_offset_s");
@@ -338,13 +411,13 @@ SessionManifest parse_manifest(const YAML::Node& root,
   parser.check_keys(
       root, "",
       {"pushlab_session", "name", "experiment", "manipulation", "support_model",
-       "push_finger", "spring_finger", "group", "expected_axis", "camera",
-       "video", "tag", "biotac", "pushes", "timing", "notes"});
+       "push_finger", "spring_finger", "group", "expected_axis", "bag",
+       "camera", "video", "tag", "biotac", "pushes", "timing", "notes"});
   parse_top_level(root, parser, dir_name, m);
   parse_video(required(parser, root, "video", "video"), parser, m.video);
   parse_tag(required(parser, root, "tag", "tag"), parser, m.tag);
   if (root["biotac"]) parse_biotac(root["biotac"], parser, m.biotac);
-  if (root["pushes"]) m.pushes = parser.text(root["pushes"], "pushes");
+  parse_bag(root, parser, m);
   if (root["timing"]) parse_timing(root["timing"], parser, m.timing);
   if (root["notes"]) {
     YAML::Emitter out;

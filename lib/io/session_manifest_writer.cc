@@ -43,16 +43,32 @@ void write_session_manifest(const std::string& path, const SessionManifest& m) {
   if (m.group) out << YAML::Key << "group" << YAML::Value << *m.group;
   out << YAML::Key << "expected_axis" << YAML::Value;
   emit_numbers(out, m.expected_axis);
-  out << YAML::Key << "camera" << YAML::Value << m.camera;
+  if (m.bag) {
+    out << YAML::Key << "bag" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "file" << YAML::Value << m.bag->file;
+    out << YAML::Key << "time" << YAML::Value << m.bag->time;
+    out << YAML::EndMap;
+  }
+  out << YAML::Key << "camera" << YAML::Value;
+  if (m.camera_topic) {
+    out << YAML::BeginMap << YAML::Key << "topic" << YAML::Value
+        << *m.camera_topic << YAML::EndMap;
+  } else {
+    out << m.camera;
+  }
 
   out << YAML::Key << "video" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "file" << YAML::Value << m.video.file;
-  if (m.video.timestamps) {
-    out << YAML::Key << "timestamps" << YAML::Value << *m.video.timestamps;
+  if (m.video.topic) {
+    out << YAML::Key << "topic" << YAML::Value << *m.video.topic;
+  } else {
+    out << YAML::Key << "file" << YAML::Value << m.video.file;
+    if (m.video.timestamps) {
+      out << YAML::Key << "timestamps" << YAML::Value << *m.video.timestamps;
+    }
+    out << YAML::Key << "fps" << YAML::Value << number_text(m.video.fps);
+    out << YAML::Key << "start_time" << YAML::Value
+        << number_text(m.video.start_time);
   }
-  out << YAML::Key << "fps" << YAML::Value << number_text(m.video.fps);
-  out << YAML::Key << "start_time" << YAML::Value
-      << number_text(m.video.start_time);
   out << YAML::EndMap;
 
   out << YAML::Key << "tag" << YAML::Value << YAML::BeginMap;
@@ -64,14 +80,24 @@ void write_session_manifest(const std::string& path, const SessionManifest& m) {
   out << YAML::EndMap;
 
   out << YAML::Key << "biotac" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "file" << YAML::Value << m.biotac.file;
+  if (m.biotac.topic) {
+    out << YAML::Key << "topic" << YAML::Value << *m.biotac.topic;
+  } else {
+    out << YAML::Key << "file" << YAML::Value << m.biotac.file;
+  }
   out << YAML::Key << "clock_offset_s" << YAML::Value
       << number_text(m.biotac.clock_offset_s);
   out << YAML::Key << "fingers" << YAML::Value << YAML::Flow
       << m.biotac.fingers;
   out << YAML::EndMap;
 
-  out << YAML::Key << "pushes" << YAML::Value << m.pushes;
+  out << YAML::Key << "pushes" << YAML::Value;
+  if (m.pushes_topic) {
+    out << YAML::BeginMap << YAML::Key << "topic" << YAML::Value
+        << *m.pushes_topic << YAML::EndMap;
+  } else {
+    out << m.pushes;
+  }
 
   out << YAML::Key << "timing" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "baseline_s" << YAML::Value;
