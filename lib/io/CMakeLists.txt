@@ -1,6 +1,8 @@
 pushlab_library(io
+  bag_frames.cc
   bag_reader.cc
   bag_scan.cc
+  bag_streams.cc
   biotac_reader.cc
   camera_reader.cc
   camera_writer.cc

@@ -101,6 +101,12 @@ class StorageCursor : public BagCursor {
     return true;
   }
 
+  bool skip() override {
+    if (it_ == view_.end()) return false;
+    ++it_;
+    return true;
+  }
+
  private:
   StorageImpl& impl_;
   rosbag::View view_;
@@ -231,6 +237,14 @@ class ScanCursor : public BagCursor {
     m.receive_ns = e.time_ns;
     m.data = data.data() + e.offset;
     m.size = e.size;
+    return true;
+  }
+
+  bool skip() override {
+    const auto& entries = impl_.entries();
+    while (at_ < entries.size() && !ids_.count(entries[at_].conn)) ++at_;
+    if (at_ >= entries.size()) return false;
+    ++at_;
     return true;
   }
 

@@ -64,6 +64,9 @@ class BagCursor {
   virtual ~BagCursor() = default;
   // False at the end.
   virtual bool next(BagMessage& message) = 0;
+  // Steps over the next message without reading its bytes (the index
+  // alone); false at the end.
+  virtual bool skip() = 0;
 };
 
 // A ROS 1 bag (format 2.0). Indexed bags are read with Debian's

@@ -25,6 +25,9 @@ enum class CameraFileForm { kOpenCv, kRos };
 // Reads camera.yaml in either form (OpenCV FileStorage or ROS camera_info);
 // throws InputError naming the file and key.
 CameraModel read_camera_model(const std::string& path);
+// The checks every calibration passes, whatever it came from; throws
+// InputError naming `file` and the key.
+void validate_camera_model(const std::string& file, const CameraModel& c);
 // Writes camera.yaml in the chosen form.
 void write_camera_model(const std::string& path, const CameraModel& camera,
                         CameraFileForm form);

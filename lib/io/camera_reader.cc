@@ -29,7 +29,9 @@ bool valid_distortion_count(size_t n) {
 }
 
 // Checks shared by both forms.
-void validate(const std::string& file, const CameraModel& c) {
+}  // namespace
+
+void validate_camera_model(const std::string& file, const CameraModel& c) {
   if (c.width <= 0) {
     throw_at_key(file, "image_width",
                  fmt::format("expected a positive integer, got {}", c.width));
@@ -69,6 +71,8 @@ void validate(const std::string& file, const CameraModel& c) {
     }
   }
 }
+
+namespace {
 
 CameraModel read_opencv_form(const std::string& path) {
   CameraModel c;
@@ -127,7 +131,7 @@ CameraModel read_opencv_form(const std::string& path) {
     throw_in_file(
         path, fmt::format("not a valid OpenCV FileStorage YAML: {}", e.err));
   }
-  validate(path, c);
+  validate_camera_model(path, c);
   return c;
 }
 
@@ -216,7 +220,7 @@ CameraModel read_ros_form(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw_in_file(path, fmt::format("cannot read YAML: {}", e.msg));
   }
-  validate(path, c);
+  validate_camera_model(path, c);
   return c;
 }
 

@@ -30,4 +30,9 @@ struct PushLog {
 // Reads pushes.csv strictly (unique push_id, finite numbers).
 PushLog read_push_log(const std::string& path);
 
+struct CsvTable;
+// The same checks on a table from elsewhere (a bag's push topic); messages
+// name table.file and its line numbers.
+PushLog push_log_from_table(const CsvTable& table);
+
 }  // namespace pushlab

@@ -15,7 +15,11 @@
 namespace pushlab {
 
 PushLog read_push_log(const std::string& path) {
-  const CsvTable table = read_csv(path);
+  return push_log_from_table(read_csv(path));
+}
+
+PushLog push_log_from_table(const CsvTable& table) {
+  const std::string& path = table.file;
   PushLog log;
   log.file = path;
   const int id_col = table.require_column("push_id");

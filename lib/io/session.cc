@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "pushlab/io/bag_reader.h"
+#include "pushlab/io/bag_streams.h"
 #include "pushlab/io/input_error.h"
 #include "pushlab/io/video_source.h"
 
@@ -62,11 +64,32 @@ Session open_session(const std::string& dir,
   s.manifest = read_session_manifest(dir);
   const SessionManifest& m = s.manifest;
 
-  const std::string camera_path = session_file(dir, m.camera, "camera");
-  s.camera = read_camera_model(camera_path);
-  s.pushes = read_push_log(session_file(dir, m.pushes, "pushes"));
-  s.biotac = read_biotac_log(session_file(dir, m.biotac.file, "biotac.file"),
-                             m.biotac.fingers, m.push_finger);
+  std::unique_ptr<BagReader> bag;
+  if (m.bag) {
+    bag =
+        std::make_unique<BagReader>(session_file(dir, m.bag->file, "bag.file"));
+    for (const auto& w : bag->summary().warnings) s.warnings.push_back(w);
+  }
+  const std::string camera_path =
+      m.camera_topic ? bag_stream_name(bag->summary().path, *m.camera_topic)
+                     : session_file(dir, m.camera, "camera");
+  s.camera = m.camera_topic ? read_bag_camera(*bag, *m.camera_topic)
+                            : read_camera_model(camera_path);
+  StreamClock clock;
+  if (m.pushes_topic) {
+    s.pushes = read_bag_pushes(*bag, *m.pushes_topic, m.bag->time, &clock);
+    s.clocks.push_back(clock);
+  } else {
+    s.pushes = read_push_log(session_file(dir, m.pushes, "pushes"));
+  }
+  if (m.biotac.topic) {
+    s.biotac = read_bag_biotac(*bag, *m.biotac.topic, m.biotac.fingers,
+                               m.push_finger, m.bag->time, &clock);
+    s.clocks.push_back(clock);
+  } else {
+    s.biotac = read_biotac_log(session_file(dir, m.biotac.file, "biotac.file"),
+                               m.biotac.fingers, m.push_finger);
+  }
   check_spring_finger(dir, m, s.biotac);
 
   // The constructor decodes the first frame, which gives the frame size.
@@ -112,8 +135,10 @@ Session open_session(const std::string& dir,
     v.frames = !v.timestamps.empty() ? video.timestamp_rows()
                                      : v.frame_count_hint.value_or(1);
     v.t_first = video.time_of(0);
-    v.t_last = video.time_of(v.frames - 1);
+    v.t_last = !v.timestamps.empty() ? video.time_of(v.frames - 1)
+                                     : video.last_frame_time();
   }
+  if (const auto c = video.bag_clock()) s.clocks.insert(s.clocks.begin(), *c);
   v.fps = v.frames > 1 && v.t_last > v.t_first
               ? static_cast<double>(v.frames - 1) / (v.t_last - v.t_first)
               : m.video.fps;

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "pushlab/io/bag_streams.h"
 #include "pushlab/io/biotac_log.h"
 #include "pushlab/io/camera_model.h"
 #include "pushlab/io/push_log.h"
@@ -48,6 +49,8 @@ struct Session {
   double t_end = 0;
   std::vector<PushCoverage> coverage;  // one per push, in file order
   std::vector<std::string> warnings;   // e.g. video broke off
+  // Streams read from a bag: the clock each used and the other's lag.
+  std::vector<StreamClock> clocks;
 };
 
 struct SessionOpenOptions {

@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "pushlab/io/bag_frames.h"
 #include "pushlab/io/csv_reader.h"
 #include "pushlab/io/input_error.h"
 #include "pushlab/io/luma_decoder.h"
@@ -21,6 +22,7 @@ namespace pushlab {
 struct VideoSource::Capture {
   std::unique_ptr<LumaDecoder> luma;  // grey frames of the usual formats
   cv::VideoCapture cap;               // everything else
+  std::unique_ptr<BagFrames> bag;     // a bag's image topic
 };
 
 namespace {
@@ -93,6 +95,10 @@ VideoSource::VideoSource(const std::string& session_dir,
     : options_(options),
       fps_(manifest.video.fps),
       start_time_(manifest.video.start_time) {
+  if (manifest.video.topic && manifest.bag) {
+    open_bag(session_dir, manifest);
+    return;
+  }
   path_ = (fs::path(session_dir) / manifest.video.file).string();
   if (manifest.video.timestamps) {
     timestamps_path_ =
@@ -166,9 +172,51 @@ VideoSource::VideoSource(const std::string& session_dir,
   have_first_ = true;
 }
 
+void VideoSource::open_bag(const std::string& session_dir,
+                           const SessionManifest& manifest) {
+  const std::string bag = (fs::path(session_dir) / manifest.bag->file).string();
+  std::error_code ec;
+  if (!fs::exists(bag, ec)) {
+    throw_in_file(bag, "not found (named by session.yaml key 'bag.file')");
+  }
+  capture_ = std::make_unique<Capture>();
+  capture_->bag = std::make_unique<BagFrames>(
+      bag, *manifest.video.topic, manifest.bag->time, options_.gray);
+  path_ = capture_->bag->where();
+  count_hint_ = static_cast<long>(capture_->bag->count());
+  double t = 0;
+  if (!capture_->bag->next(&first_, &t, true)) {
+    throw_in_file(path_, "the topic has no frames");
+  }
+  bag_times_.push_back(t);
+  width_ = first_.cols;
+  height_ = first_.rows;
+  have_first_ = true;
+}
+
+std::optional<StreamClock> VideoSource::bag_clock() const {
+  if (!capture_ || !capture_->bag) return bag_clock_;
+  return capture_->bag->clock();
+}
+
+double VideoSource::last_frame_time() {
+  if (!capture_ || !capture_->bag) return time_of(count_hint_.value_or(1) - 1);
+  // Step over all but the last frame by the index, then read its time.
+  while (static_cast<long>(bag_times_.size()) + skipped_ <
+         count_hint_.value_or(1) - 1) {
+    if (!capture_->bag->skip()) break;
+    ++skipped_;
+  }
+  cv::Mat none;
+  double t = bag_times_.back();
+  if (capture_->bag->next(&none, &t, false)) bag_times_.push_back(t);
+  return t;
+}
+
 VideoSource::~VideoSource() = default;
 
 double VideoSource::time_of(long index) const {
+  if (!bag_times_.empty()) return bag_times_.at(static_cast<size_t>(index));
   if (!times_.empty()) return times_.at(static_cast<size_t>(index));
   return start_time_ + static_cast<double>(index) / fps_;
 }
@@ -193,6 +241,7 @@ bool VideoSource::next_image(cv::Mat& image) {
 
 void VideoSource::finish() {
   ended_ = true;
+  if (capture_ && capture_->bag) bag_clock_ = capture_->bag->clock();
   capture_.reset();
   if (!image_dir_ && count_hint_ && frames_read_ < *count_hint_) {
     broke_off_ = true;
@@ -218,6 +267,16 @@ bool VideoSource::read(Frame& frame) {
     if (!options_.decode) raw.release();
   } else if (image_dir_) {
     ok = next_image(raw);
+  } else if (capture_->bag) {
+    double t = 0;
+    ok = capture_->bag->next(&raw, &t, options_.decode);
+    if (ok) bag_times_.push_back(t);
+    if (ok && options_.decode && (raw.cols != width_ || raw.rows != height_)) {
+      throw_in_file(path_, fmt::format("frame {} is {}x{}, the first frame "
+                                       "{}x{}; expected one frame size",
+                                       frames_read_, raw.cols, raw.rows, width_,
+                                       height_));
+    }
   } else {
     if (capture_->luma) {
       cv::Mat1b luma;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "pushlab/io/bag_streams.h"
 #include "pushlab/io/session_manifest.h"
 
 namespace pushlab {
@@ -64,12 +65,20 @@ class VideoSource {
   // The timestamps file, or empty when times come from fps.
   const std::string& timestamps_path() const { return timestamps_path_; }
   long timestamp_rows() const { return static_cast<long>(times_.size()); }
-  // Time of frame i (from the timestamps file or fps).
+  // Time of frame i (from the timestamps file or fps; for a bag, of a
+  // frame already read).
   double time_of(long index) const;
+  // A bag's last frame time, found by the index without reading the frames
+  // between (call before read(); for files, time_of the last frame).
+  double last_frame_time();
+  // For a bag topic: which clock the times come from, and the lags seen.
+  std::optional<StreamClock> bag_clock() const;
 
  private:
   bool next_image(cv::Mat& image);
   void finish();
+  void open_bag(const std::string& session_dir,
+                const SessionManifest& manifest);
 
   std::string path_;
   std::string timestamps_path_;
@@ -79,6 +88,9 @@ class VideoSource {
   struct Capture;
   std::unique_ptr<Capture> capture_;
   std::vector<double> times_;
+  std::vector<double> bag_times_;  // of the bag frames read so far
+  long skipped_ = 0;
+  std::optional<StreamClock> bag_clock_;
   double fps_ = 30;
   double start_time_ = 0;
   int width_ = 0;
