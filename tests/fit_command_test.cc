@@ -147,7 +147,7 @@ TEST(FitCommand, HybridDirectionTableRecoversPhaseAndAmplitude) {
     const auto* direction = &j["fits"][0];
     for (const auto& f : j["fits"])
       if (f["law"] == "direction") direction = &f;
-    // fits.csv holds 9 significant digits, fits.json all.
+    // best α = φ: fits.json's derived value is fits.csv's φ.
     EXPECT_NEAR(
         (*direction)["derived"]["best_alpha_deg"]["value"].get<double>(),
         num(phi["value"]), 1e-7);

@@ -97,11 +97,12 @@ void check_session(const std::string& name, const std::string& args) {
       return truth.number(row, truth.require_column(column));
     };
     const double pk1 = (p[1] - p[0]) / (s[1] - s[0]);
-    // The log holds PDC to 9 significant digits (%.9g): 1e-5 counts.
-    EXPECT_NEAR(truth_value("pk1"), pk1, 1e-4) << row;
-    EXPECT_NEAR(truth_value("pk2"), (p[2] - p[1]) / (s[2] - s[1]), 1e-4) << row;
-    EXPECT_NEAR(truth_value("pk3"), (p[3] - p[2]) / (s[3] - s[2]), 1e-4) << row;
-    EXPECT_NEAR(truth_value("pk4"), p[3], 1e-4) << row;
+    // The log holds PDC to the last digit (the shortest round-trip form):
+    // only the order of the sums differs.
+    EXPECT_NEAR(truth_value("pk1"), pk1, 1e-9) << row;
+    EXPECT_NEAR(truth_value("pk2"), (p[2] - p[1]) / (s[2] - s[1]), 1e-9) << row;
+    EXPECT_NEAR(truth_value("pk3"), (p[3] - p[2]) / (s[3] - s[2]), 1e-9) << row;
+    EXPECT_NEAR(truth_value("pk4"), p[3], 1e-9) << row;
 
     // Visual: reference = chordal mean over [-0.5, 0] s; V_r at max |v|.
     Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();

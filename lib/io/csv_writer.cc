@@ -2,8 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 
 namespace pushlab {
@@ -11,9 +11,12 @@ namespace pushlab {
 std::string format_number(double value) {
   if (!std::isfinite(value)) return "";
   if (value == 0.0) return "0";  // no "-0"
+  // 17 significant digits, a sign, a point and "e-308" fit in 32 characters.
   char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.9g", value);
-  return buffer;
+  const auto [end, error] =
+      std::to_chars(buffer, buffer + sizeof buffer, value);
+  if (error != std::errc()) throw std::logic_error("format_number: overflow");
+  return std::string(buffer, end);
 }
 
 std::string format_number(const std::optional<double>& value) {

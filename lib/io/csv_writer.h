@@ -6,8 +6,10 @@
 
 namespace pushlab {
 
-// "%.9g": enough digits to round-trip the values pushlab writes; the same
-// value always gives the same bytes.
+// The shortest text that reads back to the same double (std::to_chars): times
+// since 1970 (~1.6e9 s) keep their microseconds, 0.1 stays "0.1", integers
+// have no decimal point; the same value always gives the same bytes. -0 is
+// written "0", NaN and infinities as an empty field.
 std::string format_number(double value);
 // Empty for a missing value: missing data never becomes zero.
 std::string format_number(const std::optional<double>& value);

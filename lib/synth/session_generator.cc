@@ -134,8 +134,8 @@ std::vector<double> biotac_times(double duration, double noise,
     bool dropped = false;
     for (const auto& [a, b] : dropouts) dropped |= (v >= a && v < b);
     if (dropped) continue;
-    // Times are written to 10 us (%.9g keeps that up to 10^4 s); truth uses
-    // the same rounded times.
+    // Times to 10 us, as a logger stamps them (and short in the file); truth
+    // uses the same rounded times.
     v = std::round(v * 1e5) / 1e5;
     if (!t.empty() && v <= t.back() + 1e-4) v = t.back() + 1e-4;
     t.push_back(v);
