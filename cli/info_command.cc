@@ -59,7 +59,7 @@ void print_overview(const Session& session) {
       v.width, v.height, v.fps, v.t_first, v.t_last);
   fmt::print("timestamps    {}\n",
              v.timestamps.empty()
-                 ? fmt::format("from fps: t_i = {:g} + i / {:g}",
+                 ? fmt::format("from fps: t_i = {} + i / {:g}",
                                m.video.start_time, m.video.fps)
                  : fmt::format("from {}", *m.video.timestamps));
   const std::string camera_path = (fs::path(session.dir) / m.camera).string();
@@ -84,7 +84,7 @@ void print_biotac(const Session& session) {
   const double median = b.median_interval();
   fmt::print(
       "biotac        {} ({} form): {} samples, {:.3f} .. {:.3f} s on "
-      "the BioTac clock, offset {:g} s\n",
+      "the BioTac clock, offset {} s\n",
       m.biotac.file, b.ros_form ? "rostopic -p" : "native", b.t.size(),
       b.t.front(), b.t.back(), m.biotac.clock_offset_s);
   fmt::print(

@@ -2,10 +2,14 @@
 // session and exits 2 naming file, line or key and what was expected for
 // each malformed one (docs/cli.md, docs/session-format.md).
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <functional>
+#include <sstream>
 
 #include "io_test_session.h"
 #include "pushlab/io/input_error.h"
@@ -131,6 +135,56 @@ testing::SessionOptions with_timestamps() {
   testing::SessionOptions o;
   o.timestamps = true;
   return o;
+}
+
+// Moves a session's clocks to epoch magnitude (a ROS clock, seconds since
+// 1970) by adding 1581072654.2146 s to the chosen files' times, as decimal
+// text: every time of the test session has at most 4 decimals, so the sum
+// is exact and has the 14 significant digits a double keeps.
+struct EpochShift {
+  bool video = true, biotac = true, pushes = true;
+};
+
+std::string epoch_text(const std::string& seconds) {
+  const long long units =
+      15810726542146LL + std::llround(std::stod(seconds) * 1e4);
+  std::string text =
+      fmt::format("{}.{:04d}", units / 10000, static_cast<int>(units % 10000));
+  text.erase(text.find_last_not_of('0') + 1);
+  if (text.back() == '.') text.pop_back();
+  return text;
+}
+
+// Column `column` of every data row of a CSV file, shifted.
+void shift_column(const fs::path& file, size_t column) {
+  std::istringstream in(read_text(file));
+  std::string out, line;
+  bool header = true;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line[0] != '#' && !header) {
+      std::vector<std::string> cells;
+      std::stringstream row(line);
+      for (std::string cell; std::getline(row, cell, ',');)
+        cells.push_back(cell);
+      cells[column] = epoch_text(cells[column]);
+      line = fmt::format("{}", fmt::join(cells, ","));
+    } else if (!line.empty() && line[0] != '#') {
+      header = false;
+    }
+    out += line + "\n";
+  }
+  write_text(file, out);
+}
+
+void shift_to_epoch(const fs::path& dir, const EpochShift& shift = {}) {
+  if (shift.video) {
+    replace_in(dir / "session.yaml", "start_time: 0.05",
+               "start_time: " + epoch_text("0.05"));
+    if (fs::exists(dir / "video_timestamps.csv"))
+      shift_column(dir / "video_timestamps.csv", 1);
+  }
+  if (shift.biotac) shift_column(dir / "biotac.csv", 0);
+  if (shift.pushes) shift_column(dir / "pushes.csv", 1);
 }
 
 class IoMalformedSession : public ::testing::TestWithParam<Malformed> {};
@@ -331,6 +385,40 @@ const Malformed kCases[] = {
      },
      {"session.yaml: key 'biotac.clock_offset_s': the BioTac log [100, "
       "102.49] s and the video [0.05, 1.95] s do not overlap"}},
+    {"clock-offset-epoch",
+     {},
+     [](const fs::path& d) {
+       shift_to_epoch(d, {true, false, false});
+     },
+     {"session.yaml: key 'biotac.clock_offset_s': the BioTac log [0, 2.49] s "
+      "and the video [1581072654.2646, 1581072656.1646] s do not overlap",
+      "e.g. biotac.clock_offset_s: 1581072654.2646 (now 0) starts the BioTac "
+      "log with the video"}},
+    {"push-outside-epoch",
+     {},
+     [](const fs::path& d) {
+       shift_to_epoch(d, {true, true, false});
+     },
+     {"pushes.csv:2: push 0: window [0.1, 1.4] s lies outside the recording "
+      "[1581072654.2646, 1581072656.1646] s (video and BioTac on the session "
+      "clock), 1581072652.8646 s before it"}},
+    {"time-backwards-epoch",
+     {},
+     [](const fs::path& d) {
+       shift_to_epoch(d);
+       replace_in(d / "biotac.csv", "\n1581072654.2646,", "\n1581072654.2496,");
+     },
+     {"biotac.csv:8: time 1581072654.2496 s goes back before the previous "
+      "sample's 1581072654.2546 s (line 7)"}},
+    {"timestamps-not-increasing-epoch",
+     with_timestamps(),
+     [](const fs::path& d) {
+       shift_to_epoch(d);
+       replace_in(d / "video_timestamps.csv", "\n5,1581072654.7646\n",
+                  "\n5,1581072654.6646\n");
+     },
+     {"video_timestamps.csv:7: column 't': time 1581072654.6646 s is not after "
+      "the previous frame's 1581072654.6646 s"}},
     {"tag-size",
      {},
      [](const fs::path& d) {
@@ -369,6 +457,44 @@ TEST(IoSession, InfoAcceptsSpringFingerWithItsPdcAndGroup) {
   const Session s = open_session(dir.string());
   EXPECT_EQ(s.manifest.spring_finger, std::optional<std::string>("th"));
   EXPECT_EQ(s.manifest.group, std::optional<std::string>("box-a"));
+}
+
+// On an epoch clock every time keeps its digits and a fully covered push
+// window is fully covered: the same session as on the relative clock.
+TEST(IoSession, InfoOnAnEpochClockMatchesTheRelativeClock) {
+  const fs::path dir = make_session("session-epoch", with_timestamps());
+  shift_to_epoch(dir);
+  const auto r = run_pushlab("info '" + dir.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("2 of 3 fully covered"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("push 2 (line 4): window 1581072655.415 .. "
+                       "1581072656.715 s only 58% covered"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("video and BioTac both 1581072654.265 .. "
+                       "1581072656.165 s"),
+            std::string::npos)
+      << r.out;
+  // One warning, for the partly covered push 2.
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+
+  const Session s = open_session(dir.string());
+  ASSERT_EQ(s.coverage.size(), 3u);
+  EXPECT_EQ(s.coverage[0].fraction, 1.0);
+  EXPECT_EQ(s.coverage[1].fraction, 1.0);
+  // (1.95 - 1.2) / 1.3 with the ends at the 2.4e-7 s resolution of 1.6e9 s.
+  EXPECT_NEAR(s.coverage[2].fraction, (1.95 - 1.2) / 1.3, 1e-6);
+  EXPECT_EQ(s.video.t_first, 1581072654.2646);
+  EXPECT_EQ(s.video.t_last, 1581072656.1646);
+
+  // Frame times from fps: the start keeps its digits too.
+  const fs::path from_fps = make_session("session-epoch-fps");
+  shift_to_epoch(from_fps);
+  const auto f = run_pushlab("info '" + from_fps.string() + "'");
+  ASSERT_EQ(f.exit_code, 0) << f.err;
+  EXPECT_NE(f.out.find("t_i = 1581072654.2646 + i / 10"), std::string::npos)
+      << f.out;
+  EXPECT_NE(f.out.find("2 of 3 fully covered"), std::string::npos) << f.out;
 }
 
 TEST(IoSession, MissingDirectoryIsAnErrorNamingIt) {

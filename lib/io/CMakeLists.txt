@@ -19,6 +19,7 @@ pushlab_library(io
   session_manifest_reader.cc
   session_manifest_writer.cc
   sha256.cc
+  time_text.cc
   video_source.cc
 )
 target_link_libraries(pushlab_io

@@ -66,7 +66,7 @@ void check_times(const std::string& file, const std::vector<double>& times,
     if (!(times[i] > times[i - 1])) {
       throw_at_line(
           file, lines[i],
-          fmt::format("time {:.9g} s {} the previous sample's {:.9g} s (line "
+          fmt::format("time {} s {} the previous sample's {} s (line "
                       "{}); expected strictly increasing times",
                       times[i],
                       times[i] == times[i - 1] ? "repeats" : "goes back before",

@@ -66,7 +66,7 @@ void append_row(const CsvTable& t, size_t row, size_t first, long k,
   if (!series.grid.empty() && k != series.grid.back() + 1) {
     throw_at_line(
         t.file, t.line_numbers[row],
-        fmt::format("column '{}': expected {:g} (the next instant "
+        fmt::format("column '{}': expected {} (the next instant "
                     "of the 50 Hz grid), got '{}'",
                     t.header[first - 1],
                     static_cast<double>(series.grid.back() + 1) / kSeriesRate,

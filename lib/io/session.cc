@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "pushlab/io/input_error.h"
+#include "pushlab/io/time_text.h"
 #include "pushlab/io/video_source.h"
 
 namespace fs = std::filesystem;
@@ -126,11 +127,18 @@ Session open_session(const std::string& dir,
   s.t_end = std::min(v.t_last, b_last);
   if (!(s.t_end > s.t_begin)) {
     const std::string manifest_file = (fs::path(dir) / "session.yaml").string();
-    throw_at_key(manifest_file, "biotac.clock_offset_s",
-                 fmt::format("the BioTac log [{:.6g}, {:.6g}] s and the video "
-                             "[{:.6g}, {:.6g}] s do not overlap on the session "
-                             "clock; expected a clock offset that aligns them",
-                             b_first, b_last, v.t_first, v.t_last));
+    // The offset that starts the BioTac log with the video: a first guess a
+    // user can refine with a sync event (docs/your-recordings.md).
+    throw_at_key(
+        manifest_file, "biotac.clock_offset_s",
+        fmt::format("the BioTac log [{}, {}] s and the video [{}, {}] s do not "
+                    "overlap on the session clock; expected a clock offset "
+                    "that aligns them, e.g. biotac.clock_offset_s: {} (now {}) "
+                    "starts the BioTac log with the video",
+                    seconds_text(b_first), seconds_text(b_last),
+                    seconds_text(v.t_first), seconds_text(v.t_last),
+                    seconds_text(offset + (v.t_first - b_first)),
+                    seconds_text(offset)));
   }
 
   const auto& timing = m.timing;
@@ -144,17 +152,23 @@ Session open_session(const std::string& dir,
     c.line = push.line;
     c.t_from = push.t_start + lead;
     c.t_to = push.t_start + tail;
-    const double overlap =
-        std::min(c.t_to, s.t_end) - std::max(c.t_from, s.t_begin);
-    c.fraction =
-        overlap > 0 ? std::min(1.0, overlap / (c.t_to - c.t_from)) : 0.0;
+    // Relative to t_start: on an epoch clock (~1.6e9 s) the absolute ends
+    // round, and a fully covered window would come out as 99.99... %.
+    const double overlap = std::min(tail, s.t_end - push.t_start) -
+                           std::max(lead, s.t_begin - push.t_start);
+    c.fraction = overlap > 0 ? std::min(1.0, overlap / (tail - lead)) : 0.0;
     if (!(c.fraction > 0)) {
+      const bool before = c.t_to <= s.t_begin;
       throw_at_line(
           s.pushes.file, push.line,
-          fmt::format("push {}: window [{:.6g}, {:.6g}] s lies outside the "
-                      "recording [{:.6g}, {:.6g}] s (video and BioTac on the "
-                      "session clock); expected t_start within the recording",
-                      push.push_id, c.t_from, c.t_to, s.t_begin, s.t_end));
+          fmt::format(
+              "push {}: window [{}, {}] s lies outside the recording "
+              "[{}, {}] s (video and BioTac on the session clock), {} "
+              "s {} it; expected t_start within the recording",
+              push.push_id, seconds_text(c.t_from), seconds_text(c.t_to),
+              seconds_text(s.t_begin), seconds_text(s.t_end),
+              seconds_text(before ? s.t_begin - c.t_to : c.t_from - s.t_end),
+              before ? "before" : "after"));
     }
     s.coverage.push_back(c);
   }

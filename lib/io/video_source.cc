@@ -72,8 +72,8 @@ std::vector<double> read_timestamps(const std::string& path) {
     const double t = table.number(r, t_col);
     if (!times.empty() && !(t > times.back())) {
       throw_at_line(path, table.line_numbers[r],
-                    fmt::format("column 't': time {:.9g} s is not after the "
-                                "previous frame's {:.9g} s; expected strictly "
+                    fmt::format("column 't': time {} s is not after the "
+                                "previous frame's {} s; expected strictly "
                                 "increasing times",
                                 t, times.back()));
     }
