@@ -10,6 +10,7 @@
 #include "pushlab/features/rotation.h"
 #include "pushlab/haptic/haptic_features.h"
 #include "pushlab/report/plot.h"
+#include "pushlab/report/time_axis.h"
 #include "pushlab/stats/angles.h"
 
 namespace pushlab {
@@ -103,6 +104,7 @@ void plot_session_signals(const std::string& png_path, const Session& session,
                      "push window"});
   }
   const std::pair<double, double> x_range{session.t_begin, session.t_end};
+  const SessionTimeAxis axis = session_time_axis(session.t_begin);
 
   Figure fig(png_path, 1500, 1000, 3, 1);
   fig.set_title(
@@ -121,6 +123,7 @@ void plot_session_signals(const std::string& png_path, const Session& session,
   raw.x_range = x_range;
   raw.legend = LegendPlace::kOutsideRight;
   raw.show_x_labels = false;
+  place_on_time_axis(raw, axis);
   fig.draw(0, raw);
 
   Panel zero;
@@ -154,6 +157,7 @@ void plot_session_signals(const std::string& png_path, const Session& session,
   zero.x_range = x_range;
   zero.legend = LegendPlace::kOutsideRight;
   zero.show_x_labels = false;
+  place_on_time_axis(zero, axis);
   fig.draw(1, zero);
 
   // Angles relative to the first tracked pose: the absolute camera-frame
@@ -169,7 +173,7 @@ void plot_session_signals(const std::string& png_path, const Session& session,
   angle_series(track, first, 0.0, t, a);
   Panel angles;
   angles.title = "object rotation relative to the first tracked frame";
-  angles.x_label = "session time t (s)";
+  angles.x_label = axis.label;
   angles.y_label = "angle (deg)";
   angles.spans = spans;
   const char* names[3] = {"yaw (z)", "pitch (y')", "roll (x'')"};
@@ -178,6 +182,7 @@ void plot_session_signals(const std::string& png_path, const Session& session,
   }
   angles.x_range = x_range;
   angles.legend = LegendPlace::kOutsideRight;
+  place_on_time_axis(angles, axis);
   fig.draw(2, angles);
 }
 

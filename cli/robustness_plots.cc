@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "pushlab/report/plot.h"
+#include "pushlab/report/time_axis.h"
 #include "robustness.h"
 
 namespace pushlab {
@@ -103,6 +104,7 @@ void plot_robustness_overview(const std::string& png_path,
         {p.t_start, p.t_start + c.window_end_s, kWindow, "push window"});
   const auto x_range =
       n ? std::make_pair(t.front(), t.back()) : std::make_pair(0.0, 1.0);
+  const SessionTimeAxis axis = session_time_axis(x_range.first);
   for (size_t i = 0; i < c.fingers.size(); ++i) {
     const size_t f = c.fingers[i];
     Panel p;
@@ -118,12 +120,13 @@ void plot_robustness_overview(const std::string& png_path,
     p.x_range = x_range;
     p.show_x_labels = false;
     p.legend = LegendPlace::kOutsideRight;
+    place_on_time_axis(p, axis);
     fig.draw(static_cast<int>(i), p);
   }
   Panel att;
   att.title =
       "object attitude relative to the first second (Tait–Bryan z-y'-x'')";
-  att.x_label = "session time t (s)";
+  att.x_label = axis.label;
   att.y_label = "angle (deg)";
   att.spans = windows;
   for (size_t a = 0; a < 3; ++a) {
@@ -134,6 +137,7 @@ void plot_robustness_overview(const std::string& png_path,
   mark(report, att);
   att.x_range = x_range;
   att.legend = LegendPlace::kOutsideRight;
+  place_on_time_axis(att, axis);
   fig.draw(rows - 1, att);
 }
 
@@ -148,6 +152,10 @@ void plot_disturbance(const std::string& png_path, const RobustnessContext& c,
   std::vector<double> t;
   for (size_t k = from; k < to; ++k) t.push_back(segment.time(k));
   const bool flat = segment.expected.empty();
+  // The overview's origin: one session gives one axis in every figure.
+  const GridSeries& session_grid = c.signals->series;
+  const SessionTimeAxis axis =
+      session_time_axis(session_grid.grid.empty() ? 0.0 : session_grid.time(0));
   Figure fig(png_path, 1500, 1050, 3, 2);
   fig.set_title(
       fmt::format("{} — disturbance {} at t = {:.2f} s ({})", c.session, index,
@@ -162,7 +170,7 @@ void plot_disturbance(const std::string& png_path, const RobustnessContext& c,
     Panel p;
     p.title = title;
     p.y_label = y_label;
-    if (bottom) p.x_label = "session time t (s)";
+    if (bottom) p.x_label = axis.label;
     p.series.push_back(
         line_series(t, values(segment.measured.values[channel], from, to),
                     "measured", kMeasured, 1.5));
@@ -180,9 +188,11 @@ void plot_disturbance(const std::string& png_path, const RobustnessContext& c,
         {d.t, std::max(end, d.t + 0.05), kDisturbance,
          d.recovery_s ? "onset to recovery" : "onset to last sudden change"});
     p.lines.push_back(
-        {d.t, true, kOnset, 1, fmt::format("onset {:.2f} s", d.t)});
+        {d.t, true, kOnset, 1,
+         fmt::format("onset {:.2f} s", d.t - axis.origin)});  // as the axis
     if (!t.empty()) p.x_range = std::make_pair(t.front(), t.back());
     p.legend = bottom ? LegendPlace::kBelow : LegendPlace::kNone;
+    place_on_time_axis(p, axis);
     return p;
   };
   const std::string pdc_label = flat ? "P_DC (counts)" : "ΔP_DC (counts)";

@@ -5,6 +5,7 @@ pushlab_library(report
   plot_raster.cc
   scatter_matrix.cc
   surface.cc
+  time_axis.cc
 )
 target_link_libraries(pushlab_report
   PRIVATE PkgConfig::PLPLOT fmt::fmt pushlab_stats Eigen3::Eigen
