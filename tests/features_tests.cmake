@@ -10,3 +10,5 @@ pushlab_test(extract_test extract_test.cc LABEL sessions)
 pushlab_test(check_sessions_test check_sessions_test.cc
   SESSIONS "Sessions/ExtractEveryExperiment.*/enhanced"
   SLOW "Sessions/ExtractEveryExperiment.*-Sessions/ExtractEveryExperiment.*/enhanced")
+# A generated session moved to an epoch clock (ROS times) against itself.
+pushlab_test(epoch_clock_test epoch_clock_test.cc LABEL sessions)
