@@ -17,6 +17,7 @@ add_executable(pushlab
   fit_outputs.cc
   fit_plots.cc
   bag_info.cc
+  import_command.cc
   info_command.cc
   learn_command.cc
   learn_outputs.cc

@@ -7,6 +7,7 @@ std::function<int()> setup_check_command(CLI::App& sub);
 std::function<int()> setup_covariance_command(CLI::App& sub);
 std::function<int()> setup_extract_command(CLI::App& sub);
 std::function<int()> setup_fit_command(CLI::App& sub);
+std::function<int()> setup_import_command(CLI::App& sub);
 std::function<int()> setup_info_command(CLI::App& sub);
 std::function<int()> setup_model_command(CLI::App& sub);
 std::function<int()> setup_merge_command(CLI::App& sub);
@@ -19,8 +20,10 @@ std::function<int()> setup_learn_command(CLI::App& sub);
 
 const std::vector<CommandSpec>& command_table() {
   static const std::vector<CommandSpec> table{
-      {"info", "Validate a session and print what it holds",
+      {"info", "Validate a session and print what it holds (or a bag's topics)",
        setup_info_command},
+      {"import", "Write a plain session directory from a ROS bag",
+       setup_import_command},
       {"synth", "Write a generated lab session with ground truth",
        setup_synth_command},
       {"extract", "Re-track the tag and compute the per-push features",

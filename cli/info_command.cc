@@ -32,6 +32,23 @@ std::string join_numbers(const std::set<double>& values) {
   return out;
 }
 
+// Per bag stream: the clock its times came from and how far the other
+// clock was (receive time - header.stamp).
+void print_clocks(const Session& session) {
+  const SessionManifest& m = session.manifest;
+  fmt::print("bag           {} (stream times: {})\n", m.bag->file,
+             m.bag->time == "header" ? "header.stamp" : "receive time");
+  for (const StreamClock& c : session.clocks) {
+    fmt::print("  {:<7}     {}: {} messages, {}\n", c.stream, c.topic,
+               c.messages,
+               c.lag_median_ms
+                   ? fmt::format("receive time - header.stamp median {:.3f} "
+                                 "ms (min {:.3f}, max {:.3f} ms)",
+                                 *c.lag_median_ms, *c.lag_min_ms, *c.lag_max_ms)
+                   : std::string("no header: receive time only"));
+  }
+}
+
 // Name, clocks, video, camera and tag.
 void print_overview(const Session& session) {
   const SessionManifest& m = session.manifest;
@@ -53,23 +70,34 @@ void print_overview(const Session& session) {
   fmt::print(
       "video         {} ({}): {} frames{}, {}x{}, {:.3f} fps, {:.3f} "
       ".. {:.3f} s\n",
-      m.video.file, v.image_dir ? "image directory" : "video file", v.frames,
+      m.video.topic ? v.path : m.video.file,
+      m.video.topic ? "bag topic"
+      : v.image_dir ? "image directory"
+                    : "video file",
+      v.frames,
       v.broke_off
           ? fmt::format(" of {} announced (broke off)", *v.frame_count_hint)
           : "",
       v.width, v.height, v.fps, v.t_first, v.t_last);
-  fmt::print("timestamps    {}\n",
-             v.timestamps.empty()
-                 ? fmt::format("from fps: t_i = {} + i / {:g}",
-                               m.video.start_time, m.video.fps)
-                 : fmt::format("from {}", *m.video.timestamps));
+  if (m.bag) print_clocks(session);
+  fmt::print(
+      "timestamps    {}\n",
+      m.video.topic
+          ? fmt::format("from the bag ({})",
+                        m.bag->time == "header" ? "each message's header.stamp"
+                                                : "each message's receive time")
+      : v.timestamps.empty() ? fmt::format("from fps: t_i = {} + i / {:g}",
+                                           m.video.start_time, m.video.fps)
+                             : fmt::format("from {}", *m.video.timestamps));
   const std::string camera_path = (fs::path(session.dir) / m.camera).string();
   fmt::print(
-      "camera        {} ({} form): {}x{}, fx {:.6g} fy {:.6g} cx "
+      "camera        {} ({}): {}x{}, fx {:.6g} fy {:.6g} cx "
       "{:.6g} cy {:.6g}, {} distortion coefficients\n",
-      m.camera, camera_form(camera_path), session.camera.width,
-      session.camera.height, session.camera.fx(), session.camera.fy(),
-      session.camera.cx(), session.camera.cy(),
+      m.camera_topic ? *m.camera_topic : m.camera,
+      m.camera_topic ? "first sensor_msgs/CameraInfo of the bag"
+                     : camera_form(camera_path) + " form",
+      session.camera.width, session.camera.height, session.camera.fx(),
+      session.camera.fy(), session.camera.cx(), session.camera.cy(),
       session.camera.distortion.size());
   fmt::print("tag           {} id {}, {:g} m\n", m.tag.family, m.tag.id,
              m.tag.size_m);

@@ -58,8 +58,14 @@ const RosValue& field(const RosValue& v, const char* name,
 
 }  // namespace
 
-cv::Mat ros_image_to_mat(const RosValue& image, bool gray,
-                         const std::string& where) {
+namespace {
+
+struct Wire {
+  const Encoding* encoding;
+  cv::Mat pixels;  // a view of the message's bytes, native byte order
+};
+
+Wire wire_pixels(const RosValue& image, const std::string& where) {
   const std::string encoding(field(image, "encoding", where).text());
   const Encoding* e = nullptr;
   for (const Encoding& candidate : kEncodings) {
@@ -87,21 +93,52 @@ cv::Mat ros_image_to_mat(const RosValue& image, bool gray,
                                      step * static_cast<size_t>(height),
                                      data.byte_size()));
   }
-  // A view of the message's bytes; every path below writes a new matrix.
-  const cv::Mat wire(height, width, e->cv_type,
-                     const_cast<std::uint8_t*>(data.data()), step);
-  cv::Mat pixels = wire;
-  if (CV_MAT_DEPTH(e->cv_type) == CV_16U) {
-    cv::Mat native = wire;
-    if (field(image, "is_bigendian", where).integer() != 0) {
-      native = wire.clone();
-      for (int r = 0; r < native.rows; ++r) {
-        auto* p = native.ptr<std::uint16_t>(r);
-        for (int c = 0; c < native.cols * native.channels(); ++c) {
-          p[c] = static_cast<std::uint16_t>((p[c] >> 8) | (p[c] << 8));
-        }
+  Wire w{e, cv::Mat(height, width, e->cv_type,
+                    const_cast<std::uint8_t*>(data.data()), step)};
+  if (CV_MAT_DEPTH(e->cv_type) == CV_16U &&
+      field(image, "is_bigendian", where).integer() != 0) {
+    w.pixels = w.pixels.clone();
+    for (int r = 0; r < w.pixels.rows; ++r) {
+      auto* p = w.pixels.ptr<std::uint16_t>(r);
+      for (int c = 0; c < w.pixels.cols * w.pixels.channels(); ++c) {
+        p[c] = static_cast<std::uint16_t>((p[c] >> 8) | (p[c] << 8));
       }
     }
+  }
+  return w;
+}
+
+}  // namespace
+
+cv::Mat ros_image_native(const RosValue& image, const std::string& where) {
+  const Wire w = wire_pixels(image, where);
+  const std::string name = w.encoding->name;
+  cv::Mat out;
+  if (w.pixels.channels() == 1 && name.rfind("bayer_", 0) != 0) {
+    out = w.pixels.clone();
+  } else if (name == "bgr8" || name == "8UC3" || name == "bgr16" ||
+             name == "bgra8") {
+    out = w.pixels.clone();
+  } else if (name == "rgb8" || name == "rgb16") {
+    cv::cvtColor(w.pixels, out, cv::COLOR_RGB2BGR);
+  } else if (name == "rgba8") {
+    cv::cvtColor(w.pixels, out, cv::COLOR_RGBA2BGRA);
+  } else {
+    cv::cvtColor(w.pixels, out, w.encoding->to_bgr);
+    if (out.depth() == CV_16U) out.convertTo(out, CV_8U, 1.0 / 256);
+  }
+  return out;
+}
+
+cv::Mat ros_image_to_mat(const RosValue& image, bool gray,
+                         const std::string& where) {
+  const Wire w = wire_pixels(image, where);
+  const Encoding* e = w.encoding;
+  const std::string encoding = e->name;
+  const cv::Mat& wire = w.pixels;
+  cv::Mat pixels = wire;
+  if (CV_MAT_DEPTH(e->cv_type) == CV_16U) {
+    const cv::Mat& native = wire;
     // Bayer demosaicing wants its 16-bit input; everything else is
     // scaled first.
     if (encoding.rfind("bayer_", 0) == 0) {

@@ -53,5 +53,10 @@ class BagFrames {
 // encoding or a data size that does not match.
 cv::Mat ros_image_to_mat(const RosValue& image, bool gray,
                          const std::string& where);
+// The pixels as they are, for storing them losslessly: mono and colour
+// keep their depth (8 or 16 bits) with colour in OpenCV's BGR(A) order;
+// Bayer and YUV images, which no image file stores as such, are converted
+// to 8-bit BGR.
+cv::Mat ros_image_native(const RosValue& image, const std::string& where);
 
 }  // namespace pushlab
