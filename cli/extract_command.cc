@@ -39,9 +39,13 @@ struct ExtractArgs {
 std::vector<std::string> session_inputs(const Session& s) {
   const fs::path dir(s.dir);
   const SessionManifest& m = s.manifest;
-  std::vector<std::string> files{(dir / "session.yaml").string(),
-                                 (dir / m.camera).string()};
-  if (s.video.image_dir) {
+  // A bag is one input, however many streams it holds.
+  std::vector<std::string> files{(dir / "session.yaml").string()};
+  if (m.bag) files.push_back((dir / m.bag->file).string());
+  if (!m.camera_topic) files.push_back((dir / m.camera).string());
+  if (m.video.topic) {
+    // in the bag
+  } else if (s.video.image_dir) {
     std::vector<std::string> images;
     for (const auto& e : fs::directory_iterator(s.video.path)) {
       if (e.is_regular_file()) images.push_back(e.path().string());
@@ -53,8 +57,8 @@ std::vector<std::string> session_inputs(const Session& s) {
                                          : s.video.path);
   }
   if (m.video.timestamps) files.push_back((dir / *m.video.timestamps).string());
-  files.push_back(s.biotac.file);
-  files.push_back(s.pushes.file);
+  if (!m.biotac.topic) files.push_back(s.biotac.file);
+  if (!m.pushes_topic) files.push_back(s.pushes.file);
   return files;
 }
 

@@ -114,8 +114,11 @@ void print_biotac(const Session& session) {
   fmt::print(
       "biotac        {} ({} form): {} samples, {:.3f} .. {:.3f} s on "
       "the BioTac clock, offset {} s\n",
-      m.biotac.file, b.ros_form ? "rostopic -p" : "native", b.t.size(),
-      b.t.front(), b.t.back(), m.biotac.clock_offset_s);
+      m.biotac.topic ? b.file : m.biotac.file,
+      m.biotac.topic ? "sr_robot_msgs/BiotacAll"
+      : b.ros_form   ? "rostopic -p"
+                     : "native",
+      b.t.size(), b.t.front(), b.t.back(), m.biotac.clock_offset_s);
   fmt::print(
       "              PDC of {}; {} other channels; {:.1f} Hz (median "
       "interval {:.4f} s)\n",
@@ -148,7 +151,8 @@ void print_pushes(const Session& session) {
   fmt::print(
       "pushes        {}: {} pushes in {} sequences, {} directions "
       "(theta, alpha)\n",
-      m.pushes, p.pushes.size(), sequences.size(), directions.size());
+      m.pushes_topic ? p.file : m.pushes, p.pushes.size(), sequences.size(),
+      directions.size());
   fmt::print("  theta_deg   {}\n", join_numbers(thetas));
   fmt::print("  alpha_deg   {}\n", join_numbers(alphas));
   std::string distances;
