@@ -100,7 +100,8 @@ int CsvTable::column(const std::string& name) const {
 int CsvTable::require_column(const std::string& name) const {
   const int c = column(name);
   if (c < 0) {
-    throw_at_line(file, 1, fmt::format("missing required column '{}'", name));
+    throw_at_line(file, header_line,
+                  fmt::format("missing required column '{}'", name));
   }
   return c;
 }
@@ -152,7 +153,8 @@ CsvTable parse_csv(const std::string& text, const std::string& file,
     if (cells.size() == 1 && trim(cells[0]).empty()) continue;  // blank line
     if (!have_header) {
       for (auto& c : cells) c = trim(c);
-      for (size_t i = 0; i < cells.size(); ++i) {
+      table.header_line = record_line;
+      for (size_t i = 0; options.check_shape && i < cells.size(); ++i) {
         if (cells[i].empty()) {
           throw_at_line(file, record_line,
                         fmt::format("header column {} has no name", i + 1));
@@ -168,7 +170,7 @@ CsvTable parse_csv(const std::string& text, const std::string& file,
       have_header = true;
       continue;
     }
-    if (cells.size() != table.header.size()) {
+    if (options.check_shape && cells.size() != table.header.size()) {
       throw_at_line(file, record_line,
                     fmt::format("expected {} cells as in the header, got {}",
                                 table.header.size(), cells.size()));

@@ -11,6 +11,7 @@ namespace pushlab {
 struct CsvTable {
   std::string file;  // path as given, for messages
   std::vector<std::string> header;
+  long header_line = 1;  // comment lines may come before it
   std::vector<std::vector<std::string>> rows;
   std::vector<long> line_numbers;  // 1-based line of each row
 
@@ -30,6 +31,9 @@ struct CsvTable {
 
 struct CsvReadOptions {
   bool allow_comments = true;  // lines starting with '#' are skipped
+  // Off: header cells may be empty or repeat and rows may have any number of
+  // cells; the caller checks the shape (and may report all its problems).
+  bool check_shape = true;
 };
 
 // Reads and splits a CSV file (RFC 4180 quoting, LF or CRLF). Throws
