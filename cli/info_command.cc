@@ -85,8 +85,11 @@ void print_biotac(const Session& session) {
   fmt::print(
       "biotac        {} ({} form): {} samples, {:.3f} .. {:.3f} s on "
       "the BioTac clock, offset {:g} s\n",
-      m.biotac.file, b.ros_form ? "rostopic -p" : "native", b.t.size(),
-      b.t.front(), b.t.back(), m.biotac.clock_offset_s);
+      m.biotac.file,
+      b.ros_form ? "rostopic -p"
+      : b.mapped ? "biotac.columns"
+                 : "native",
+      b.t.size(), b.t.front(), b.t.back(), m.biotac.clock_offset_s);
   fmt::print(
       "              PDC of {}; {} other channels; {:.1f} Hz (median "
       "interval {:.4f} s)\n",

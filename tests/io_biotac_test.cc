@@ -188,7 +188,7 @@ TEST(IoBiotac, RejectsBadLogsNamingFileLineAndColumn) {
        "s (line 3)"},
       {"t,ff_pdc\n0,1\n0,2\n", "biotac.csv:3: time 0 s repeats"},
       {"t,th_pdc\n0,1\n0.01,2\n",
-       "biotac.csv: missing column 'ff_pdc' for push_finger ff"},
+       "biotac.csv:1: missing column 'ff_pdc' for push_finger ff"},
       {"t,ff_pdc\n0,1\n", "biotac.csv: expected at least 2 samples, got 1"},
       {"", "biotac.csv: empty file"},
       {"time,ff_pdc\n0,1\n0.1,2\n",

@@ -189,7 +189,7 @@ const Malformed kCases[] = {
      [](const fs::path& d) {
        replace_in(d / "session.yaml", "push_finger: ff", "push_finger: mf");
      },
-     {"biotac.csv: missing column 'mf_pdc' for push_finger mf (PDC columns "
+     {"biotac.csv:2: missing column 'mf_pdc' for push_finger mf (PDC columns "
       "present: ff, th)"}},
     {"spring-finger-absent",
      {},

@@ -1,4 +1,7 @@
 pushlab_library(io
+  biotac_column_hints.cc
+  biotac_columns.cc
+  biotac_csv_reader.cc
   biotac_reader.cc
   camera_reader.cc
   camera_writer.cc

@@ -1,7 +1,9 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace pushlab {
@@ -15,6 +17,7 @@ struct BiotacLog {
   // Every other numeric column, carried (e.g. "ff_pac3", "th_e7").
   std::map<std::string, std::vector<double>> extra;
   bool ros_form = false;  // read from `rostopic echo -p` output
+  bool mapped = false;    // columns named by session.yaml biotac.columns
 
   double median_interval() const;
   // Gaps: intervals longer than `factor` x the median interval.
@@ -25,10 +28,21 @@ struct BiotacLog {
   std::vector<Gap> gaps(double min_gap_s = 0.1) const;
 };
 
-// Reads biotac.csv in the native or the ROS form. `ros_fingers` is the order
-// of tactiles[k] (session.yaml biotac.fingers). `push_finger` must be present.
+// How a CSV-form log is read: session.yaml biotac.columns (native name ->
+// the file's column or `*` pattern) and biotac.time_unit; `manifest` is the
+// session.yaml that messages about these keys name.
+struct BiotacReadOptions {
+  std::vector<std::pair<std::string, std::string>> columns;
+  std::optional<std::string> time_unit;  // s ms us ns; none: seconds
+  std::string manifest = "session.yaml";
+};
+
+// Reads biotac.csv in the native (or mapped) or the ROS form. `ros_fingers`
+// is the order of tactiles[k] (session.yaml biotac.fingers). `push_finger`
+// must be present. A CSV-form log's problems come in one InputError.
 BiotacLog read_biotac_log(const std::string& path,
                           const std::vector<std::string>& ros_fingers,
-                          const std::string& push_finger);
+                          const std::string& push_finger,
+                          const BiotacReadOptions& options = {});
 
 }  // namespace pushlab

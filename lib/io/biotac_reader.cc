@@ -1,7 +1,8 @@
 // biotac.csv, native or `rostopic echo -p` form (docs/session-format.md).
 //
-// Native: header `t,<finger>_pdc,...`; every column is numeric; `<finger>_pdc`
-// columns go to BiotacLog::pdc, all others to BiotacLog::extra.
+// Native (and through session.yaml biotac.columns any CSV layout): read by
+// lib/io/biotac_csv_reader.cc; `<finger>_pdc` columns go to BiotacLog::pdc,
+// all others to BiotacLog::extra.
 //
 // ROS: `rostopic echo -p /rh/tactile` of sr_robot_msgs/BiotacAll. The header
 // starts with `%time` (nanoseconds), then `field.header.seq`,
@@ -34,6 +35,7 @@
 #include <regex>
 #include <sstream>
 
+#include "pushlab/io/biotac_csv.h"
 #include "pushlab/io/biotac_log.h"
 #include "pushlab/io/csv_reader.h"
 #include "pushlab/io/input_error.h"
@@ -41,11 +43,6 @@
 
 namespace pushlab {
 namespace {
-
-bool is_finger(const std::string& name) {
-  const auto& f = finger_names();
-  return std::find(f.begin(), f.end(), name) != f.end();
-}
 
 std::string trim(const std::string& text) {
   size_t b = 0, e = text.size();
@@ -57,26 +54,6 @@ std::string trim(const std::string& text) {
     --e;
   }
   return text.substr(b, e - b);
-}
-
-// Checks order and count; shared by both forms.
-void check_times(const std::string& file, const std::vector<double>& times,
-                 const std::vector<long>& lines) {
-  for (size_t i = 1; i < times.size(); ++i) {
-    if (!(times[i] > times[i - 1])) {
-      throw_at_line(
-          file, lines[i],
-          fmt::format("time {:.9g} s {} the previous sample's {:.9g} s (line "
-                      "{}); expected strictly increasing times",
-                      times[i],
-                      times[i] == times[i - 1] ? "repeats" : "goes back before",
-                      times[i - 1], lines[i - 1]));
-    }
-  }
-  if (times.size() < 2) {
-    throw_in_file(
-        file, fmt::format("expected at least 2 samples, got {}", times.size()));
-  }
 }
 
 void check_push_finger(const BiotacLog& log, const std::string& push_finger,
@@ -92,38 +69,6 @@ void check_push_finger(const BiotacLog& log, const std::string& push_finger,
                     "(PDC columns present: {})",
                     column_hint, push_finger, have.empty() ? "none" : have));
   }
-}
-
-BiotacLog read_native(const CsvTable& table, const std::string& push_finger) {
-  BiotacLog log;
-  log.file = table.file;
-  const int t_col = table.require_column("t");
-  struct Target {
-    int column;
-    std::vector<double>* values;
-  };
-  std::vector<Target> targets;
-  for (size_t c = 0; c < table.header.size(); ++c) {
-    const std::string& name = table.header[c];
-    if (static_cast<int>(c) == t_col) continue;
-    const size_t us = name.find('_');
-    if (us != std::string::npos && name.substr(us) == "_pdc" &&
-        is_finger(name.substr(0, us))) {
-      targets.push_back({static_cast<int>(c), &log.pdc[name.substr(0, us)]});
-    } else {
-      targets.push_back({static_cast<int>(c), &log.extra[name]});
-    }
-  }
-  log.t.reserve(table.rows.size());
-  for (size_t r = 0; r < table.rows.size(); ++r) {
-    log.t.push_back(table.number(r, t_col));
-    for (const Target& target : targets) {
-      target.values->push_back(table.number(r, target.column));
-    }
-  }
-  check_times(log.file, log.t, table.line_numbers);
-  check_push_finger(log, push_finger, push_finger + "_pdc");
-  return log;
 }
 
 // Splits one ROS-export line: commas inside quotes or brackets do not split.
@@ -160,22 +105,6 @@ std::vector<std::string> split_ros_line(const std::string& line) {
   }
   cells.push_back(trim(cell));
   return cells;
-}
-
-// "%time" in nanoseconds to seconds, keeping the precision of the integer.
-std::optional<double> ns_to_seconds(const std::string& text) {
-  long long ns = 0;
-  const char* b = text.data();
-  const char* e = b + text.size();
-  auto [ptr, ec] = std::from_chars(b, e, ns);
-  if (ec == std::errc() && ptr == e) {
-    const long long sec = ns / 1000000000LL;
-    const long long rem = ns % 1000000000LL;
-    return static_cast<double>(sec) + static_cast<double>(rem) * 1e-9;
-  }
-  const auto value = parse_finite_double(text);
-  if (!value) return std::nullopt;
-  return *value * 1e-9;
 }
 
 // One used header column of a ROS export.
@@ -245,7 +174,7 @@ void read_ros_row(const std::vector<std::string>& cells,
                     "variable-length pac/electrodes array changed length?)",
                     header.size(), cells.size()));
   }
-  const auto t = ns_to_seconds(cells[0]);
+  const auto t = time_in_seconds(cells[0], 1000000000LL);
   if (!t) {
     throw_at_line(file, line_no,
                   fmt::format("column '%time': expected integer "
@@ -338,7 +267,9 @@ BiotacLog read_ros(const std::string& text, const std::string& file,
   if (header.empty()) {
     throw_in_file(file, "empty file: expected a header line");
   }
-  check_times(file, log.t, lines);
+  InputProblems problems(file);
+  check_times(log.t, lines, problems);
+  problems.throw_if_any();
   if (push_pdc_column.empty()) {
     push_pdc_column = missing_pdc_column(ros_fingers, push_finger);
   }
@@ -346,11 +277,65 @@ BiotacLog read_ros(const std::string& text, const std::string& file,
   return log;
 }
 
+// biotac.columns and time_unit name CSV columns; a ROS log has its own.
+void reject_csv_keys(const std::string& path,
+                     const BiotacReadOptions& options) {
+  const char* key = !options.columns.empty() ? "biotac.columns"
+                    : options.time_unit      ? "biotac.time_unit"
+                                             : nullptr;
+  if (!key) return;
+  throw_at_key(options.manifest, key,
+               fmt::format("applies to a CSV log, but {} is `rostopic echo "
+                           "-p` output (its %time is nanoseconds, its "
+                           "fingers are set by biotac.fingers); expected no "
+                           "such key for it",
+                           path));
+}
+
 }  // namespace
+
+std::optional<double> time_in_seconds(const std::string& text,
+                                      long long ticks_per_second) {
+  const std::string cell = trim(text);
+  long long count = 0;
+  const char* b = cell.data();
+  const char* e = b + cell.size();
+  auto [ptr, ec] = std::from_chars(b, e, count);
+  const auto ticks = static_cast<double>(ticks_per_second);
+  if (ec == std::errc() && ptr == e) {
+    const long long whole = count / ticks_per_second;
+    const long long rest = count % ticks_per_second;
+    return static_cast<double>(whole) + static_cast<double>(rest) / ticks;
+  }
+  const auto value = parse_finite_double(cell);
+  if (!value) return std::nullopt;
+  return *value / ticks;
+}
+
+void check_times(const std::vector<double>& times,
+                 const std::vector<long>& lines, InputProblems& problems) {
+  for (size_t i = 1; i < times.size(); ++i) {
+    if (!(times[i] > times[i - 1])) {
+      problems.at_line(
+          lines[i],
+          fmt::format("time {:.9g} s {} the previous sample's {:.9g} s (line "
+                      "{}); expected strictly increasing times",
+                      times[i],
+                      times[i] == times[i - 1] ? "repeats" : "goes back before",
+                      times[i - 1], lines[i - 1]),
+          "times that do not increase");
+    }
+  }
+  if (times.size() < 2) {
+    problems.in_file(
+        fmt::format("expected at least 2 samples, got {}", times.size()));
+  }
+}
 
 BiotacLog read_biotac_log(const std::string& path,
                           const std::vector<std::string>& ros_fingers,
-                          const std::string& push_finger) {
+                          const std::string& push_finger,
+                          const BiotacReadOptions& options) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw_in_file(path, "cannot open file");
   std::ostringstream buffer;
@@ -366,9 +351,10 @@ BiotacLog read_biotac_log(const std::string& path,
     pos = eol == std::string::npos ? text.size() : eol + 1;
   }
   if (text.compare(pos, 5, "%time") == 0) {
+    reject_csv_keys(path, options);
     return read_ros(text, path, ros_fingers, push_finger);
   }
-  return read_native(parse_csv(text, path), push_finger);
+  return read_biotac_csv(text, path, push_finger, options);
 }
 
 double BiotacLog::median_interval() const {

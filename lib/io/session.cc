@@ -33,6 +33,7 @@ void check_spring_finger(const std::string& dir, const SessionManifest& m,
   if (!m.spring_finger || log.pdc.count(*m.spring_finger)) return;
   const std::string& finger = *m.spring_finger;
   std::string column = finger + "_pdc";
+  if (log.mapped) column += " (mapped by no biotac.columns key)";
   if (log.ros_form) {
     const auto& order = m.biotac.fingers;
     const auto it = std::find(order.begin(), order.end(), finger);
@@ -65,8 +66,12 @@ Session open_session(const std::string& dir,
   const std::string camera_path = session_file(dir, m.camera, "camera");
   s.camera = read_camera_model(camera_path);
   s.pushes = read_push_log(session_file(dir, m.pushes, "pushes"));
+  BiotacReadOptions biotac_options;
+  biotac_options.columns = m.biotac.columns;
+  biotac_options.time_unit = m.biotac.time_unit;
+  biotac_options.manifest = (fs::path(dir) / "session.yaml").string();
   s.biotac = read_biotac_log(session_file(dir, m.biotac.file, "biotac.file"),
-                             m.biotac.fingers, m.push_finger);
+                             m.biotac.fingers, m.push_finger, biotac_options);
   check_spring_finger(dir, m, s.biotac);
 
   // The constructor decodes the first frame, which gives the frame size.

@@ -3,6 +3,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace pushlab {
@@ -41,6 +42,12 @@ struct SessionManifest {
     std::string file = "biotac.csv";
     double clock_offset_s = 0;
     std::vector<std::string> fingers{"ff", "mf", "rf", "lf", "th"};
+    // The time column's unit in a CSV log: s | ms | us | ns; none: seconds.
+    std::optional<std::string> time_unit;
+    // biotac.columns in the order written: native name ("t", "ff_pdc",
+    // "ff_pac") -> the file's column, or a pattern with one `*` standing for
+    // the number of a numbered family ("pac*"). Empty: native names.
+    std::vector<std::pair<std::string, std::string>> columns;
   } biotac;
 
   std::string pushes = "pushes.csv";

@@ -14,6 +14,8 @@
 //   tag.family        tag36h11,  tag.object_offset_m [0, 0, 0]
 //   biotac.file       biotac.csv, clock_offset_s 0,
 //   biotac.fingers    [ff, mf, rf, lf, th] (Shadow hand order)
+//   biotac.time_unit  none (seconds), biotac.columns none (native names);
+//                     the log's reader matches the columns to the file
 //   pushes            pushes.csv
 //   timing            baseline_s [-0.3, 0], samples_s [0, 1.7, 3.5, 7],
 //                     window_s [0, 7]
@@ -26,8 +28,10 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <set>
 
+#include "pushlab/io/biotac_columns.h"
 #include "pushlab/io/csv_reader.h"
 #include "pushlab/io/input_error.h"
 #include "pushlab/io/session_manifest.h"
@@ -277,9 +281,82 @@ void parse_tag(const YAML::Node& tag, const ManifestParser& parser,
   }
 }
 
+// biotac.columns: native name -> the file's column; a `*` pattern only for
+// the numbered families, one file column per native name. Whether the
+// columns are in the file is the log reader's check.
+void parse_biotac_columns(const YAML::Node& columns,
+                          const ManifestParser& parser,
+                          SessionManifest::Biotac& out) {
+  const std::string prefix = "biotac.columns";
+  if (!columns.IsMap() || columns.size() == 0) {
+    parser.fail(
+        prefix, columns,
+        fmt::format("expected a mapping of native names to the "
+                    "file's columns, such as {{t: timestamp, ff_pdc: "
+                    "pdc}}, got {}",
+                    columns.IsMap() ? "an empty one" : parser.show(columns)));
+  }
+  std::map<std::string, std::string> key_of_column;
+  for (const auto& entry : columns) {
+    if (!entry.first.IsScalar()) {
+      parser.fail(prefix, entry.first, "expected plain keys");
+    }
+    const std::string key = entry.first.Scalar();
+    const std::string path = prefix + "." + key;
+    const BiotacKey parsed = parse_biotac_key(key);
+    if (parsed.kind == BiotacKey::Kind::kUnknown) {
+      parser.fail(path, entry.first,
+                  fmt::format("unknown native name (allowed here: {})",
+                              biotac_keys_allowed()));
+    }
+    for (const auto& [k, v] : out.columns) {
+      if (k == key) parser.fail(path, entry.first, "duplicate key");
+    }
+    const std::string column = parser.text(entry.second, path);
+    const auto stars = std::count(column.begin(), column.end(), '*');
+    if (stars > 0 && parsed.kind != BiotacKey::Kind::kFamily) {
+      parser.fail(path, entry.second,
+                  fmt::format("expected a column name, got the pattern '{}' "
+                              "(a `*` is for the numbered families "
+                              "<finger>_pac and <finger>_e)",
+                              column));
+    }
+    if (stars > 1 || column == "*") {
+      parser.fail(path, entry.second,
+                  fmt::format("expected a pattern with one `*` for the "
+                              "number and a name around it, such as pac*, "
+                              "got '{}'",
+                              column));
+    }
+    if (stars == 0 && parsed.pattern_required) {
+      parser.fail(path, entry.second,
+                  fmt::format("expected a pattern for the numbered "
+                              "electrode columns, such as ele*, got '{}'",
+                              column));
+    }
+    const auto [it, fresh] = key_of_column.emplace(column, key);
+    if (!fresh) {
+      parser.fail(path, entry.second,
+                  fmt::format("column '{}' is mapped by key '{}.{}' too; "
+                              "expected one native name per column",
+                              column, prefix, it->second));
+    }
+    out.columns.emplace_back(key, column);
+  }
+}
+
 void parse_biotac(const YAML::Node& biotac, const ManifestParser& parser,
                   SessionManifest::Biotac& out) {
-  parser.check_keys(biotac, "biotac", {"file", "clock_offset_s", "fingers"});
+  parser.check_keys(
+      biotac, "biotac",
+      {"file", "clock_offset_s", "fingers", "time_unit", "columns"});
+  if (biotac["time_unit"]) {
+    out.time_unit = parser.choice(biotac["time_unit"], "biotac.time_unit",
+                                  {"s", "ms", "us", "ns"});
+  }
+  if (biotac["columns"]) {
+    parse_biotac_columns(biotac["columns"], parser, out);
+  }
   if (biotac["file"]) out.file = parser.text(biotac["file"], "biotac.file");
   if (biotac["clock_offset_s"]) {
     out.clock_offset_s =

@@ -1,8 +1,8 @@
 // Writes session.yaml with every key explicit, in the order of
 // docs/session-format.md. Numbers use the shortest text that reads back to the
 // same double, so writing and reading again gives the same manifest.
-// video.timestamps, spring_finger and group are left out when unset (no value
-// means none).
+// video.timestamps, spring_finger, group, biotac.time_unit and biotac.columns
+// are left out when unset (no value means none).
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -69,6 +69,16 @@ void write_session_manifest(const std::string& path, const SessionManifest& m) {
       << number_text(m.biotac.clock_offset_s);
   out << YAML::Key << "fingers" << YAML::Value << YAML::Flow
       << m.biotac.fingers;
+  if (m.biotac.time_unit) {
+    out << YAML::Key << "time_unit" << YAML::Value << *m.biotac.time_unit;
+  }
+  if (!m.biotac.columns.empty()) {
+    out << YAML::Key << "columns" << YAML::Value << YAML::BeginMap;
+    for (const auto& [native, column] : m.biotac.columns) {
+      out << YAML::Key << native << YAML::Value << column;
+    }
+    out << YAML::EndMap;
+  }
   out << YAML::EndMap;
 
   out << YAML::Key << "pushes" << YAML::Value << m.pushes;
