@@ -3,6 +3,9 @@ pushlab_library(io
   bag_reader.cc
   bag_scan.cc
   bag_streams.cc
+  biotac_column_hints.cc
+  biotac_columns.cc
+  biotac_csv_reader.cc
   biotac_reader.cc
   camera_reader.cc
   camera_writer.cc

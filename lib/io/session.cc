@@ -36,6 +36,7 @@ void check_spring_finger(const std::string& dir, const SessionManifest& m,
   if (!m.spring_finger || log.pdc.count(*m.spring_finger)) return;
   const std::string& finger = *m.spring_finger;
   std::string column = finger + "_pdc";
+  if (log.mapped) column += " (mapped by no biotac.columns key)";
   if (log.ros_form) {
     const auto& order = m.biotac.fingers;
     const auto it = std::find(order.begin(), order.end(), finger);
@@ -88,8 +89,12 @@ Session open_session(const std::string& dir,
                                m.push_finger, m.bag->time, &clock);
     s.clocks.push_back(clock);
   } else {
+    BiotacReadOptions biotac_options;
+    biotac_options.columns = m.biotac.columns;
+    biotac_options.time_unit = m.biotac.time_unit;
+    biotac_options.manifest = (fs::path(dir) / "session.yaml").string();
     s.biotac = read_biotac_log(session_file(dir, m.biotac.file, "biotac.file"),
-                               m.biotac.fingers, m.push_finger);
+                               m.biotac.fingers, m.push_finger, biotac_options);
   }
   check_spring_finger(dir, m, s.biotac);
 
