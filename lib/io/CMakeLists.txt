@@ -3,6 +3,7 @@ pushlab_library(io
   bag_reader.cc
   bag_scan.cc
   bag_streams.cc
+  bag_writer.cc
   biotac_reader.cc
   camera_reader.cc
   camera_writer.cc
@@ -32,8 +33,8 @@ target_link_libraries(pushlab_io
   PUBLIC opencv_core opencv_imgcodecs opencv_videoio opencv_imgproc
          nlohmann_json::nlohmann_json fmt::fmt
   PRIVATE yaml-cpp OpenSSL::Crypto PkgConfig::LIBAV)
-# rosbag_storage's headers are private to the bag reader: no pushlab header
-# includes them.
+# rosbag_storage's headers are private to the bag reader and writer: no
+# pushlab header includes them.
 target_include_directories(pushlab_io SYSTEM PRIVATE
   ${rosbag_storage_INCLUDE_DIRS} ${ROSCORE_INCLUDE_DIRS})
 target_link_libraries(pushlab_io PRIVATE
