@@ -3,6 +3,7 @@ pushlab_library(synth
   h264_writer.cc
   motion_model.cc
   protocol.cc
+  ros_messages.cc
   session_generator.cc
   table_only.cc
   tag_renderer.cc
