@@ -61,6 +61,14 @@ int run_synth(SynthArgs& a) {
   provenance.set_option("camera_form", o.camera_form);
   provenance.set_option("biotac_form", o.biotac_form);
   provenance.set_option("clock_offset_s", o.clock_offset_s);
+  provenance.set_option("format", o.format);
+  provenance.set_option("start_time_s", synth_start_time(o));
+  if (o.format == "bag") {
+    provenance.set_option("bag_image", o.bag_image);
+    provenance.set_option("bag_compression", o.bag_compression);
+    provenance.set_option("biotac_layout", o.biotac_layout);
+    provenance.set_option("bag_pushes", o.bag_pushes);
+  }
   provenance.set_option("tag_id", o.tag_id);
   provenance.set_option("distractor", o.distractor);
   provenance.set_option("pushes", o.max_pushes);
@@ -68,6 +76,10 @@ int run_synth(SynthArgs& a) {
       "group", o.group ? nlohmann::json(*o.group) : nlohmann::json(nullptr));
 
   check_synth_options(o);
+  if (a.table_only && o.format == "bag") {
+    throw UsageError(
+        "--table-only writes pushes.csv only: not with --format bag");
+  }
   OutputDir out(a.out);
   if (a.table_only) {
     generate_table(o, out);
@@ -134,6 +146,30 @@ std::function<int()> setup_synth_command(CLI::App& sub) {
       ->capture_default_str();
   sub.add_option("--clock-offset", a->synth.clock_offset_s,
                  "BioTac clock offset to the session clock, s")
+      ->capture_default_str();
+  sub.add_option("--format", a->synth.format,
+                 "files (video, biotac.csv, ...) or bag (session.bag)")
+      ->check(CLI::IsMember({"files", "bag"}))
+      ->capture_default_str();
+  sub.add_option("--start-time", a->synth.start_time_s,
+                 "Session time 0 on the written clocks, s (default 0; for a "
+                 "bag 1600000000)");
+  sub.add_option("--bag-image", a->synth.bag_image,
+                 "Bag video: raw (sensor_msgs/Image) or jpeg or png "
+                 "(CompressedImage)")
+      ->check(CLI::IsMember({"raw", "jpeg", "png"}))
+      ->capture_default_str();
+  sub.add_option("--bag-compression", a->synth.bag_compression,
+                 "Bag chunks: none, bz2 or lz4")
+      ->check(CLI::IsMember({"none", "bz2", "lz4"}))
+      ->capture_default_str();
+  sub.add_option("--biotac-layout", a->synth.biotac_layout,
+                 "Bag sr_robot_msgs/Biotac layout: current or no-electrodes")
+      ->check(CLI::IsMember({"current", "no-electrodes"}))
+      ->capture_default_str();
+  sub.add_option("--bag-pushes", a->synth.bag_pushes,
+                 "Bag push log: topic (/pushlab/push) or csv (pushes.csv)")
+      ->check(CLI::IsMember({"topic", "csv"}))
       ->capture_default_str();
   sub.add_option("--tag-id", a->synth.tag_id, "The object's tag36h11 id")
       ->capture_default_str();

@@ -21,6 +21,15 @@ std::string option_for_field(const std::string& field) {
       {"variation", "--variation"},
       {"tag_id", "--tag-id"},
       {"group", "--group"},
+      {"format", "--format"},
+      {"start_time_s", "--start-time"},
+      {"bag_image", "--bag-image"},
+      {"bag_compression", "--bag-compression"},
+      {"biotac_layout", "--biotac-layout"},
+      {"bag_pushes", "--bag-pushes"},
+      {"video", "--video"},
+      {"camera_form", "--camera-form"},
+      {"biotac_form", "--biotac-form"},
   };
   const auto it = kOptions.find(field);
   return it == kOptions.end() ? field : it->second;

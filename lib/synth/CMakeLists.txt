@@ -1,9 +1,11 @@
 pushlab_library(synth
+  biotac_log_writer.cc
   biotac_model.cc
   h264_writer.cc
   motion_model.cc
   protocol.cc
   ros_messages.cc
+  session_bag.cc
   session_generator.cc
   table_only.cc
   tag_renderer.cc

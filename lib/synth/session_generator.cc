@@ -1,6 +1,7 @@
 #include "pushlab/synth/session_generator.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_pipeline.h>
@@ -21,8 +22,10 @@
 #include "pushlab/io/jobs.h"
 #include "pushlab/io/progress.h"
 #include "pushlab/io/session_manifest.h"
+#include "pushlab/synth/biotac_log_writer.h"
 #include "pushlab/synth/h264_writer.h"
 #include "pushlab/synth/protocol.h"
+#include "pushlab/synth/session_bag.h"
 #include "pushlab/synth/tag_renderer.h"
 #include "pushlab/synth/timeline.h"
 #include "pushlab/synth/truth_features.h"
@@ -32,6 +35,72 @@ namespace {
 
 constexpr double kBiotacRate = 100.0;                       // Hz
 const std::array<double, 3> kObjectOffset{0.0, 0.0, 0.02};  // box centre
+
+constexpr double kBagStartTime = 1.6e9;  // s since 1970, September 2020
+
+void expect_one_of(const std::string& field, const std::string& value,
+                   const std::vector<std::string>& allowed) {
+  if (std::find(allowed.begin(), allowed.end(), value) != allowed.end()) return;
+  throw SettingError::of(field, fmt::format("expected {}, got '{}'",
+                                            fmt::join(allowed, " | "), value));
+}
+
+// The options of one format have their defaults in the other: a bag holds
+// the video, calibration and BioTac log as messages, files have no bag.
+void check_format_options(const SynthOptions& options) {
+  expect_one_of("format", options.format, {"files", "bag"});
+  expect_one_of("bag_image", options.bag_image, {"raw", "jpeg", "png"});
+  expect_one_of("bag_compression", options.bag_compression,
+                {"none", "bz2", "lz4"});
+  expect_one_of("biotac_layout", options.biotac_layout,
+                {"current", "no-electrodes"});
+  expect_one_of("bag_pushes", options.bag_pushes, {"topic", "csv"});
+  const bool bag = options.format == "bag";
+  const SynthOptions defaults;
+  const auto only_with = [&](const std::string& field, bool is_default,
+                             const char* format) {
+    if (!is_default) {
+      throw SettingError({field, "format"},
+                         fmt::format("{{0}}: only with {{1}} {}", format));
+    }
+  };
+  if (bag) {
+    only_with("video", options.video == defaults.video, "files");
+    only_with("camera_form", options.camera_form == defaults.camera_form,
+              "files");
+    only_with("biotac_form", options.biotac_form == defaults.biotac_form,
+              "files");
+  } else {
+    only_with("bag_image", options.bag_image == defaults.bag_image, "bag");
+    only_with("bag_compression",
+              options.bag_compression == defaults.bag_compression, "bag");
+    only_with("biotac_layout", options.biotac_layout == defaults.biotac_layout,
+              "bag");
+    only_with("bag_pushes", options.bag_pushes == defaults.bag_pushes, "bag");
+  }
+  if (options.start_time_s) {
+    const double s = *options.start_time_s;
+    // A bag's stamps are uint32 seconds, and ROS time 0 is no stamp.
+    const double low = bag ? 1.0 : 0.0;
+    if (!(s >= low && s <= 4.0e9)) {
+      throw SettingError::of(
+          "start_time_s",
+          fmt::format("expected {}..4e9 s, got {}", bag ? "1" : "0", s));
+    }
+  }
+}
+
+SessionBagSettings bag_settings(const SynthOptions& options, double start_s) {
+  SessionBagSettings settings;
+  settings.compression = options.bag_compression;
+  settings.image = options.bag_image;
+  settings.biotac_layout = options.biotac_layout == "no-electrodes"
+                               ? BiotacLayout::kNoElectrodes
+                               : BiotacLayout::kCurrent;
+  settings.start_ns = std::llround(start_s * 1e9);
+  settings.seed = options.seed;
+  return settings;
+}
 
 }  // namespace
 
@@ -58,7 +127,8 @@ void check_synth_options(const SynthOptions& options) {
     throw SettingError({"noise", "occlusion", "variation"},
                        "{0}, {1} and {2}: expected 0..10");
   }
-  if (options.video == "mp4" && (options.width % 2 || options.height % 2)) {
+  if (options.format == "files" && options.video == "mp4" &&
+      (options.width % 2 || options.height % 2)) {
     throw SettingError::of(
         "resolution",
         fmt::format("expected an even width and height (H.264), got {}x{}",
@@ -71,6 +141,12 @@ void check_synth_options(const SynthOptions& options) {
   if (options.group && options.group->empty()) {
     throw SettingError::of("group", "expected a non-empty name");
   }
+  check_format_options(options);
+}
+
+double synth_start_time(const SynthOptions& options) {
+  if (options.start_time_s) return *options.start_time_s;
+  return options.format == "bag" ? kBagStartTime : 0.0;
 }
 
 namespace {
@@ -187,7 +263,7 @@ struct FrameJob {
 
 SessionManifest make_manifest(const SynthOptions& options,
                               const Protocol& protocol,
-                              const CameraModel& camera) {
+                              const CameraModel& camera, double start_s) {
   const double k = options.duration_scale;
   SessionManifest m;
   m.name = fmt::format("{}-{}-s{}", options.experiment, protocol.manipulation,
@@ -211,7 +287,7 @@ SessionManifest make_manifest(const SynthOptions& options,
                                            : "video.mp4";
   if (options.irregular_timestamps) m.video.timestamps = "video_timestamps.csv";
   m.video.fps = options.fps;
-  m.video.start_time = 0.0;
+  m.video.start_time = start_s;
   m.tag.family = "tag36h11";
   m.tag.id = options.tag_id;
   m.tag.size_m = options.tag_size_m;
@@ -220,6 +296,15 @@ SessionManifest make_manifest(const SynthOptions& options,
   m.biotac.clock_offset_s = options.clock_offset_s;
   m.biotac.fingers = {"ff", "mf", "rf", "lf", "th"};
   m.pushes = "pushes.csv";
+  if (options.format == "bag") {
+    // One bag: header stamps are the stream times (bag.time: header).
+    m.bag = SessionManifest::Bag{"session.bag", "header"};
+    m.camera_topic = kBagCameraInfoTopic;
+    m.video.topic =
+        options.bag_image == "raw" ? kBagImageTopic : kBagCompressedImageTopic;
+    m.biotac.topic = kBagTactileTopic;
+    if (options.bag_pushes == "topic") m.pushes_topic = kBagPushTopic;
+  }
   m.timing.baseline_s = {-0.3, 0.0};
   m.timing.samples_s = {0.0, 1.7 * k, 3.5 * k, 7.0 * k};
   m.timing.window_s = {0.0, 7.0 * k};
@@ -230,126 +315,61 @@ SessionManifest make_manifest(const SynthOptions& options,
   return m;
 }
 
-// pushes.csv: the command log.
-std::string push_log(const Timeline& timeline, bool has_spring) {
+// The command log, t_start on the session clock.
+std::vector<PushCommand> push_commands(const Timeline& timeline,
+                                       bool has_spring) {
+  std::vector<PushCommand> pushes;
+  for (const auto& p : timeline.pushes()) {
+    PushCommand c;
+    c.push_id = p.push_id;
+    c.t_start = p.t_start;
+    c.theta_deg = p.plan.theta_deg;
+    c.alpha_deg = p.plan.alpha_deg;
+    c.distance_mm = p.plan.distance_mm;
+    c.sequence = p.plan.sequence;
+    c.repeat = p.plan.repeat;
+    c.label = p.plan.label;
+    if (has_spring) {
+      c.spring_disp_mm = std::round(p.outcome.spring_disp_mm * 1000) / 1000;
+    }
+    pushes.push_back(c);
+  }
+  return pushes;
+}
+
+// pushes.csv: the command log, from `start_s` on.
+std::string push_log(const std::vector<PushCommand>& pushes, bool has_spring,
+                     double start_s) {
   std::vector<std::string> push_header{"push_id",   "t_start",     "theta_deg",
                                        "alpha_deg", "distance_mm", "sequence",
                                        "repeat",    "label"};
   if (has_spring) push_header.push_back("spring_disp_mm");
   CsvWriter pushes_csv(push_header);
-  for (const auto& p : timeline.pushes()) {
+  for (const PushCommand& p : pushes) {
     pushes_csv.cell(p.push_id)
-        .cell(p.t_start)
-        .cell(p.plan.theta_deg)
-        .cell(p.plan.alpha_deg)
-        .cell(p.plan.distance_mm)
-        .cell(static_cast<long long>(p.plan.sequence))
-        .cell(static_cast<long long>(p.plan.repeat))
-        .cell(p.plan.label);
-    if (has_spring) {
-      pushes_csv.cell(std::round(p.outcome.spring_disp_mm * 1000) / 1000);
-    }
+        .cell(p.t_start + start_s)
+        .cell(p.theta_deg)
+        .cell(p.alpha_deg)
+        .cell(p.distance_mm)
+        .cell(p.sequence)
+        .cell(*p.repeat)
+        .cell(p.label);
+    if (has_spring) pushes_csv.cell(p.spring_disp_mm);
     pushes_csv.end_row();
   }
   return pushes_csv.text();
 }
 
-const std::vector<std::string> kNativeFingers{"th", "ff", "mf", "rf", "lf"};
-
 // The noise-free PDC of every finger at the BioTac times.
 std::map<std::string, std::vector<double>> clean_pdc(
     const Timeline& timeline, const std::vector<double>& biotac_t) {
   std::map<std::string, std::vector<double>> clean;
-  for (const auto& f : kNativeFingers) {
+  for (const auto& f : finger_names()) {
     auto& v = clean[f];
     v.reserve(biotac_t.size());
     for (double t : biotac_t) v.push_back(timeline.pdc(f, t));
   }
   return clean;
-}
-
-// rostopic echo -p of sr_robot_msgs/BiotacAll, the oldest layout
-// (pac0, pac1, pdc, tac, tdc, electrodes[19]), tactiles in ff mf rf lf th.
-std::string ros_biotac_csv(const SynthOptions& options,
-                           const std::vector<double>& biotac_t,
-                           std::map<std::string, std::vector<double>>& clean,
-                           const std::vector<std::string>& fingers,
-                           std::normal_distribution<double>& pdc_noise,
-                           std::mt19937_64& rng) {
-  std::vector<std::string> header{"%time", "field.header.seq",
-                                  "field.header.stamp",
-                                  "field.header.frame_id"};
-  for (int t = 0; t < 5; ++t) {
-    for (const char* s : {"pac0", "pac1", "pdc", "tac", "tdc"}) {
-      header.push_back(fmt::format("field.tactiles{}.{}", t, s));
-    }
-    for (int e = 0; e < 19; ++e) {
-      header.push_back(fmt::format("field.tactiles{}.electrodes{}", t, e));
-    }
-  }
-  CsvWriter w(header);
-  for (size_t j = 0; j < biotac_t.size(); ++j) {
-    const auto ns = static_cast<long long>(
-        std::llround((biotac_t[j] - options.clock_offset_s + 1.7e9) * 1e9));
-    w.cell(ns).cell(static_cast<long long>(j)).cell(ns).cell("rh_palm");
-    for (const auto& f : fingers) {
-      w.cell(2048LL)
-          .cell(2047LL)
-          .cell(
-              static_cast<long long>(std::lround(clean[f][j] + pdc_noise(rng))))
-          .cell(2040LL)
-          .cell(2800LL);
-      for (int e = 0; e < 19; ++e)
-        w.cell(static_cast<long long>(3000 + 10 * e));
-    }
-    w.end_row();
-  }
-  return w.text();
-}
-
-std::string native_biotac_csv(const SynthOptions& options,
-                              const std::vector<double>& biotac_t,
-                              std::map<std::string, std::vector<double>>& clean,
-                              std::normal_distribution<double>& pdc_noise,
-                              std::mt19937_64& rng) {
-  std::vector<std::string> header{"t"};
-  for (const auto& f : kNativeFingers) header.push_back(f + "_pdc");
-  CsvWriter w(header);
-  for (size_t j = 0; j < biotac_t.size(); ++j) {
-    w.cell(biotac_t[j] - options.clock_offset_s);
-    for (const auto& f : kNativeFingers) {
-      // PDC is an integer count; a noise-free log stays unquantised so
-      // that tests can recompute truth/ from the session's own files.
-      if (options.noise > 0) {
-        w.cell(
-            static_cast<long long>(std::lround(clean[f][j] + pdc_noise(rng))));
-      } else {
-        w.cell(clean[f][j]);
-      }
-    }
-    w.end_row();
-  }
-  return w.text();
-}
-
-// biotac.csv: integer PDC with sensor noise, on the BioTac clock. The ROS
-// clock starts at an epoch, which the manifest then says.
-void write_biotac(const SynthOptions& options,
-                  const std::vector<double>& biotac_t,
-                  std::map<std::string, std::vector<double>>& clean,
-                  SessionManifest& manifest, OutputDir& out,
-                  std::mt19937_64& rng) {
-  std::normal_distribution<double> pdc_noise(0.0, 0.6 * options.noise);
-  if (options.biotac_form == "ros") {
-    out.write_text("biotac.csv",
-                   ros_biotac_csv(options, biotac_t, clean,
-                                  manifest.biotac.fingers, pdc_noise, rng));
-    manifest.biotac.clock_offset_s = options.clock_offset_s - 1.7e9;
-    write_session_manifest(out.path("session.yaml").string(), manifest);
-  } else {
-    out.write_text("biotac.csv",
-                   native_biotac_csv(options, biotac_t, clean, pdc_noise, rng));
-  }
 }
 
 // The noise-free object pose of every frame.
@@ -530,12 +550,14 @@ void SceneMaker::add_occlusions(double t, const Eigen::Vector3d& tag_centre,
 }
 
 // MP4 through our own libx264 writer (deterministic), AVI as MJPG through
-// OpenCV (every frame its own JPEG), or a directory of PNG frames.
+// OpenCV (every frame its own JPEG), a directory of PNG frames, or the
+// session's bag.
 class VideoOutput {
  public:
   VideoOutput(const SynthOptions& options, const std::string& file,
-              OutputDir& out)
-      : options_(options), out_(out) {
+              OutputDir& out, SessionBagWriter* bag)
+      : options_(options), out_(out), bag_(bag) {
+    if (bag) return;
     if (options.video == "mp4") {
       h264_ = std::make_unique<H264Writer>(
           out.path(file).string(), options.width, options.height, options.fps);
@@ -554,7 +576,9 @@ class VideoOutput {
   }
 
   void write(long index, const cv::Mat1b& image) {
-    if (options_.video == "frames") {
+    if (bag_) {
+      bag_->write_frame(index, image);
+    } else if (options_.video == "frames") {
       cv::imwrite(
           out_.path(fmt::format("frames/frame_{:06}.png", index)).string(),
           image);
@@ -565,7 +589,9 @@ class VideoOutput {
     }
   }
 
+  // Closes the bag too: its last messages and its index.
   void close() {
+    if (bag_) bag_->close();
     if (h264_) h264_->close();
     if (mjpg_.isOpened()) mjpg_.release();
     std::filesystem::remove(out_.path("frames/.keep"));
@@ -574,6 +600,7 @@ class VideoOutput {
  private:
   const SynthOptions& options_;
   OutputDir& out_;
+  SessionBagWriter* bag_;
   std::unique_ptr<H264Writer> h264_;
   cv::VideoWriter mjpg_;
 };
@@ -711,10 +738,10 @@ std::string truth_pushes(const Timeline& timeline,
 
 // truth/disturbances.csv: the pokes (section 4.7), each with the push it
 // falls in; header only for experiments without pokes.
-std::string truth_disturbances(const Timeline& timeline) {
+std::string truth_disturbances(const Timeline& timeline, double start_s) {
   CsvWriter truth({"t", "kind", "push_id"});
   for (const Poke& poke : timeline.pokes()) {
-    truth.cell(poke.t).cell(poke.during_grasp ? "grasp" : "push");
+    truth.cell(poke.t + start_s).cell(poke.during_grasp ? "grasp" : "push");
     std::string push_id;
     for (const auto& p : timeline.pushes()) {
       if (!poke.during_grasp && poke.t >= p.t_start && poke.t < p.t_end)
@@ -737,7 +764,7 @@ Protocol synth_protocol(const SynthOptions& options) {
 
 // The draws from the seed's generator happen in a fixed order (timeline,
 // camera, frame and BioTac times, occlusions, PDC noise, scene constants):
-// the same seed makes the same session.
+// the same seed makes the same session, as files or as a bag.
 void generate_session(const SynthOptions& options, OutputDir& out) {
   const Protocol protocol = synth_protocol(options);
   std::mt19937_64 rng(options.seed);
@@ -750,31 +777,48 @@ void generate_session(const SynthOptions& options, OutputDir& out) {
       biotac_times(duration, options.noise, rng);
   const auto events = occlusion_events(duration, options.occlusion, rng);
 
-  SessionManifest manifest = make_manifest(options, protocol, camera);
-  write_session_manifest(out.path("session.yaml").string(), manifest);
-  write_camera_model(out.path("camera.yaml").string(), camera,
-                     options.camera_form == "ros" ? CameraFileForm::kRos
-                                                  : CameraFileForm::kOpenCv);
+  // Session time 0 is start_s on every clock written.
+  const double start_s = synth_start_time(options);
+  SessionManifest manifest = make_manifest(options, protocol, camera, start_s);
+  std::unique_ptr<SessionBagWriter> bag;
+  if (options.format == "bag") {
+    bag = std::make_unique<SessionBagWriter>(out.path("session.bag").string(),
+                                             bag_settings(options, start_s),
+                                             camera, frame_t);
+  } else {
+    write_camera_model(out.path("camera.yaml").string(), camera,
+                       options.camera_form == "ros" ? CameraFileForm::kRos
+                                                    : CameraFileForm::kOpenCv);
+  }
   const bool has_spring = !protocol.spring_finger.empty();
-  out.write_text("pushes.csv", push_log(timeline, has_spring));
+  const std::vector<PushCommand> pushes = push_commands(timeline, has_spring);
+  if (manifest.pushes_topic) {
+    for (const PushCommand& p : pushes) bag->add_push(p);
+  } else {
+    out.write_text("pushes.csv", push_log(pushes, has_spring, start_s));
+  }
   std::map<std::string, std::vector<double>> clean =
       clean_pdc(timeline, biotac_t);
-  write_biotac(options, biotac_t, clean, manifest, out, rng);
+  write_biotac_log(options, start_s, biotac_t, clean, manifest, out, bag.get(),
+                   rng);
+  write_session_manifest(out.path("session.yaml").string(), manifest);
 
   // The video: every frame rendered from the noise-free pose.
   const FramePoses poses = frame_poses(timeline, frame_t);
   const SceneConstants constants = draw_scene_constants(options, camera, rng);
   const SceneMaker make_scene(options, protocol, timeline, camera, frame_t,
                               poses, events, constants);
-  VideoOutput video(options, manifest.video.file, out);
+  VideoOutput video(options, manifest.video.file, out, bag.get());
   const FrameVisibility visibility =
       render_video(options, camera, make_scene, constants.noise_seed,
                    static_cast<long>(frame_t.size()), video);
   video.close();
-  if (options.irregular_timestamps) write_timestamps(frame_t, out);
+  std::vector<double> written_t = frame_t;
+  for (double& t : written_t) t += start_s;
+  if (options.irregular_timestamps && !bag) write_timestamps(written_t, out);
 
-  out.write_text("truth/poses.csv", truth_poses(frame_t, poses));
-  out.write_text("truth/frames.csv", truth_frames(frame_t, visibility));
+  out.write_text("truth/poses.csv", truth_poses(written_t, poses));
+  out.write_text("truth/frames.csv", truth_frames(written_t, visibility));
   TruthSignals signals;
   signals.biotac_t = biotac_t;
   signals.push_pdc = clean[protocol.push_finger];
@@ -783,7 +827,8 @@ void generate_session(const SynthOptions& options, OutputDir& out) {
   signals.frame_position_m = poses.position;
   out.write_text("truth/pushes.csv",
                  truth_pushes(timeline, manifest, signals, has_spring));
-  out.write_text("truth/disturbances.csv", truth_disturbances(timeline));
+  out.write_text("truth/disturbances.csv",
+                 truth_disturbances(timeline, start_s));
 }
 
 }  // namespace pushlab

@@ -28,6 +28,16 @@ struct SynthOptions {
   std::string camera_form = "opencv";  // opencv | ros
   std::string biotac_form = "native";  // native | ros
   double clock_offset_s = 0.0;
+  // files (session.yaml, camera.yaml, video, biotac.csv, pushes.csv) or bag
+  // (session.yaml and session.bag; docs/session-format.md).
+  std::string format = "files";
+  // Session time 0 on every clock written; unset: 0 for files, 1.6e9 s for a
+  // bag (ROS time 0 is not a valid stamp).
+  std::optional<double> start_time_s;
+  std::string bag_image = "raw";          // raw (Image) | jpeg | png
+  std::string bag_compression = "lz4";    // none | bz2 | lz4
+  std::string biotac_layout = "current";  // current | no-electrodes
+  std::string bag_pushes = "topic";       // topic | csv
   int tag_id = 7;
   double tag_size_m = 0.040;
   bool distractor = true;
@@ -41,11 +51,15 @@ struct SynthOptions {
 // Throws SettingError naming the field for values out of range.
 void check_synth_options(const SynthOptions& options);
 
+// Where session time 0 is on the written clocks (start_time_s or its default).
+double synth_start_time(const SynthOptions& options);
+
 // The experiment's protocol for these options (validated, cut to --pushes).
 Protocol synth_protocol(const SynthOptions& options);
 
 // Writes a generated session (session.yaml, camera.yaml, video, biotac.csv,
-// pushes.csv, truth/) into `out`. Throws SettingError for bad options.
+// pushes.csv, truth/; or session.yaml, session.bag, truth/) into `out`.
+// Throws SettingError for bad options.
 void generate_session(const SynthOptions& options, OutputDir& out);
 
 // --table-only: a pushes.csv in the extract output format, features drawn
