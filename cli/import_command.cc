@@ -84,8 +84,7 @@ long import_frames(const std::string& bag_path, const std::string& topic,
     const RosValue msg =
         decode_ros_message(*defs.at(m.connection), m.data, m.size, at);
     const long long t_ns = message_time_ns(msg, m, time, where, index);
-    times.cell(static_cast<long long>(index))
-        .cell(1e-9 * static_cast<double>(t_ns));
+    times.cell(static_cast<long long>(index)).cell(ros_seconds(t_ns));
     times.end_row();
     if (compressed) {
       const std::string format(msg["format"].text());
@@ -156,14 +155,23 @@ std::string biotac_csv(const BiotacLog& log,
 std::string pushes_csv(const PushLog& log) {
   std::vector<std::string> header{"push_id",   "t_start",     "theta_deg",
                                   "alpha_deg", "distance_mm", "sequence"};
-  bool spring = false;
-  for (const auto& p : log.pushes) spring = spring || p.spring_disp_mm;
+  bool spring = false, repeat = false;
+  for (const auto& p : log.pushes) {
+    spring = spring || p.spring_disp_mm;
+    repeat = repeat || p.repeat;
+  }
+  if (repeat) header.push_back("repeat");
+  header.push_back("label");
   if (spring) header.push_back("spring_disp_mm");
   for (const auto& c : log.carried_columns) header.push_back(c);
   CsvWriter csv(header);
   for (const PushCommand& p : log.pushes) {
     csv.cell(p.push_id).cell(p.t_start).cell(p.theta_deg).cell(p.alpha_deg);
     csv.cell(p.distance_mm).cell(p.sequence);
+    if (repeat) {
+      csv.cell(p.repeat ? std::to_string(*p.repeat) : std::string());
+    }
+    csv.cell(p.label);
     if (spring) csv.cell(p.spring_disp_mm);
     for (const auto& v : p.carried) csv.cell(v);
     csv.end_row();
@@ -182,6 +190,7 @@ std::string manifest_text(const OutputDir& out, const ImportArgs& a,
   m.experiment = a.experiment.empty() ? "other" : a.experiment;
   m.manipulation = a.manipulation.empty() ? "yaw" : a.manipulation;
   m.push_finger = a.push_finger.empty() ? "ff" : a.push_finger;
+  m.support_model = "single";
   m.video.file = "frames";
   m.video.timestamps = "video_timestamps.csv";
   m.tag.id = std::max(a.tag_id, 0);
@@ -192,20 +201,32 @@ std::string manifest_text(const OutputDir& out, const ImportArgs& a,
   std::ifstream in(tmp);
   std::string text((std::istreambuf_iterator<char>(in)), {});
   fs::remove(tmp);
-  const auto comment = [&](const std::string& line, const std::string& what) {
-    const size_t at = text.find(line);
+  // `key: value` becomes `# key: TODO (what to give)`.
+  const auto comment = [&](const std::string& line, const std::string& what,
+                           const std::string& hint) {
+    const size_t at = text.find(line + "\n");
     if (at == std::string::npos) return;
     const size_t indent = line.find_first_not_of(' ');
-    text.replace(
-        at, line.size(),
-        line.substr(0, indent) + "# TODO " + what + ": " + line.substr(indent));
+    const std::string key = line.substr(0, line.find(':'));
+    text.replace(at, line.size(),
+                 key.substr(0, indent) + "# " + key.substr(indent) +
+                     ": TODO (" + hint + ")");
     todo->push_back(what);
   };
-  if (a.experiment.empty()) comment("experiment: other", "experiment");
-  if (a.manipulation.empty()) comment("manipulation: yaw", "manipulation");
-  if (a.push_finger.empty()) comment("push_finger: ff", "push_finger");
-  if (a.tag_id < 0) comment("  id: 0", "tag.id");
-  if (a.tag_size <= 0) comment("  size_m: 0.04", "tag.size_m");
+  if (a.experiment.empty()) {
+    comment("experiment: other", "experiment",
+            fmt::format("{}", fmt::join(experiment_types(), " | ")));
+  }
+  if (a.manipulation.empty()) {
+    comment("manipulation: yaw", "manipulation", "yaw | pitch");
+  }
+  if (a.push_finger.empty()) {
+    comment("push_finger: ff", "push_finger", "th | ff | mf | rf | lf");
+  }
+  if (a.tag_id < 0) comment("  id: 0", "tag.id", "the object's tag id");
+  if (a.tag_size <= 0) {
+    comment("  size_m: 0.04", "tag.size_m", "black-border edge length, m");
+  }
   if (!pushes) todo->push_back("pushes.csv (the bag has no push topic)");
   return text;
 }

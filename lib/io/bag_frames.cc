@@ -193,8 +193,7 @@ bool BagFrames::next(cv::Mat* image, double* t, bool decode) {
   const std::string where = fmt::format("{} (message {})", where_, index_);
   const RosValue msg =
       decode_ros_message(*defs_.at(m.connection), m.data, m.size, where);
-  *t = 1e-9 *
-       static_cast<double>(message_time_ns(msg, m, time_, where_, index_));
+  *t = ros_seconds(message_time_ns(msg, m, time_, where_, index_));
   if (const RosValue* h = msg.find("header")) {
     lags_.add(m.receive_ns, (*h)["stamp"].nanoseconds());
   }

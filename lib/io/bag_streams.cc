@@ -112,6 +112,12 @@ void LagStats::fill(StreamClock& clock) const {
   clock.lag_max_ms = sorted.back();
 }
 
+double ros_seconds(long long ns) {
+  const long long sec = ns / 1000000000LL;
+  return static_cast<double>(sec) +
+         1e-9 * static_cast<double>(ns - sec * 1000000000LL);
+}
+
 std::string bag_stream_name(const std::string& bag, const std::string& topic) {
   return bag + ":" + topic;
 }
@@ -221,7 +227,7 @@ BiotacLog read_bag_biotac(BagReader& bag, const std::string& topic,
                                        "message",
                                        index, values.size(), names.size()));
     }
-    const double t = 1e-9 * static_cast<double>(t_ns);
+    const double t = ros_seconds(t_ns);
     if (!log.t.empty() && !(t > log.t.back())) {
       throw_in_file(
           where,
@@ -292,8 +298,8 @@ PushLog read_bag_pushes(BagReader& bag, const std::string& topic,
     }
     if (std::find(header.begin(), header.end(), "t_start") == header.end()) {
       header.push_back("t_start");
-      row.push_back(exact(1e-9 * static_cast<double>(message_time_ns(
-                                     msg, m, time, where, index))));
+      row.push_back(
+          exact(ros_seconds(message_time_ns(msg, m, time, where, index))));
     }
     if (const RosValue* h = msg.find("header")) {
       lags.add(m.receive_ns, (*h)["stamp"].nanoseconds());

@@ -34,6 +34,10 @@ class LagStats {
   std::vector<double> lags_ms_;
 };
 
+// ROS time in seconds as sec + nsec * 1e-9: the double nearest a stamp
+// written from a decimal time, which ns * 1e-9 is not always.
+double ros_seconds(long long ns);
+
 // "BAG:TOPIC", how messages name a stream of a bag.
 std::string bag_stream_name(const std::string& bag, const std::string& topic);
 
