@@ -61,6 +61,11 @@ TEST(Csv, FormatNumberIsTheShortestRoundTrip) {
   EXPECT_EQ(format_number(0.1), "0.1");
   EXPECT_EQ(format_number(0.1 + 0.2), "0.30000000000000004");
   EXPECT_EQ(format_number(1e-300), "1e-300");
+  // Plain decimals between 1e-4 and 1e15, as a ROS clock's whole seconds.
+  EXPECT_EQ(format_number(1600000000.0), "1600000000");
+  EXPECT_EQ(format_number(0.00025), "0.00025");
+  EXPECT_EQ(format_number(0.00001), "1e-05");
+  EXPECT_EQ(format_number(2e15), "2e+15");
   EXPECT_EQ(format_number(5e-324), "5e-324");  // the smallest subnormal
   EXPECT_EQ(format_number(-1.7976931348623157e308), "-1.7976931348623157e+308");
   EXPECT_EQ(format_number(8.0), "8");

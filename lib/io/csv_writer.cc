@@ -11,10 +11,17 @@ namespace pushlab {
 std::string format_number(double value) {
   if (!std::isfinite(value)) return "";
   if (value == 0.0) return "0";  // no "-0"
-  // 17 significant digits, a sign, a point and "e-308" fit in 32 characters.
+  // Plain decimals where they stay short (times since 1970 as 1600000000,
+  // not 1.6e+09), exponents only for the very large and very small; both
+  // are the shortest digits that round-trip. 17 significant digits, a sign,
+  // a point and up to 4 leading zeros (or "e-308") fit in 32 characters.
   char buffer[32];
+  const double magnitude = std::fabs(value);
   const auto [end, error] =
-      std::to_chars(buffer, buffer + sizeof buffer, value);
+      magnitude >= 1e-4 && magnitude < 1e15
+          ? std::to_chars(buffer, buffer + sizeof buffer, value,
+                          std::chars_format::fixed)
+          : std::to_chars(buffer, buffer + sizeof buffer, value);
   if (error != std::errc()) throw std::logic_error("format_number: overflow");
   return std::string(buffer, end);
 }
