@@ -9,9 +9,13 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <opencv2/imgproc.hpp>
 
+#include "pushlab/io/bag_frames.h"
+#include "pushlab/io/input_error.h"
 #include "pushlab/io/ros_message.h"
 #include "pushlab/io/ros_msg_definition.h"
+#include "pushlab/io/ros_serializer.h"
 
 namespace pushlab {
 namespace {
@@ -121,6 +125,62 @@ TEST(RosMessages, ImagesDecodeToTheirPixels) {
   EXPECT_EQ(j["format"].text(), "jpeg");
   ASSERT_EQ(j["data"].size(), 4u);
   EXPECT_EQ(j["data"].number_at(1), 0xD8);
+}
+
+// An Image message of any encoding, built field by field (header, height,
+// width, encoding, is_bigendian, step, data).
+Decoded image_message(const RosMsgDefinition& def, const std::string& encoding,
+                      int width, int height, int step, bool big_endian,
+                      const std::vector<std::uint8_t>& data) {
+  RosSerializer s;
+  s.u32(0).time_ns(1600000000000000000LL).string("camera");
+  s.u32(static_cast<std::uint32_t>(height))
+      .u32(static_cast<std::uint32_t>(width));
+  s.string(encoding)
+      .u8(big_endian ? 1 : 0)
+      .u32(static_cast<std::uint32_t>(step));
+  s.u8_array(data.data(), data.size());
+  return decode(def, s.take());
+}
+
+TEST(RosMessages, ImageEncodingsBecomeGreyAndNativePixels) {
+  const RosMsgDefinition def(ros_image_type().datatype,
+                             ros_image_type().definition, "image");
+  // rgb8 with a padded row (step 8 for 2 pixels): grey by OpenCV's weights
+  // of (R, G, B) = (30, 60, 90), as cv::cvtColor gives for BGR (90, 60, 30).
+  const Decoded rgb = image_message(def, "rgb8", 2, 1, 8, false,
+                                    {30, 60, 90, 30, 60, 90, 0, 0});
+  const cv::Mat grey = ros_image_to_mat(rgb.value, true, "t");
+  cv::Mat expected;
+  cv::cvtColor(cv::Mat(1, 2, CV_8UC3, cv::Scalar(90, 60, 30)), expected,
+               cv::COLOR_BGR2GRAY);
+  ASSERT_EQ(grey.type(), CV_8UC1);
+  EXPECT_EQ(grey.at<uchar>(0, 1), expected.at<uchar>(0, 1));
+  const cv::Mat native = ros_image_native(rgb.value, "t");
+  EXPECT_EQ(native.at<cv::Vec3b>(0, 0), cv::Vec3b(90, 60, 30));  // BGR
+  // mono16 big-endian 0x1234: native keeps 16 bits, grey is 0x1234 / 256.
+  const Decoded mono16 =
+      image_message(def, "mono16", 1, 1, 2, true, {0x12, 0x34});
+  const cv::Mat n16 = ros_image_native(mono16.value, "t");
+  ASSERT_EQ(n16.type(), CV_16UC1);
+  EXPECT_EQ(n16.at<std::uint16_t>(0, 0), 0x1234);
+  EXPECT_EQ(ros_image_to_mat(mono16.value, true, "t").at<uchar>(0, 0),
+            cvRound(0x1234 / 256.0));
+  // A float depth image is not video: exit 2 naming the encoding.
+  const Decoded depth =
+      image_message(def, "32FC1", 1, 1, 4, false, {0, 0, 128, 63});
+  try {
+    ros_image_to_mat(depth.value, true, "bag:/depth");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bag:/depth: image encoding '32FC1' "
+                                         "cannot be read"),
+              std::string::npos)
+        << e.what();
+  }
+  // Data shorter than height x step: named, not read past.
+  const Decoded short_data = image_message(def, "mono8", 4, 2, 4, false, {1});
+  EXPECT_THROW(ros_image_to_mat(short_data.value, true, "t"), InputError);
 }
 
 TEST(RosMessages, CameraInfoHoldsTheCalibration) {
