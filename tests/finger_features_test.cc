@@ -7,9 +7,11 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <map>
+#include <sstream>
 
 #include "pushlab/features/finger_tables.h"
 #include "pushlab/features/push_features.h"
@@ -94,6 +96,47 @@ void expect_values(const FingerFeatures& f, std::array<double, 4> pdc,
   ASSERT_TRUE(f.pdc_peak) << f.finger;
   EXPECT_NEAR(*f.pdc_peak, peak, 1e-9) << f.finger;
   EXPECT_NEAR(*f.t_peak, t_peak, 1e-9) << f.finger;
+}
+
+// A row of `csv` whose leading cells are `key` (text), its other cells equal
+// to `values` as numbers (1e-9 relative; empty for a missing value): the
+// CSV writes shortest round-trip digits, so 0.12 may read 0.12000000000011.
+void expect_row(const std::string& csv, const std::vector<std::string>& key,
+                const std::vector<std::string>& values) {
+  std::istringstream in(csv);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream cs(line);
+    std::string cell;
+    while (std::getline(cs, cell, ',')) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.push_back("");
+    const auto same = [](const std::string& a, const std::string& b) {
+      if (a == b) return true;
+      char* end_a = nullptr;
+      char* end_b = nullptr;
+      const double x = std::strtod(a.c_str(), &end_a);
+      const double y = std::strtod(b.c_str(), &end_b);
+      return !a.empty() && !b.empty() && *end_a == 0 && *end_b == 0 &&
+             std::fabs(x - y) <= 1e-9 * std::max(1.0, std::fabs(y));
+    };
+    if (cells.size() != key.size() + values.size() ||
+        !std::equal(key.begin(), key.end(), cells.begin(), same)) {
+      continue;
+    }
+    for (size_t i = 0; i < values.size(); ++i) {
+      const std::string& got = cells[key.size() + i];
+      if (values[i].empty() || got.empty()) {
+        EXPECT_EQ(got, values[i]) << line;
+      } else {
+        const double want = std::stod(values[i]);
+        EXPECT_NEAR(std::stod(got), want, 1e-9 * std::max(1.0, std::fabs(want)))
+            << line;
+      }
+    }
+    return;
+  }
+  ADD_FAILURE() << "no row starting with " << key.front() << " in\n" << csv;
 }
 
 TEST(FingerFeatures, RampsGiveTheirSamplesAndPeaksInFingerOrder) {
@@ -181,9 +224,8 @@ TEST(FingerTables, FingersCsvAndSpringPdcAfterSlip) {
   EXPECT_EQ(fingers.substr(0, fingers.find('\n')),
             "session,push_id,finger,role,pdc_0,pdc_1,pdc_2,pdc_3,pdc_peak,"
             "t_peak");
-  EXPECT_NE(fingers.find("\nhand,0,rf,spring,0,14,40,0.12,40,3.02\n"),
-            std::string::npos)
-      << fingers;
+  expect_row(fingers, {"hand", "0", "rf", "spring"},
+             {"0", "14", "40", "0.12", "40", "3.02"});
   EXPECT_NE(fingers.find("\nhand,0,lf,other,0,0,0,0,0,0\n"), std::string::npos)
       << fingers;
   const std::string pushes = push_table_csv(s);
@@ -278,12 +320,11 @@ TEST(PushSeries, GridEndpointsZeroedFingersAndAttitude) {
   EXPECT_EQ(series.substr(0, series.find('\n')),
             "push_id,t_rel,th_pdc,ff_pdc,rf_pdc,lf_pdc,yaw_deg,pitch_deg,"
             "roll_deg");
-  EXPECT_NE(series.find("\n0,4.02,-16.08,40.2,40,0,,,\n"), std::string::npos);
+  expect_row(series, {"0", "4.02"}, {"-16.08", "40.2", "40", "0", "", "", ""});
   const std::string signals = signals_table_csv(s);
   EXPECT_EQ(signals.substr(0, signals.find('\n')),
             "t,th_pdc,ff_pdc,rf_pdc,lf_pdc,yaw_deg,pitch_deg,roll_deg");
-  EXPECT_NE(signals.find("\n6.2,1983.2,1842,1940,1950,,,\n"),
-            std::string::npos);
+  expect_row(signals, {"6.2"}, {"1983.2", "1842", "1940", "1950", "", "", ""});
 }
 
 TEST(PushSeries, RotationAtInterpolatesAlongTheGeodesic) {
