@@ -5,6 +5,7 @@
 // messages have.
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include <filesystem>
 #include <fstream>
@@ -39,12 +40,28 @@ struct ImportArgs {
   CommonOptions common;
 };
 
-// The topic of one of `types`: the one given, else the only such topic.
+std::string topic_list(const BagReader& bag) {
+  std::string out;
+  for (const BagTopic& t : bag.summary().topics) {
+    out += fmt::format("\n  {} ({}, {} messages)", t.topic, t.datatype,
+                       t.messages);
+  }
+  return out.empty() ? " none" : out;
+}
+
+// The topic of one of `types`: the one given (of such a type), else the
+// only such topic.
 std::string pick_topic(const BagReader& bag, const std::string& given,
                        const std::vector<std::string>& types,
                        const std::string& option, bool required) {
+  const std::string wanted = fmt::format("{}", fmt::join(types, " or "));
   if (!given.empty()) {
-    bag.require_topic(given, option);
+    const BagTopic& t = bag.require_topic(given, option);
+    if (!types.empty() &&
+        std::find(types.begin(), types.end(), t.datatype) == types.end()) {
+      throw UsageError(fmt::format("{} {}: its type is {}; expected {}", option,
+                                   given, t.datatype, wanted));
+    }
     return given;
   }
   std::vector<std::string> found;
@@ -55,11 +72,46 @@ std::string pick_topic(const BagReader& bag, const std::string& given,
   }
   if (found.size() == 1) return found[0];
   if (found.empty() && !required) return "";
-  throw UsageError(fmt::format(
-      "{}: {} topics of type {}{}; choose one with {}", bag.summary().path,
-      found.size(), fmt::join(types, " or "),
-      found.empty() ? "" : fmt::format(" ({})", fmt::join(found, ", ")),
-      option));
+  if (found.empty()) {
+    throw InputError(
+        fmt::format("{}: no topic of type {}, which a session "
+                    "needs; the bag's topics are:{}",
+                    bag.summary().path, wanted, topic_list(bag)));
+  }
+  throw UsageError(
+      fmt::format("{}: {} topics of type {} ({}); choose one "
+                  "with {}",
+                  bag.summary().path, found.size(), wanted,
+                  fmt::join(found, ", "), option));
+}
+
+// The push log's topic: the one given, else the only topic whose messages
+// have the fields of a push command.
+std::string pick_push_topic(BagReader& bag, const std::string& given) {
+  if (!given.empty())
+    return pick_topic(bag, given, {}, "--pushes-topic", false);
+  std::vector<std::string> found;
+  for (const BagTopic& t : bag.summary().topics) {
+    const auto connections = bag.connections(t.topic);
+    if (connections.empty()) continue;
+    const BagConnection* c = connections.front();
+    try {
+      const RosMsgDefinition def(c->datatype, c->message_definition, t.topic);
+      if (def.root().field("theta_deg") && def.root().field("alpha_deg") &&
+          def.root().field("distance_mm") && def.root().field("push_id")) {
+        found.push_back(t.topic);
+      }
+    } catch (const InputError&) {
+      // A definition that does not parse is no push topic.
+    }
+  }
+  if (found.size() > 1) {
+    throw UsageError(
+        fmt::format("{}: {} topics of push commands ({}); "
+                    "choose one with --pushes-topic",
+                    bag.summary().path, found.size(), fmt::join(found, ", ")));
+  }
+  return found.empty() ? "" : found[0];
 }
 
 // Frames and video_timestamps.csv; returns the frame count.
@@ -228,18 +280,34 @@ std::string manifest_text(const OutputDir& out, const ImportArgs& a,
     comment("  size_m: 0.04", "tag.size_m", "black-border edge length, m");
   }
   if (!pushes) todo->push_back("pushes.csv (the bag has no push topic)");
+  // Settings with a default that the bag cannot confirm: marked, not
+  // removed, since the default may well be right.
+  const auto check = [&](const std::string& line, const std::string& what) {
+    const size_t at = text.find(line + "\n");
+    if (at == std::string::npos) return;
+    text.insert(at + line.size(), "  # CHECK: " + what);
+  };
+  check("support_model: single", "single | hybrid | enhanced | virtual-frame");
+  check("  object_offset_m: [0, 0, 0]", "object centre in the tag frame, m");
+  check("  samples_s: [0, 1.7, 3.5, 7]",
+        "the thesis's timing; shorter pushes need their own");
   return text;
 }
 
 int run_import(const ImportArgs& a) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(a.bag, ec)) {
+    throw UsageError(a.bag +
+                     ": a directory; expected a ROS bag file (a "
+                     "session directory is read as it is, without import)");
+  }
   if (a.time != "header" && a.time != "receive") {
     throw UsageError("--time: expected header or receive, got '" + a.time +
                      "'");
   }
   Provenance provenance("import", command_line());
   BagReader bag(a.bag);
-  for (const auto& w : bag.summary().warnings)
-    fmt::print(stderr, "warning: {}\n", w);
+  for (const auto& w : bag.summary().warnings) spdlog::warn("{}", w);
   const std::string video = pick_topic(
       bag, a.video_topic, {"sensor_msgs/Image", "sensor_msgs/CompressedImage"},
       "--video-topic", true);
@@ -247,10 +315,7 @@ int run_import(const ImportArgs& a) {
       bag, a.camera_topic, {"sensor_msgs/CameraInfo"}, "--camera-topic", false);
   const std::string biotac = pick_topic(
       bag, a.biotac_topic, {"sr_robot_msgs/BiotacAll"}, "--biotac-topic", true);
-  const std::string pushes =
-      a.pushes_topic.empty()
-          ? ""
-          : pick_topic(bag, a.pushes_topic, {}, "--pushes-topic", false);
+  const std::string pushes = pick_push_topic(bag, a.pushes_topic);
 
   OutputDir out(a.out);
   const long frames = import_frames(a.bag, video, a.time, out, a.common.quiet);
@@ -286,6 +351,9 @@ int run_import(const ImportArgs& a) {
       fmt::print("to complete in {}/session.yaml: {}\n", a.out,
                  fmt::join(todo, ", "));
     }
+    fmt::print(
+        "to check there (# CHECK): support_model, spring_finger, "
+        "tag.object_offset_m, timing\n");
   }
   return 0;
 }

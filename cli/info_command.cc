@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -23,6 +24,11 @@ std::string camera_form(const std::string& path) {
   std::getline(in, first);
   return first.rfind("%YAML", 0) == 0 ? "OpenCV FileStorage"
                                       : "ROS camera_info";
+}
+
+// Rounded down: a window 99.96 % covered is not "100 %" covered.
+double covered_percent(double fraction) {
+  return std::floor(1000.0 * fraction) / 10.0;
 }
 
 std::string join_numbers(const std::set<double>& values) {
@@ -184,9 +190,9 @@ void print_coverage(const Session& session) {
   for (const auto& c : session.coverage) {
     if (c.fraction < 1.0) {
       fmt::print(
-          "  push {} (line {}): window {:.3f} .. {:.3f} s only {:.0f}% "
+          "  push {} (line {}): window {:.3f} .. {:.3f} s only {:.1f}% "
           "covered\n",
-          c.push_id, c.line, c.t_from, c.t_to, 100.0 * c.fraction);
+          c.push_id, c.line, c.t_from, c.t_to, covered_percent(c.fraction));
     }
   }
 }
@@ -220,9 +226,9 @@ std::function<int()> setup_info_command(CLI::App& sub) {
     for (const auto& warning : session.warnings) spdlog::warn("{}", warning);
     for (const auto& c : session.coverage) {
       if (c.fraction < 1.0) {
-        spdlog::warn("{}:{}: push {} window only {:.0f}% inside the recording",
+        spdlog::warn("{}:{}: push {} window only {:.1f}% inside the recording",
                      session.pushes.file, c.line, c.push_id,
-                     100.0 * c.fraction);
+                     covered_percent(c.fraction));
       }
     }
     print_session(session);

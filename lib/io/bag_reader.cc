@@ -275,7 +275,7 @@ BagReader::BagReader(const std::string& path) {
     comp.uncompressed += c.uncompressed;
   }
   std::string storage_error;
-  if (scan.index_pos != 0 && scan.index_pos < scan.bytes && scan.clean_end) {
+  if (scan.index_pos != 0 && scan.index_pos <= scan.bytes && scan.clean_end) {
     try {
       auto storage = std::make_unique<StorageImpl>(path);
       std::set<std::string> names;

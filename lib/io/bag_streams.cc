@@ -130,16 +130,18 @@ long long message_time_ns(const RosValue& message, const BagMessage& m,
   const RosValue* stamp = header ? header->find("stamp") : nullptr;
   if (!stamp || stamp->type() != RosType::kTime) {
     throw_in_file(where, fmt::format("message {}: {} has no header.stamp; "
-                                     "expected `bag: {{time: receive}}` in "
-                                     "session.yaml for such a topic",
+                                     "expected the receive time for such a "
+                                     "topic (session.yaml `bag: {{time: "
+                                     "receive}}`, import's --time receive)",
                                      index, message.spec().full_name));
   }
   const long long ns = stamp->nanoseconds();
   if (ns == 0) {
     throw_in_file(where, fmt::format("message {}: header.stamp is 0 (the "
                                      "publisher did not set it); expected "
-                                     "`bag: {{time: receive}}` in "
-                                     "session.yaml to use the receive time",
+                                     "the receive time instead (session.yaml "
+                                     "`bag: {{time: receive}}`, import's "
+                                     "--time receive)",
                                      index));
   }
   return ns;
@@ -274,6 +276,23 @@ PushLog read_bag_pushes(BagReader& bag, const std::string& topic,
   bag.require_topic(topic, "pushes.topic");
   const Decoder decoder(bag, topic);
   const std::string& where = decoder.where();
+  // Fields, not columns: say so before the table's checks would.
+  for (const BagConnection* c : bag.connections(topic)) {
+    const RosMsgDefinition def(c->datatype, c->message_definition, where);
+    for (const char* name :
+         {"push_id", "theta_deg", "alpha_deg", "distance_mm"}) {
+      if (!def.root().field(name)) {
+        throw_in_file(where, fmt::format("message type {} has no field '{}'; "
+                                         "expected a push command with fields "
+                                         "named as pushes.csv's columns "
+                                         "(push_id, theta_deg, alpha_deg, "
+                                         "distance_mm, optional t_start, "
+                                         "sequence, repeat, label, "
+                                         "spring_disp_mm)",
+                                         c->datatype, name));
+      }
+    }
+  }
   // The messages become the rows of a push table whose columns are the
   // message's fields: pushes.csv's rules then apply unchanged.
   CsvTable table;

@@ -31,6 +31,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <optional>
 #include <set>
@@ -192,7 +193,16 @@ class ManifestParser {
 YAML::Node required(const ManifestParser& parser, const YAML::Node& map,
                     const std::string& key, const std::string& path) {
   if (!map[key]) {
-    parser.fail(path, map, "required key is missing");
+    // `pushlab import` leaves such a key as a `# key: TODO` line.
+    const std::string leaf = path.substr(path.rfind('.') + 1);
+    std::ifstream in(parser.file());
+    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    parser.fail(path, map,
+                text.find("# " + leaf + ": TODO") != std::string::npos
+                    ? fmt::format("required key is missing: uncomment the "
+                                  "`# {}: TODO` line and give its value",
+                                  leaf)
+                    : std::string("required key is missing"));
   }
   return map[key];
 }
@@ -515,7 +525,18 @@ SessionManifest read_session_manifest(const std::string& session_dir) {
   const fs::path dir(session_dir);
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) {
-    throw_in_file(session_dir, "session directory not found");
+    if (fs::is_regular_file(dir, ec) && dir.extension() == ".bag") {
+      throw_in_file(session_dir,
+                    "a ROS bag, not a session directory: list it with "
+                    "`pushlab info BAG`, name it in a session's session.yaml "
+                    "(`bag: FILE`, docs/session-format.md) or write a session "
+                    "from it with `pushlab import BAG -o DIR`");
+    }
+    throw_in_file(session_dir,
+                  fs::exists(dir, ec)
+                      ? "not a directory: expected a session directory "
+                        "holding session.yaml"
+                      : "session directory not found");
   }
   const std::string file = (dir / "session.yaml").string();
   if (!fs::is_regular_file(file, ec)) {
