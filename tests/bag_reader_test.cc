@@ -172,6 +172,9 @@ TEST(BagReader, EmptyFileAndMessagelessBag) {
   }
   const BagReader none(bag("no-messages.bag"));
   EXPECT_EQ(none.summary().messages, 0);
+  // Its index sits at the end of the file: a well-formed empty bag.
+  EXPECT_FALSE(none.summary().recovered);
+  EXPECT_TRUE(none.summary().warnings.empty());
   EXPECT_TRUE(none.summary().topics.empty());
   try {
     none.require_topic("/camera/image_raw", "video.topic");

@@ -249,6 +249,33 @@ TEST(IoManifest, MissingDirectoryAndFileAreClearErrors) {
               std::string::npos)
         << e.what();
   }
+  // A bag given where a session directory belongs says what to do with it.
+  const auto bag = dir / "recording.bag";
+  write_text(bag, "#ROSBAG V2.0\n");
+  try {
+    read_session_manifest(bag.string());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("recording.bag: a ROS bag, not a "
+                                         "session directory"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("pushlab import BAG -o DIR"),
+              std::string::npos);
+  }
+  // import's TODO line is named when its key is missing.
+  write_text(dir / "session.yaml",
+             "pushlab_session: 1\n# experiment: TODO (one of ...)\n");
+  try {
+    read_session_manifest(dir.string());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("key 'experiment': required key is "
+                                         "missing: uncomment the `# "
+                                         "experiment: TODO` line"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace
