@@ -119,7 +119,7 @@ void print_biotac(const Session& session) {
   const double median = b.median_interval();
   fmt::print(
       "biotac        {} ({} form): {} samples, {:.3f} .. {:.3f} s on "
-      "the BioTac clock, offset {:g} s\n",
+      "the BioTac clock, offset {} s\n",
       m.biotac.topic ? b.file : m.biotac.file,
       m.biotac.topic ? "sr_robot_msgs/BiotacAll"
       : b.ros_form   ? "rostopic -p"

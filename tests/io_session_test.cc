@@ -468,7 +468,7 @@ TEST(IoSession, InfoOnAnEpochClockMatchesTheRelativeClock) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("2 of 3 fully covered"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("push 2 (line 4): window 1581072655.415 .. "
-                       "1581072656.715 s only 58% covered"),
+                       "1581072656.715 s only 57.6% covered"),
             std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("video and BioTac both 1581072654.265 .. "
