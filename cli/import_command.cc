@@ -40,15 +40,6 @@ struct ImportArgs {
   CommonOptions common;
 };
 
-std::string topic_list(const BagReader& bag) {
-  std::string out;
-  for (const BagTopic& t : bag.summary().topics) {
-    out += fmt::format("\n  {} ({}, {} messages)", t.topic, t.datatype,
-                       t.messages);
-  }
-  return out.empty() ? " none" : out;
-}
-
 // The topic of one of `types`: the one given (of such a type), else the
 // only such topic.
 std::string pick_topic(const BagReader& bag, const std::string& given,
@@ -76,7 +67,7 @@ std::string pick_topic(const BagReader& bag, const std::string& given,
     throw InputError(
         fmt::format("{}: no topic of type {}, which a session "
                     "needs; the bag's topics are:{}",
-                    bag.summary().path, wanted, topic_list(bag)));
+                    bag.summary().path, wanted, bag_topic_list(bag.summary())));
   }
   throw UsageError(
       fmt::format("{}: {} topics of type {} ({}); choose one "
@@ -115,17 +106,12 @@ std::string pick_push_topic(BagReader& bag, const std::string& given) {
 }
 
 // Frames and video_timestamps.csv; returns the frame count.
-long import_frames(const std::string& bag_path, const std::string& topic,
+long import_frames(BagReader& bag, const std::string& topic,
                    const std::string& time, OutputDir& out, bool quiet) {
-  BagReader bag(bag_path);
   const BagTopic& t = bag.require_topic(topic, "--video-topic");
   const bool compressed = t.datatype == "sensor_msgs/CompressedImage";
-  const std::string where = bag_stream_name(bag_path, topic);
-  std::map<const BagConnection*, std::unique_ptr<RosMsgDefinition>> defs;
-  for (const BagConnection* c : bag.connections(topic)) {
-    defs[c] = std::make_unique<RosMsgDefinition>(c->datatype,
-                                                 c->message_definition, where);
-  }
+  const BagDecoder decoder(bag, topic);
+  const std::string& where = decoder.where();
   CsvWriter times({"frame", "t"});
   Progress progress("import", static_cast<long>(t.messages), !quiet);
   auto cursor = bag.messages({topic});
@@ -133,8 +119,7 @@ long import_frames(const std::string& bag_path, const std::string& topic,
   long index = 0;
   for (; cursor->next(m); ++index) {
     const std::string at = fmt::format("{} (message {})", where, index);
-    const RosValue msg =
-        decode_ros_message(*defs.at(m.connection), m.data, m.size, at);
+    const RosValue msg = decoder.decode(m, index);
     const long long t_ns = message_time_ns(msg, m, time, where, index);
     times.cell(static_cast<long long>(index)).cell(ros_seconds(t_ns));
     times.end_row();
@@ -318,7 +303,7 @@ int run_import(const ImportArgs& a) {
   const std::string pushes = pick_push_topic(bag, a.pushes_topic);
 
   OutputDir out(a.out);
-  const long frames = import_frames(a.bag, video, a.time, out, a.common.quiet);
+  const long frames = import_frames(bag, video, a.time, out, a.common.quiet);
   if (!camera.empty()) {
     write_camera_model(out.path("camera.yaml").string(),
                        read_bag_camera(bag, camera), CameraFileForm::kRos);

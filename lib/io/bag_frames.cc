@@ -46,16 +46,6 @@ const Encoding kEncodings[] = {
     {"yuyv", CV_8UC2, cv::COLOR_YUV2GRAY_YUY2, cv::COLOR_YUV2BGR_YUY2},
 };
 
-const RosValue& field(const RosValue& v, const char* name,
-                      const std::string& where) {
-  const RosValue* f = v.find(name);
-  if (!f) {
-    throw_in_file(
-        where, fmt::format("{} has no field '{}'", v.spec().full_name, name));
-  }
-  return *f;
-}
-
 }  // namespace
 
 namespace {
@@ -66,7 +56,7 @@ struct Wire {
 };
 
 Wire wire_pixels(const RosValue& image, const std::string& where) {
-  const std::string encoding(field(image, "encoding", where).text());
+  const std::string encoding(bag_field(image, "encoding", where).text());
   const Encoding* e = nullptr;
   for (const Encoding& candidate : kEncodings) {
     if (encoding == candidate.name) e = &candidate;
@@ -78,11 +68,13 @@ Wire wire_pixels(const RosValue& image, const std::string& where) {
                                      "expected one of:{}",
                                      encoding, known));
   }
-  const int width = static_cast<int>(field(image, "width", where).integer());
-  const int height = static_cast<int>(field(image, "height", where).integer());
+  const int width =
+      static_cast<int>(bag_field(image, "width", where).integer());
+  const int height =
+      static_cast<int>(bag_field(image, "height", where).integer());
   const size_t step =
-      static_cast<size_t>(field(image, "step", where).integer());
-  const RosValue& data = field(image, "data", where);
+      static_cast<size_t>(bag_field(image, "step", where).integer());
+  const RosValue& data = bag_field(image, "data", where);
   const size_t row_bytes =
       static_cast<size_t>(width) * CV_ELEM_SIZE(e->cv_type);
   if (width <= 0 || height <= 0 || step < row_bytes ||
@@ -96,7 +88,7 @@ Wire wire_pixels(const RosValue& image, const std::string& where) {
   Wire w{e, cv::Mat(height, width, e->cv_type,
                     const_cast<std::uint8_t*>(data.data()), step)};
   if (CV_MAT_DEPTH(e->cv_type) == CV_16U &&
-      field(image, "is_bigendian", where).integer() != 0) {
+      bag_field(image, "is_bigendian", where).integer() != 0) {
     w.pixels = w.pixels.clone();
     for (int r = 0; r < w.pixels.rows; ++r) {
       auto* p = w.pixels.ptr<std::uint16_t>(r);
@@ -178,10 +170,7 @@ BagFrames::BagFrames(const std::string& bag_path, const std::string& topic,
                                       t.datatype));
   }
   count_ = t.messages;
-  for (const BagConnection* c : bag_->connections(topic)) {
-    defs_[c] = std::make_unique<RosMsgDefinition>(
-        c->datatype, c->message_definition, where_);
-  }
+  decoder_ = std::make_unique<BagDecoder>(*bag_, topic);
   cursor_ = bag_->messages({topic});
 }
 
@@ -191,8 +180,7 @@ bool BagFrames::next(cv::Mat* image, double* t, bool decode) {
   BagMessage m;
   if (!cursor_->next(m)) return false;
   const std::string where = fmt::format("{} (message {})", where_, index_);
-  const RosValue msg =
-      decode_ros_message(*defs_.at(m.connection), m.data, m.size, where);
+  const RosValue msg = decoder_->decode(m, index_);
   *t = ros_seconds(message_time_ns(msg, m, time_, where_, index_));
   if (const RosValue* h = msg.find("header")) {
     lags_.add(m.receive_ns, (*h)["stamp"].nanoseconds());
@@ -206,14 +194,14 @@ bool BagFrames::next(cv::Mat* image, double* t, bool decode) {
     *image = ros_image_to_mat(msg, gray_, where);
     return true;
   }
-  const std::string format(field(msg, "format", where).text());
+  const std::string format(bag_field(msg, "format", where).text());
   if (format.find("compressedDepth") != std::string::npos) {
     throw_in_file(where, fmt::format("CompressedImage format '{}' (a depth "
                                      "image) cannot be read as video; "
                                      "expected jpeg or png",
                                      format));
   }
-  const RosValue& data = field(msg, "data", where);
+  const RosValue& data = bag_field(msg, "data", where);
   const cv::Mat bytes(1, static_cast<int>(data.byte_size()), CV_8UC1,
                       const_cast<std::uint8_t*>(data.data()));
   cv::Mat decoded;

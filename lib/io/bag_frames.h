@@ -37,7 +37,7 @@ class BagFrames {
  private:
   std::unique_ptr<BagReader> bag_;
   std::unique_ptr<BagCursor> cursor_;
-  std::map<const BagConnection*, std::unique_ptr<RosMsgDefinition>> defs_;
+  std::unique_ptr<BagDecoder> decoder_;
   std::string topic_;
   std::string time_;
   std::string where_;

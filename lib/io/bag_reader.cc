@@ -340,15 +340,10 @@ const BagTopic* BagReader::find_topic(const std::string& topic) const {
 const BagTopic& BagReader::require_topic(const std::string& topic,
                                          const std::string& key) const {
   if (const BagTopic* t = find_topic(topic)) return *t;
-  std::string have;
-  for (const BagTopic& t : summary_.topics) {
-    have += fmt::format("\n  {} ({}, {} messages)", t.topic, t.datatype,
-                        t.messages);
-  }
   throw_in_file(summary_.path,
                 fmt::format("no topic '{}' (named by {}); the bag's topics "
                             "are:{}",
-                            topic, key, have.empty() ? " none" : have));
+                            topic, key, bag_topic_list(summary_)));
 }
 
 std::vector<const BagConnection*> BagReader::connections(
@@ -363,6 +358,15 @@ std::vector<const BagConnection*> BagReader::connections(
 std::unique_ptr<BagCursor> BagReader::messages(
     const std::vector<std::string>& topics) {
   return impl_->messages(std::set<std::string>(topics.begin(), topics.end()));
+}
+
+std::string bag_topic_list(const BagSummary& summary) {
+  std::string out;
+  for (const BagTopic& t : summary.topics) {
+    out += fmt::format("\n  {} ({}, {} messages)", t.topic, t.datatype,
+                       t.messages);
+  }
+  return out.empty() ? " none" : out;
 }
 
 double bag_topic_rate(const BagTopic& topic) {

@@ -104,5 +104,7 @@ class BagReader {
 // The types a topic table row shows, "a (2 connections)" style, and the
 // rate of a topic: (n - 1) / span, 0 for fewer than two messages.
 double bag_topic_rate(const BagTopic& topic);
+// "\n  TOPIC (TYPE, N messages)" per topic, or " none": for messages.
+std::string bag_topic_list(const BagSummary& summary);
 
 }  // namespace pushlab

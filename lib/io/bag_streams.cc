@@ -41,39 +41,6 @@ const BagTopic& typed_topic(BagReader& bag, const std::string& topic,
   return t;
 }
 
-// Definitions per connection: a topic may have several publishers.
-class Decoder {
- public:
-  Decoder(BagReader& bag, const std::string& topic)
-      : where_(bag_stream_name(bag.summary().path, topic)) {
-    for (const BagConnection* c : bag.connections(topic)) {
-      defs_[c] = std::make_unique<RosMsgDefinition>(
-          c->datatype, c->message_definition, where_);
-    }
-  }
-  RosValue decode(const BagMessage& m, long long index) const {
-    return decode_ros_message(*defs_.at(m.connection), m.data, m.size,
-                              fmt::format("{} (message {})", where_, index));
-  }
-  const std::string& where() const { return where_; }
-
- private:
-  std::string where_;
-  std::map<const BagConnection*, std::unique_ptr<RosMsgDefinition>> defs_;
-};
-
-// A field every layout of the type has; absent means another type.
-const RosValue& need(const RosValue& v, const char* name,
-                     const std::string& where) {
-  const RosValue* f = v.find(name);
-  if (!f) {
-    throw_in_file(where, fmt::format("{} has no field '{}'; expected the "
-                                     "layout of its standard definition",
-                                     v.spec().full_name, name));
-  }
-  return *f;
-}
-
 void biotac_fields(const RosValue& tactile, const std::string& finger,
                    std::vector<std::pair<std::string, double>>* out) {
   const RosMsgSpec& spec = tactile.spec();
@@ -96,6 +63,30 @@ void biotac_fields(const RosValue& tactile, const std::string& finger,
 }
 
 }  // namespace
+
+BagDecoder::BagDecoder(const BagReader& bag, const std::string& topic)
+    : where_(bag_stream_name(bag.summary().path, topic)) {
+  for (const BagConnection* c : bag.connections(topic)) {
+    defs_[c] = std::make_unique<RosMsgDefinition>(
+        c->datatype, c->message_definition, where_);
+  }
+}
+
+RosValue BagDecoder::decode(const BagMessage& m, long long index) const {
+  return decode_ros_message(*defs_.at(m.connection), m.data, m.size,
+                            fmt::format("{} (message {})", where_, index));
+}
+
+const RosValue& bag_field(const RosValue& v, const char* name,
+                          const std::string& where) {
+  const RosValue* f = v.find(name);
+  if (!f) {
+    throw_in_file(where, fmt::format("{} has no field '{}'; expected the "
+                                     "layout of its standard definition",
+                                     v.spec().full_name, name));
+  }
+  return *f;
+}
 
 void LagStats::add(long long receive_ns, long long stamp_ns) {
   lags_ms_.push_back(1e-6 * static_cast<double>(receive_ns - stamp_ns));
@@ -149,23 +140,23 @@ long long message_time_ns(const RosValue& message, const BagMessage& m,
 
 CameraModel read_bag_camera(BagReader& bag, const std::string& topic) {
   typed_topic(bag, topic, "camera.topic", {"sensor_msgs/CameraInfo"});
-  const Decoder decoder(bag, topic);
+  const BagDecoder decoder(bag, topic);
   auto cursor = bag.messages({topic});
   BagMessage m;
   cursor->next(m);
   const RosValue info = decoder.decode(m, 0);
   const std::string& where = decoder.where();
   CameraModel c;
-  c.width = static_cast<int>(need(info, "width", where).integer());
-  c.height = static_cast<int>(need(info, "height", where).integer());
-  const RosValue& k = need(info, "K", where);
+  c.width = static_cast<int>(bag_field(info, "width", where).integer());
+  c.height = static_cast<int>(bag_field(info, "height", where).integer());
+  const RosValue& k = bag_field(info, "K", where);
   if (k.size() != 9) {
     throw_in_file(
         where, fmt::format("message 0: K has {} values; expected 9", k.size()));
   }
   for (int i = 0; i < 9; ++i) c.camera_matrix.val[i] = k.number_at(i);
-  const std::string model(need(info, "distortion_model", where).text());
-  const RosValue& d = need(info, "D", where);
+  const std::string model(bag_field(info, "distortion_model", where).text());
+  const RosValue& d = bag_field(info, "D", where);
   const size_t expected = model == "plumb_bob"             ? 5
                           : model == "rational_polynomial" ? 8
                                                            : 0;
@@ -195,7 +186,7 @@ BiotacLog read_bag_biotac(BagReader& bag, const std::string& topic,
                           const std::string& push_finger,
                           const std::string& time, StreamClock* clock) {
   typed_topic(bag, topic, "biotac.topic", {"sr_robot_msgs/BiotacAll"});
-  const Decoder decoder(bag, topic);
+  const BagDecoder decoder(bag, topic);
   const std::string& where = decoder.where();
   BiotacLog log;
   log.file = where;
@@ -211,7 +202,7 @@ BiotacLog read_bag_biotac(BagReader& bag, const std::string& topic,
     if (const RosValue* h = msg.find("header")) {
       lags.add(m.receive_ns, (*h)["stamp"].nanoseconds());
     }
-    const RosValue& tactiles = need(msg, "tactiles", where);
+    const RosValue& tactiles = bag_field(msg, "tactiles", where);
     std::vector<std::pair<std::string, double>> values;
     for (size_t k = 0; k < tactiles.size() && k < fingers.size(); ++k) {
       biotac_fields(tactiles.element(k), fingers[k], &values);
@@ -274,7 +265,7 @@ BiotacLog read_bag_biotac(BagReader& bag, const std::string& topic,
 PushLog read_bag_pushes(BagReader& bag, const std::string& topic,
                         const std::string& time, StreamClock* clock) {
   bag.require_topic(topic, "pushes.topic");
-  const Decoder decoder(bag, topic);
+  const BagDecoder decoder(bag, topic);
   const std::string& where = decoder.where();
   // Fields, not columns: say so before the table's checks would.
   for (const BagConnection* c : bag.connections(topic)) {

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,6 +42,24 @@ double ros_seconds(long long ns);
 
 // "BAG:TOPIC", how messages name a stream of a bag.
 std::string bag_stream_name(const std::string& bag, const std::string& topic);
+
+// Decodes a topic's messages by the definition each connection stored
+// (a topic may have several publishers); errors name "BAG:TOPIC (message i)".
+class BagDecoder {
+ public:
+  BagDecoder(const BagReader& bag, const std::string& topic);
+  RosValue decode(const BagMessage& m, long long index) const;
+  const std::string& where() const { return where_; }
+
+ private:
+  std::string where_;
+  std::map<const BagConnection*, std::unique_ptr<RosMsgDefinition>> defs_;
+};
+
+// A field the message's standard layout has; InputError naming `where`
+// when the stored definition lacks it.
+const RosValue& bag_field(const RosValue& v, const char* name,
+                          const std::string& where);
 
 // The message's time in ns on the clock `time` (header | receive): the
 // header's stamp, which must be set (non-zero), or the receive time.
