@@ -148,7 +148,7 @@ TEST_F(PhotometricRefinementTest, ConvergesBackToTheTruePose) {
   EXPECT_GT(result.blur_px, 0.3);
   EXPECT_LT(result.blur_px, 2.0);
   // A covariance: symmetric positive definite, well below 1 deg^2.
-  const Eigen::Matrix3d& cov = result.rotation_covariance;
+  const Eigen::Matrix3d cov = result.rotation_covariance();
   EXPECT_LT((cov - cov.transpose()).norm(), 1e-9 * cov.norm());
   EXPECT_GT(cov.ldlt().vectorD().minCoeff(), 0);
   EXPECT_LT(cov.trace(), 1 * kDeg * kDeg);

@@ -1,2 +1,8 @@
 pushlab_test(tracker_test tracker_test.cc LABEL sessions SLOW "Track.AccuracyAgainstTruth")
 pushlab_test(excursions_test excursions_test.cc)
+
+# Not a test: the tracker's precision on real images (scripts/bench-real).
+add_executable(real_bench real_bench.cc)
+target_link_libraries(real_bench PRIVATE ${PUSHLAB_TEST_LIBS} nlohmann_json::nlohmann_json)
+target_include_directories(real_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+pushlab_target_options(real_bench GLUE)

@@ -561,9 +561,9 @@ class IrlsSolve {
 
   // False when a solve ends without a usable solution.
   bool solve();
-  // Covariance of the rotation perturbation, unscaled; none when the
-  // information matrix is singular.
-  std::optional<Eigen::Matrix3d> rotation_covariance();
+  // Covariance of the pose perturbation (omega, dt), unscaled; none when
+  // the information matrix is singular.
+  std::optional<Eigen::Matrix<double, 6, 6>> pose_covariance();
   // Robust (MAD) scatter of the residuals; reorders them.
   double residual_sd() { return 1.4826 * median(abs_residuals_); }
 
@@ -698,8 +698,8 @@ bool IrlsSolve::solve() {
 }
 
 // Covariance of all 11 parameters from the weighted Jacobian at the
-// solution; the rotation block.
-std::optional<Eigen::Matrix3d> IrlsSolve::rotation_covariance() {
+// solution; the pose block.
+std::optional<Eigen::Matrix<double, 6, 6>> IrlsSolve::pose_covariance() {
   const double* params[4] = {omega_, dt_, photo_, sigma_};
   if (!cost_.linearized_at(params)) {
     std::vector<double> r(pixels_.size());
@@ -722,7 +722,7 @@ std::optional<Eigen::Matrix3d> IrlsSolve::rotation_covariance() {
     return std::nullopt;
   }
   const Eigen::MatrixXd full = ldlt.solve(Eigen::MatrixXd::Identity(kP, kP));
-  return Eigen::Matrix3d(full.topLeftCorner<3, 3>());
+  return Eigen::Matrix<double, 6, 6>(full.topLeftCorner<6, 6>());
 }
 
 }  // namespace
@@ -775,7 +775,8 @@ PhotometricResult PhotometricRefiner::refine(const cv::Mat1b& image,
   IrlsSolve solve(context, pixels, options_, cell_px, black_level, white_level);
   if (!solve.solve()) return result;
   const double sd = solve.residual_sd();
-  const std::optional<Eigen::Matrix3d> cov = solve.rotation_covariance();
+  const std::optional<Eigen::Matrix<double, 6, 6>> cov =
+      solve.pose_covariance();
   if (!cov) return result;
 
   const double* omega = solve.omega();
@@ -788,7 +789,7 @@ PhotometricResult PhotometricRefiner::refine(const cv::Mat1b& image,
   result.pose.rotation = init.rotation * rw;
   result.pose.translation =
       init.translation + Eigen::Vector3d(dt[0], dt[1], dt[2]);
-  result.rotation_covariance = *cov * sd * sd;
+  result.pose_covariance = *cov * sd * sd;
   result.residual_sd = sd;
   result.blur_px = solve.sigma() * cell_px;
   result.cost = solve.robust_cost() / pixels.size();
@@ -796,7 +797,7 @@ PhotometricResult PhotometricRefiner::refine(const cv::Mat1b& image,
   result.pixels = static_cast<int>(pixels.size());
   result.ok = result.pose.rotation.allFinite() &&
               result.pose.translation.allFinite() &&
-              result.rotation_covariance.allFinite();
+              result.pose_covariance.allFinite();
   return result;
 }
 

@@ -29,9 +29,14 @@ struct PhotometricResult {
   // minimum: callers compare the pose with the corner pose.
   bool ok = false;
   TagPose pose;  // reproj_px left to the caller (corners vs detection)
-  // Covariance of the rotation perturbation in the tag (object) frame,
-  // rad^2, scaled by the robust residual variance.
-  Eigen::Matrix3d rotation_covariance = Eigen::Matrix3d::Identity();
+  // Covariance of the pose perturbation (omega, dt): the rotation
+  // R Exp(omega) in the tag frame (rad), the translation t + dt in the
+  // camera frame (m), scaled by the robust residual variance.
+  Eigen::Matrix<double, 6, 6> pose_covariance =
+      Eigen::Matrix<double, 6, 6>::Identity();
+  Eigen::Matrix3d rotation_covariance() const {
+    return pose_covariance.topLeftCorner<3, 3>();
+  }
   double residual_sd = 0;  // robust (MAD) residual scatter, grey levels
   double blur_px = 0;
   double cost = 0;  // final robust cost per pixel

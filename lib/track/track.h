@@ -19,6 +19,8 @@ struct TrackedFrame {
   // Measurement standard deviation of the rotation, per axis of the object
   // frame (rad): the tilt axes are far noisier than the viewing axis.
   Eigen::Vector3d rotation_sd_rad = Eigen::Vector3d::Constant(1e-3);
+  // Of the position, per camera axis (m); zero when not estimated.
+  Eigen::Vector3d position_sd_m = Eigen::Vector3d::Zero();
 };
 
 struct Track {

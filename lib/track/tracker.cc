@@ -34,7 +34,10 @@ namespace {
 // One solution of the planar ambiguity, possibly refined.
 struct Candidate {
   TagPose pose;
-  Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();  // rad^2
+  // Of (omega, dt): rotation in the tag frame (rad), translation in the
+  // camera frame (m).
+  Eigen::Matrix<double, 6, 6> covariance =
+      Eigen::Matrix<double, 6, 6>::Identity();
   double cost = 0;  // photometric cost per pixel (refined only)
   bool refined = false;
 };
@@ -52,7 +55,7 @@ struct Token {
 
 // Corner-only precision: first-order propagation of sigma_px corner noise
 // through the projection, rotation block expressed in the tag frame.
-Eigen::Matrix3d corner_covariance(const CameraModel& camera,
+Eigen::Matrix<double, 6, 6> corner_covariance(const CameraModel& camera,
                                   const TagPose& pose, double size_m,
                                   double sigma_px) {
   const double s = size_m / 2;
@@ -73,9 +76,11 @@ Eigen::Matrix3d corner_covariance(const CameraModel& camera,
   const Eigen::Matrix<double, 6, 6> cov =
       info.completeOrthogonalDecomposition().pseudoInverse() * sigma_px *
       sigma_px;
-  // For small rvec the perturbation is in the camera frame.
-  const Eigen::Matrix3d camera_block = cov.topLeftCorner<3, 3>();
-  return pose.rotation.transpose() * camera_block * pose.rotation;
+  // OpenCV's rvec perturbation is (to first order) in the camera frame;
+  // the tag-frame one is R^T of it.
+  Eigen::Matrix<double, 6, 6> to_tag = Eigen::Matrix<double, 6, 6>::Identity();
+  to_tag.topLeftCorner<3, 3>() = pose.rotation.transpose();
+  return to_tag * cov * to_tag.transpose();
 }
 
 double corner_rms(const CameraModel& camera, const TagPose& pose,
@@ -280,7 +285,7 @@ void solve_candidates(Token& token, const Session& session,
       if (r.ok && rotation_angle(r.pose.rotation, pose.rotation) < 0.1 &&
           (r.pose.translation - pose.translation).norm() < 0.2 * size) {
         c.pose = r.pose;
-        c.covariance = r.rotation_covariance;
+        c.covariance = r.pose_covariance;
         c.cost = r.cost;
         c.refined = true;
       }
@@ -315,6 +320,24 @@ size_t choose(const std::vector<Candidate>& candidates,
   return 0;  // best corner reprojection
 }
 
+// The frame's sd from the candidate's covariance: the object position
+// t + R offset moves with the rotation too.
+void set_sd(TrackedFrame& out, const Candidate& candidate,
+            const Eigen::Vector3d& offset) {
+  const Eigen::Matrix<double, 6, 6>& cov = candidate.covariance;
+  out.rotation_sd_rad =
+      cov.topLeftCorner<3, 3>().diagonal().cwiseMax(0).cwiseSqrt();
+  // d(t + R Exp(w) offset) = dt - R [offset]x w.
+  Eigen::Matrix<double, 3, 6> j;
+  Eigen::Matrix3d skew;
+  skew << 0, -offset.z(), offset.y(), offset.z(), 0, -offset.x(), -offset.y(),
+      offset.x(), 0;
+  j.leftCols<3>() = -candidate.pose.rotation * skew;
+  j.rightCols<3>() = Eigen::Matrix3d::Identity();
+  const Eigen::Matrix3d position = j * cov * j.transpose();
+  out.position_sd_m = position.diagonal().cwiseMax(0).cwiseSqrt();
+}
+
 TrackedFrame to_frame(const Frame& frame, const Token& token,
                       const Candidate& candidate,
                       const Eigen::Vector3d& offset) {
@@ -327,7 +350,7 @@ TrackedFrame to_frame(const Frame& frame, const Token& token,
       candidate.pose.translation + candidate.pose.rotation * offset;
   out.reproj_px = candidate.pose.reproj_px;
   out.margin = token.detection.margin;
-  out.rotation_sd_rad = candidate.covariance.diagonal().cwiseMax(0).cwiseSqrt();
+  set_sd(out, candidate, offset);
   return out;
 }
 
@@ -591,7 +614,7 @@ void VideoTracker::smooth() {
       f.rotation = alt.pose.rotation;
       f.position_m = alt.pose.translation + alt.pose.rotation * offset_;
       f.reproj_px = alt.pose.reproj_px;
-      f.rotation_sd_rad = alt.covariance.diagonal().cwiseMax(0).cwiseSqrt();
+      set_sd(f, alt, offset_);
       measured[i] = f;
       swapped = true;
     }
