@@ -22,6 +22,7 @@ struct SynthArgs {
   std::string timestamps = "regular";
   bool table_only = false;
   bool no_distractor = false;
+  std::string bundle_cover;
   CommonOptions common;
 };
 
@@ -41,6 +42,17 @@ int run_synth(SynthArgs& a) {
   a.synth.irregular_timestamps = a.timestamps == "irregular";
   a.synth.distractor = !a.no_distractor;
   a.synth.progress = !a.common.quiet;
+  if (!a.bundle_cover.empty()) {
+    double t0 = 0, t1 = 0;
+    char comma = 0, extra = 0;
+    if (std::sscanf(a.bundle_cover.c_str(), "%lf%c%lf%c", &t0, &comma, &t1,
+                    &extra) != 3 ||
+        comma != ',') {
+      throw UsageError(fmt::format(
+          "--bundle-cover: expected START,END (s), got '{}'", a.bundle_cover));
+    }
+    a.synth.bundle_cover_s = std::array<double, 2>{t0, t1};
+  }
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism,
                               resolved_jobs(a.common));
   Provenance provenance("synth", command_line());
@@ -70,6 +82,12 @@ int run_synth(SynthArgs& a) {
     provenance.set_option("bag_pushes", o.bag_pushes);
   }
   provenance.set_option("tag_id", o.tag_id);
+  if (o.bundle > 1) provenance.set_option("bundle", o.bundle);
+  if (o.bundle_cover_s) {
+    provenance.set_option(
+        "bundle_cover_s",
+        fmt::format("{},{}", (*o.bundle_cover_s)[0], (*o.bundle_cover_s)[1]));
+  }
   provenance.set_option("distractor", o.distractor);
   provenance.set_option("pushes", o.max_pushes);
   provenance.set_option(
@@ -173,6 +191,13 @@ std::function<int()> setup_synth_command(CLI::App& sub) {
       ->capture_default_str();
   sub.add_option("--tag-id", a->synth.tag_id, "The object's tag36h11 id")
       ->capture_default_str();
+  sub.add_option("--bundle", a->synth.bundle,
+                 "The object carries N tags (2-4) in a row, ids --tag-id and "
+                 "up, written as tag.bundle (0: one tag)")
+      ->capture_default_str();
+  sub.add_option("--bundle-cover", a->bundle_cover,
+                 "START,END: a finger covers the bundle's first tag from "
+                 "START to END s");
   sub.add_option("--pushes", a->synth.max_pushes,
                  "Only the protocol's first N pushes (0: all)")
       ->check(CLI::NonNegativeNumber);

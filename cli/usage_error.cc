@@ -20,6 +20,8 @@ std::string option_for_field(const std::string& field) {
       {"occlusion", "--occlusion"},
       {"variation", "--variation"},
       {"tag_id", "--tag-id"},
+      {"bundle", "--bundle"},
+      {"bundle_cover_s", "--bundle-cover"},
       {"group", "--group"},
       {"format", "--format"},
       {"start_time_s", "--start-time"},

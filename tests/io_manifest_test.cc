@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "io_test_session.h"
 #include "pushlab/io/input_error.h"
 #include "pushlab/io/session_manifest.h"
@@ -275,6 +277,86 @@ TEST(IoManifest, MissingDirectoryAndFileAreClearErrors) {
                                          "experiment: TODO` line"),
               std::string::npos)
         << e.what();
+  }
+}
+
+// tag.bundle (docs/session-format.md, "Tag bundles"): apriltag_ros's layout.
+const char* kBundleHead =
+    "pushlab_session: 1\nexperiment: density\nmanipulation: pitch\n"
+    "push_finger: th\nvideo:\n  file: v.mp4\ntag:\n  family: tag36h11\n"
+    "  object_offset_m: [0, 0, 0.01]\n  bundle:\n";
+
+TEST(IoManifest, BundleLayoutIsReadWithDefaultsAndNormalised) {
+  const auto dir = test_dir("manifest-bundle");
+  write_text(dir / "session.yaml",
+             std::string(kBundleHead) +
+                 "    - {id: 4, size: 0.02}\n"
+                 "    - {id: 9, size: 0.03, x: 0.05, y: -0.01, z: 0.002, "
+                 "qw: 0.7072, qx: 0, qy: 0, qz: 0.7072}\n");
+  const SessionManifest m = read_session_manifest(dir.string());
+  ASSERT_EQ(m.tag.bundle.size(), 2u);
+  EXPECT_EQ(m.tag.bundle[0].id, 4);
+  EXPECT_EQ(m.tag.bundle[0].size_m, 0.02);
+  EXPECT_EQ(m.tag.bundle[0].position_m, (std::array<double, 3>{0, 0, 0}));
+  EXPECT_EQ(m.tag.bundle[0].quaternion, (std::array<double, 4>{1, 0, 0, 0}));
+  EXPECT_EQ(m.tag.bundle[1].id, 9);
+  EXPECT_EQ(m.tag.bundle[1].position_m[0], 0.05);
+  EXPECT_EQ(m.tag.bundle[1].position_m[1], -0.01);
+  // |q| = 0.7072 sqrt 2 = 1.000132: within 1e-3, normalised to 1/sqrt 2.
+  EXPECT_NEAR(m.tag.bundle[1].quaternion[0], std::sqrt(0.5), 1e-15);
+  EXPECT_NEAR(m.tag.bundle[1].quaternion[3], std::sqrt(0.5), 1e-15);
+  EXPECT_EQ(m.tag.object_offset_m[2], 0.01);
+  // Writing and reading again keeps the layout, without id and size_m.
+  write_session_manifest((dir / "session.yaml").string(), m);
+  const std::string text = testing::read_text(dir / "session.yaml");
+  EXPECT_EQ(text.find("size_m"), std::string::npos) << text;
+  const SessionManifest r = read_session_manifest(dir.string());
+  ASSERT_EQ(r.tag.bundle.size(), 2u);
+  EXPECT_EQ(r.tag.bundle[1].quaternion, m.tag.bundle[1].quaternion);
+  EXPECT_EQ(r.tag.bundle[1].position_m, m.tag.bundle[1].position_m);
+  EXPECT_EQ(r.tag.bundle[1].size_m, 0.03);
+}
+
+TEST(IoManifest, BundleErrorsNameTheEntryAndKey) {
+  const std::string head = kBundleHead;
+  const std::string ok = "    - {id: 1, size: 0.02}\n";
+  struct Case {
+    std::string yaml;
+    std::string expect;
+  } cases[] = {
+      {head + ok + "    - {id: 2, size: 0.02}\n    - {id: 1, size: 0.03}\n",
+       "key 'tag.bundle[2].id': duplicate id 1 in the bundle"},
+      {head + ok + "    - {id: 2, size: 0.02, qw: 0.9}\n",
+       "key 'tag.bundle[1].qw': expected a unit quaternion (qw qx qy qz), got "
+       "norm 0.9"},
+      {head + ok + "    - {id: 2, size: 0.02, qx: 0.5}\n",
+       "key 'tag.bundle[1].qx': expected a unit quaternion"},
+      {head + ok + "    - {id: 2, size: 0}\n",
+       "key 'tag.bundle[1].size': expected a positive number, got '0'"},
+      {head + ok + "    - {id: 2, size: -0.01}\n",
+       "key 'tag.bundle[1].size': expected a positive number"},
+      {head + ok + "    - {id: 2, size_m: 0.02}\n",
+       "key 'tag.bundle[1].size_m': unknown key (allowed here: id, size, x, "
+       "y, z, qw, qx, qy, qz)"},
+      {head + ok + "    - {id: 2}\n",
+       "key 'tag.bundle[1].size': required key is missing"},
+      {head + "    - {id: -1, size: 0.02}\n",
+       "key 'tag.bundle[0].id': expected a non-negative integer"},
+      {head + "    []\n", "key 'tag.bundle': expected a non-empty list"},
+      {std::string(kBundleHead)
+               .replace(std::string(kBundleHead).find("  bundle:"), 0,
+                        "  id: 3\n") +
+           ok,
+       "key 'tag.id': not allowed with tag.bundle"},
+      {head + "    - {id: 1, size: 0.02, x: .nan}\n",
+       "key 'tag.bundle[0].x': expected a finite number"},
+  };
+  for (const Case& c : cases) {
+    const std::string message = manifest_error("manifest-bundle-bad", c.yaml);
+    EXPECT_NE(message.find("session.yaml"), std::string::npos) << message;
+    EXPECT_NE(message.find(c.expect), std::string::npos)
+        << "yaml:\n"
+        << c.yaml << "\nmessage: " << message;
   }
 }
 

@@ -40,8 +40,7 @@ inline CameraModel visp_camera(const std::filesystem::path& cam_json) {
 // calibration and one tag.
 inline Session image_session(const std::filesystem::path& frames,
                              const CameraModel& camera, double fps,
-                             const std::string& family, int id,
-                             double size_m) {
+                             const std::string& family, int id, double size_m) {
   Session session;
   session.dir = frames.parent_path().string();
   session.manifest.video.file = frames.filename().string();
@@ -71,10 +70,10 @@ inline double percentile(std::vector<double> values, double p) {
 // z-scores against the two frames' reported uncertainties.
 struct PairDeviations {
   int a = 0, b = 0;
-  std::vector<size_t> frame;  // index into the tracks, per deviation
+  std::vector<size_t> frame;         // index into the tracks, per deviation
   std::vector<double> rotation_deg;  // angle from the mean relative rotation
   std::vector<double> translation_mm;
-  std::vector<double> z;  // per axis of the relative rotation error
+  std::vector<double> z;              // per axis of the relative rotation error
   std::vector<double> z_translation;  // per axis of the translation error
 };
 
@@ -90,7 +89,8 @@ inline Eigen::Matrix3d mean_rotation(const std::vector<Eigen::Matrix3d>& rs) {
     }
     const Eigen::Vector3d step = sum / static_cast<double>(rs.size());
     if (step.norm() < 1e-12) break;
-    m = m * Eigen::AngleAxisd(step.norm(), step.normalized()).toRotationMatrix();
+    m = m *
+        Eigen::AngleAxisd(step.norm(), step.normalized()).toRotationMatrix();
   }
   return m;
 }
@@ -127,8 +127,8 @@ inline PairDeviations pair_deviations(const std::vector<TrackedFrame>& ta,
     const TrackedFrame& fb = tb[index[k]];
     const Eigen::Vector3d e = aa.angle() * aa.axis();
     const Eigen::Matrix3d rab = rel[k];  // b's axes in a's frame
-    Eigen::Matrix3d cov = Eigen::Matrix3d(
-        fb.rotation_sd_rad.cwiseAbs2().asDiagonal());
+    Eigen::Matrix3d cov =
+        Eigen::Matrix3d(fb.rotation_sd_rad.cwiseAbs2().asDiagonal());
     cov += rab.transpose() *
            Eigen::Matrix3d(fa.rotation_sd_rad.cwiseAbs2().asDiagonal()) * rab;
     for (int axis = 0; axis < 3; ++axis) {
@@ -152,6 +152,98 @@ inline double sd_of(const std::vector<double>& v) {
   double s = 0;
   for (double x : v) s += (x - m) * (x - m);
   return std::sqrt(s / (v.size() - 1));
+}
+
+// The layout of a board's tags in the frame of tag `origin`, calibrated from
+// single-tag tracks as apriltag_ros's bundle calibration does: per tag, the
+// median of its position relative to the origin tag over the frames both are
+// seen in, and the mean of its relative rotation after dropping those over 3
+// median deviations from a first mean.
+inline std::vector<SessionManifest::BundleTag> calibrate_layout(
+    const std::map<int, Track>& tracks, int origin, double size_m) {
+  std::vector<SessionManifest::BundleTag> layout;
+  const std::vector<TrackedFrame>& o = tracks.at(origin).frames;
+  for (const auto& [id, track] : tracks) {
+    std::vector<Eigen::Matrix3d> rel;
+    std::array<std::vector<double>, 3> position;
+    for (size_t i = 0; i < std::min(o.size(), track.frames.size()); ++i) {
+      const TrackedFrame& k = track.frames[i];
+      if (!o[i].detected || !k.detected) continue;
+      rel.push_back(o[i].rotation.transpose() * k.rotation);
+      const Eigen::Vector3d p =
+          o[i].rotation.transpose() * (k.position_m - o[i].position_m);
+      for (int a = 0; a < 3; ++a) position[a].push_back(p(a));
+    }
+    if (rel.empty()) continue;
+    const Eigen::Matrix3d first = mean_rotation(rel);
+    std::vector<double> angles;
+    for (const auto& r : rel) angles.push_back(rotation_angle(first, r));
+    const double limit = 3 * percentile(angles, 0.5);
+    std::vector<Eigen::Matrix3d> kept;
+    for (size_t i = 0; i < rel.size(); ++i) {
+      if (angles[i] <= limit) kept.push_back(rel[i]);
+    }
+    const Eigen::Quaterniond q(mean_rotation(kept));
+    SessionManifest::BundleTag tag;
+    tag.id = id;
+    tag.size_m = size_m;
+    for (int a = 0; a < 3; ++a)
+      tag.position_m[a] = percentile(position[a], 0.5);
+    tag.quaternion = {q.w(), q.x(), q.y(), q.z()};
+    layout.push_back(tag);
+  }
+  return layout;
+}
+
+// The tags of `ids` out of a calibrated layout.
+inline std::vector<SessionManifest::BundleTag> layout_of(
+    const std::vector<SessionManifest::BundleTag>& layout,
+    const std::vector<int>& ids) {
+  std::vector<SessionManifest::BundleTag> out;
+  for (const auto& tag : layout) {
+    if (std::find(ids.begin(), ids.end(), tag.id) != ids.end()) {
+      out.push_back(tag);
+    }
+  }
+  return out;
+}
+
+// image_session for a bundle of tags instead of one.
+inline Session bundle_session(
+    const std::filesystem::path& frames, const CameraModel& camera, double fps,
+    const std::string& family,
+    const std::vector<SessionManifest::BundleTag>& bundle) {
+  Session session = image_session(frames, camera, fps, family,
+                                  bundle.front().id, bundle.front().size_m);
+  session.manifest.tag.bundle = bundle;
+  return session;
+}
+
+// Pooled deviations of every pair of `ids`' single-tag tracks, and the best
+// pair's (the lowest p95 rotation deviation).
+struct SingleTagFigures {
+  std::vector<double> rotation_deg, translation_mm;  // pooled
+  PairDeviations best;
+};
+
+inline SingleTagFigures single_tag_figures(const std::map<int, Track>& tracks,
+                                           const std::vector<int>& ids) {
+  SingleTagFigures out;
+  double best = INFINITY;
+  for (size_t i = 0; i < ids.size(); ++i) {
+    for (size_t j = i + 1; j < ids.size(); ++j) {
+      PairDeviations d = pair_deviations(
+          tracks.at(ids[i]).frames, tracks.at(ids[j]).frames, ids[i], ids[j]);
+      out.rotation_deg.insert(out.rotation_deg.end(), d.rotation_deg.begin(),
+                              d.rotation_deg.end());
+      out.translation_mm.insert(out.translation_mm.end(),
+                                d.translation_mm.begin(),
+                                d.translation_mm.end());
+      const double p95 = percentile(d.rotation_deg, 0.95);
+      if (p95 < best) best = p95, out.best = std::move(d);
+    }
+  }
+  return out;
 }
 
 }  // namespace pushlab::test

@@ -5,3 +5,6 @@ pushlab_test(provenance_test provenance_test.cc)
 target_compile_definitions(provenance_test PRIVATE
   PUSHLAB_TEST_VERSION="${PROJECT_VERSION}"
   PUSHLAB_TEST_GIT_REVISION="${PUSHLAB_GIT_REVISION}")
+pushlab_test(bundle_pose_test bundle_pose_test.cc)
+pushlab_test(real_bundle_test real_bundle_test.cc)
+target_link_libraries(real_bundle_test PRIVATE nlohmann_json::nlohmann_json)

@@ -43,11 +43,24 @@ struct SessionManifest {
     std::optional<std::string> topic;
   } video;
 
+  // One tag of a bundle (apriltag_ros's tag_bundles layout): its pose in
+  // the bundle frame.
+  struct BundleTag {
+    int id = 0;
+    double size_m = 0.04;
+    std::array<double, 3> position_m{0, 0, 0};
+    std::array<double, 4> quaternion{1, 0, 0, 0};  // w x y z, unit
+  };
+
   struct Tag {
     std::string family = "tag36h11";
     int id = 0;
     double size_m = 0.04;
     std::array<double, 3> object_offset_m{0, 0, 0};
+    // tag.bundle: several tags at known poses instead of id and size_m; the
+    // object frame is the bundle frame shifted by object_offset_m. Empty:
+    // the single tag id (a bundle of one at the origin).
+    std::vector<BundleTag> bundle;
   } tag;
 
   struct Biotac {

@@ -12,6 +12,10 @@
 //   video.timestamps  none (t_i = start_time + i / fps)
 //   video.fps         30,  video.start_time 0
 //   tag.family        tag36h11,  tag.object_offset_m [0, 0, 0]
+//   tag.bundle        none; instead of tag.id and tag.size_m, a list of
+//                     {id, size, x, y, z, qw, qx, qy, qz} (apriltag_ros's
+//                     layout; x y z 0, qw 1, qx qy qz 0 when left out; a
+//                     quaternion within 1e-3 of unit length is normalised)
 //   biotac.file       biotac.csv, clock_offset_s 0,
 //   biotac.fingers    [ff, mf, rf, lf, th] (Shadow hand order)
 //   biotac.time_unit  none (seconds), biotac.columns none (native names);
@@ -337,11 +341,101 @@ void parse_video(const YAML::Node& video, const ManifestParser& parser,
   }
 }
 
+// tag.bundle[i]: apriltag_ros's layout keys, so a lab's tags.yaml pastes in.
+SessionManifest::BundleTag parse_bundle_tag(const YAML::Node& entry,
+                                            const ManifestParser& parser,
+                                            const std::string& key) {
+  parser.check_keys(entry, key,
+                    {"id", "size", "x", "y", "z", "qw", "qx", "qy", "qz"});
+  SessionManifest::BundleTag out;
+  const long long id =
+      parser.integer(required(parser, entry, "id", key + ".id"), key + ".id");
+  if (id < 0) {
+    parser.fail(key + ".id", entry["id"],
+                fmt::format("expected a non-negative integer, got {}", id));
+  }
+  out.id = static_cast<int>(id);
+  out.size_m = parser.positive(required(parser, entry, "size", key + ".size"),
+                               key + ".size");
+  const char* position[] = {"x", "y", "z"};
+  for (int i = 0; i < 3; ++i) {
+    if (entry[position[i]]) {
+      out.position_m[i] =
+          parser.number(entry[position[i]], key + "." + position[i]);
+    }
+  }
+  const char* quaternion[] = {"qw", "qx", "qy", "qz"};
+  double norm2 = 0;
+  for (int i = 0; i < 4; ++i) {
+    if (entry[quaternion[i]]) {
+      out.quaternion[i] =
+          parser.number(entry[quaternion[i]], key + "." + quaternion[i]);
+    }
+    norm2 += out.quaternion[i] * out.quaternion[i];
+  }
+  const double norm = std::sqrt(norm2);
+  if (std::fabs(norm - 1.0) > 1e-3) {
+    const char* given = entry["qw"]   ? "qw"
+                        : entry["qx"] ? "qx"
+                        : entry["qy"] ? "qy"
+                                      : "qz";
+    parser.fail(key + "." + given, entry[given],
+                fmt::format("expected a unit quaternion (qw qx qy qz), got "
+                            "norm {:.6g}",
+                            norm));
+  }
+  // Within rounding of unit length it is kept as written, so that writing
+  // and reading again gives the same manifest.
+  if (std::fabs(norm - 1.0) > 1e-15) {
+    for (double& q : out.quaternion) q /= norm;
+  }
+  return out;
+}
+
+void parse_bundle(const YAML::Node& bundle, const ManifestParser& parser,
+                  SessionManifest::Tag& out) {
+  if (!bundle.IsSequence() || bundle.size() == 0) {
+    parser.fail("tag.bundle", bundle,
+                fmt::format("expected a non-empty list of tags ({{id, size, "
+                            "x, y, z, qw, qx, qy, qz}}), got {}",
+                            ManifestParser::show(bundle)));
+  }
+  std::set<int> ids;
+  for (size_t i = 0; i < bundle.size(); ++i) {
+    const std::string key = fmt::format("tag.bundle[{}]", i);
+    out.bundle.push_back(parse_bundle_tag(bundle[i], parser, key));
+    if (!ids.insert(out.bundle.back().id).second) {
+      parser.fail(
+          key + ".id", bundle[i]["id"],
+          fmt::format("duplicate id {} in the bundle", out.bundle.back().id));
+    }
+  }
+  // The first tag stands for the bundle where one id is shown.
+  out.id = out.bundle.front().id;
+  out.size_m = out.bundle.front().size_m;
+}
+
 void parse_tag(const YAML::Node& tag, const ManifestParser& parser,
                SessionManifest::Tag& out) {
-  parser.check_keys(tag, "tag", {"family", "id", "size_m", "object_offset_m"});
+  parser.check_keys(tag, "tag",
+                    {"family", "id", "size_m", "object_offset_m", "bundle"});
   if (tag["family"]) {
     out.family = parser.choice(tag["family"], "tag.family", tag_families());
+  }
+  if (tag["object_offset_m"]) {
+    out.object_offset_m =
+        parser.numbers<3>(tag["object_offset_m"], "tag.object_offset_m");
+  }
+  if (tag["bundle"]) {
+    for (const char* key : {"id", "size_m"}) {
+      if (tag[key]) {
+        parser.fail(std::string("tag.") + key, tag[key],
+                    "not allowed with tag.bundle: each bundle entry gives its "
+                    "own id and size");
+      }
+    }
+    parse_bundle(tag["bundle"], parser, out);
+    return;
   }
   const long long id =
       parser.integer(required(parser, tag, "id", "tag.id"), "tag.id");
@@ -352,10 +446,6 @@ void parse_tag(const YAML::Node& tag, const ManifestParser& parser,
   out.id = static_cast<int>(id);
   out.size_m = parser.positive(required(parser, tag, "size_m", "tag.size_m"),
                                "tag.size_m");
-  if (tag["object_offset_m"]) {
-    out.object_offset_m =
-        parser.numbers<3>(tag["object_offset_m"], "tag.object_offset_m");
-  }
 }
 
 // biotac.columns: native name -> the file's column; a `*` pattern only for

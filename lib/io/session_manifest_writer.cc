@@ -1,7 +1,8 @@
 // Writes session.yaml with every key explicit, in the order of
 // docs/session-format.md. Numbers use the shortest text that reads back to the
 // same double, so writing and reading again gives the same manifest.
-// video.timestamps, spring_finger, group, biotac.time_unit and biotac.columns
+// tag.bundle replaces tag.id and tag.size_m when given. video.timestamps,
+// spring_finger, group, biotac.time_unit and biotac.columns
 // are left out when unset (no value means none).
 
 #include <fmt/format.h>
@@ -23,6 +24,29 @@ template <size_t N>
 void emit_numbers(YAML::Emitter& out, const std::array<double, N>& values) {
   out << YAML::Flow << YAML::BeginSeq;
   for (double v : values) out << number_text(v);
+  out << YAML::EndSeq;
+}
+
+// tag.bundle in apriltag_ros's layout keys, one flow mapping per tag.
+void emit_bundle(YAML::Emitter& out,
+                 const std::vector<SessionManifest::BundleTag>& bundle) {
+  out << YAML::Key << "bundle" << YAML::Value << YAML::BeginSeq;
+  for (const SessionManifest::BundleTag& tag : bundle) {
+    out << YAML::Flow << YAML::BeginMap;
+    out << YAML::Key << "id" << YAML::Value << tag.id;
+    out << YAML::Key << "size" << YAML::Value << number_text(tag.size_m);
+    const char* position[] = {"x", "y", "z"};
+    for (int i = 0; i < 3; ++i) {
+      out << YAML::Key << position[i] << YAML::Value
+          << number_text(tag.position_m[i]);
+    }
+    const char* quaternion[] = {"qw", "qx", "qy", "qz"};
+    for (int i = 0; i < 4; ++i) {
+      out << YAML::Key << quaternion[i] << YAML::Value
+          << number_text(tag.quaternion[i]);
+    }
+    out << YAML::EndMap;
+  }
   out << YAML::EndSeq;
 }
 
@@ -73,10 +97,13 @@ void write_session_manifest(const std::string& path, const SessionManifest& m) {
 
   out << YAML::Key << "tag" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "family" << YAML::Value << m.tag.family;
-  out << YAML::Key << "id" << YAML::Value << m.tag.id;
-  out << YAML::Key << "size_m" << YAML::Value << number_text(m.tag.size_m);
+  if (m.tag.bundle.empty()) {
+    out << YAML::Key << "id" << YAML::Value << m.tag.id;
+    out << YAML::Key << "size_m" << YAML::Value << number_text(m.tag.size_m);
+  }
   out << YAML::Key << "object_offset_m" << YAML::Value;
   emit_numbers(out, m.tag.object_offset_m);
+  if (!m.tag.bundle.empty()) emit_bundle(out, m.tag.bundle);
   out << YAML::EndMap;
 
   out << YAML::Key << "biotac" << YAML::Value << YAML::BeginMap;

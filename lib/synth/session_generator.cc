@@ -141,7 +141,38 @@ void check_synth_options(const SynthOptions& options) {
   if (options.group && options.group->empty()) {
     throw SettingError::of("group", "expected a non-empty name");
   }
+  if (options.bundle < 0 || options.bundle > 4) {
+    throw SettingError::of(
+        "bundle", fmt::format("expected 0..4 tags, got {}", options.bundle));
+  }
+  if (options.bundle_cover_s &&
+      (options.bundle < 2 ||
+       !((*options.bundle_cover_s)[0] < (*options.bundle_cover_s)[1]))) {
+    throw SettingError::of("bundle_cover_s",
+                           "expected START,END with START < END, and a "
+                           "bundle of 2 or more tags");
+  }
   check_format_options(options);
+}
+
+std::vector<SessionManifest::BundleTag> synth_bundle_layout(
+    const SynthOptions& options) {
+  std::vector<SessionManifest::BundleTag> layout;
+  if (options.bundle < 2) return layout;
+  // The tag image is 10/8 of the detected edge; 0.13 m of the 0.14 m face.
+  constexpr double kGap = 0.005, kLength = 0.13;
+  const int n = options.bundle;
+  const double size =
+      std::min(options.tag_size_m, (kLength - (n - 1) * kGap) / (1.25 * n));
+  const double pitch = 1.25 * size + kGap;
+  for (int k = 0; k < n; ++k) {
+    SessionManifest::BundleTag tag;
+    tag.id = options.tag_id + k;
+    tag.size_m = size;
+    tag.position_m = {(k - (n - 1) / 2.0) * pitch, 0, k == 0 ? 0 : -1e-4};
+    layout.push_back(tag);
+  }
+  return layout;
 }
 
 double synth_start_time(const SynthOptions& options) {
@@ -292,6 +323,7 @@ SessionManifest make_manifest(const SynthOptions& options,
   m.tag.id = options.tag_id;
   m.tag.size_m = options.tag_size_m;
   m.tag.object_offset_m = kObjectOffset;
+  m.tag.bundle = synth_bundle_layout(options);
   m.biotac.file = "biotac.csv";
   m.biotac.clock_offset_s = options.clock_offset_s;
   m.biotac.fingers = {"ff", "mf", "rf", "lf", "th"};
@@ -444,7 +476,8 @@ class SceneMaker {
         events_(events),
         constants_(constants),
         offset_(kObjectOffset[0], kObjectOffset[1], kObjectOffset[2]),
-        px_(options.width / 640.0) {}
+        px_(options.width / 640.0),
+        bundle_(synth_bundle_layout(options)) {}
 
   FrameJob operator()(long index) const;
 
@@ -461,6 +494,8 @@ class SceneMaker {
                    TagScene& scene) const;
   void add_occlusions(double t, const Eigen::Vector3d& tag_centre,
                       const cv::Point2d& centre, TagScene& scene) const;
+  void place_bundle(double t, const Eigen::Vector3d& origin,
+                    const Eigen::Matrix3d& rotation, TagScene& scene) const;
 
   const SynthOptions& options_;
   const Protocol& protocol_;
@@ -472,6 +507,7 @@ class SceneMaker {
   const SceneConstants& constants_;
   const Eigen::Vector3d offset_;  // tag centre to object origin
   const double px_;               // finger sizes follow the resolution
+  const std::vector<SessionManifest::BundleTag> bundle_;
 };
 
 FrameJob SceneMaker::operator()(long index) const {
@@ -491,6 +527,7 @@ FrameJob SceneMaker::operator()(long index) const {
   if (options_.distractor) {
     job.scene.distractors.push_back(constants_.distractor);
   }
+  if (!bundle_.empty()) place_bundle(t, tag_centre, r, job.scene);
   const cv::Point2d centre = face_point(tag_centre, r, 0, 0);
   add_fingers(t, tag_centre, r, centre, job.scene);
   add_occlusions(t, tag_centre, centre, job.scene);
@@ -527,6 +564,41 @@ void SceneMaker::add_fingers(double t, const Eigen::Vector3d& tag_centre,
     c.p1 = c.p0 + dir * (150 * px_);
     c.albedo = 0.5;
     scene.capsules.push_back(c);
+  }
+}
+
+// The bundle's first tag is the face's own (layer 0, the face centred on the
+// bundle origin); the others are stickers, drawn as tags without paper
+// margin just in front of the face. With bundle_cover_s a finger tip covers
+// the first tag.
+void SceneMaker::place_bundle(double t, const Eigen::Vector3d& origin,
+                              const Eigen::Matrix3d& rotation,
+                              TagScene& scene) const {
+  scene.distractor_margin_cells = 0;
+  for (size_t k = 0; k < bundle_.size(); ++k) {
+    const SessionManifest::BundleTag& b = bundle_[k];
+    const Eigen::Vector3d p(b.position_m[0], b.position_m[1], b.position_m[2]);
+    TagPlacement tag = scene.object_tag;
+    tag.id = b.id;
+    tag.size_m = b.size_m;
+    tag.tvec = to_cv(origin + rotation * p);
+    if (k == 0) {
+      scene.object_tag = tag;
+      scene.face.centre_m = {-p.x(), -p.y()};
+    } else {
+      scene.distractors.push_back(tag);
+    }
+  }
+  const auto& cover = options_.bundle_cover_s;
+  if (cover && t >= (*cover)[0] && t <= (*cover)[1]) {
+    const Eigen::Vector3d c =
+        origin + rotation * Eigen::Vector3d(bundle_[0].position_m[0], 0, 0);
+    EllipseOccluder finger;
+    finger.centre = project(camera_, c);
+    const double r = 0.8 * bundle_[0].size_m * camera_.fx() / c.z();
+    finger.semi_axes_px = {r, 1.3 * r};
+    finger.albedo = 0.5;
+    scene.ellipses.push_back(finger);
   }
 }
 

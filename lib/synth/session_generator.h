@@ -1,10 +1,13 @@
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "pushlab/io/output_dir.h"
+#include "pushlab/io/session_manifest.h"
 #include "pushlab/synth/protocol.h"
 
 namespace pushlab {
@@ -40,6 +43,11 @@ struct SynthOptions {
   std::string bag_pushes = "topic";       // topic | csv
   int tag_id = 7;
   double tag_size_m = 0.040;
+  // > 1: the object's bottom face carries this many tags in a row (ids
+  // tag_id, tag_id + 1, ...), written as tag.bundle (synth_bundle_layout).
+  int bundle = 0;
+  // A finger over the bundle's first tag from [0] to [1] s (session clock).
+  std::optional<std::array<double, 2>> bundle_cover_s;
   bool distractor = true;
   int max_pushes = 0;  // > 0: only the protocol's first N pushes
   // session.yaml group; unset: generated-<manipulation> for the compared
@@ -50,6 +58,14 @@ struct SynthOptions {
 
 // Throws SettingError naming the field for values out of range.
 void check_synth_options(const SynthOptions& options);
+
+// The tags of options.bundle in a row along the face's long side, centred
+// on the face (the bundle frame is the single tag's frame): edge
+// min(tag_size_m, what fits), 5 mm apart. The first is printed on the face,
+// the others are stickers 0.1 mm proud of it (z = -0.1 mm). Empty for no
+// bundle.
+std::vector<SessionManifest::BundleTag> synth_bundle_layout(
+    const SynthOptions& options);
 
 // Where session time 0 is on the written clocks (start_time_s or its default).
 double synth_start_time(const SynthOptions& options);

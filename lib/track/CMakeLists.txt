@@ -1,8 +1,12 @@
 pushlab_library(track
+  bundle_detection.cc
+  bundle_frame.cc
+  bundle_pose.cc
   excursions.cc
   normal_cdf.cc
   photometric_refinement.cc
   tag_detector.cc
+  tag_candidates.cc
   tag_family.cc
   tag_pose.cc
   temporal_smoothing.cc

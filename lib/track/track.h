@@ -30,6 +30,8 @@ struct Track {
   bool broke_off = false;           // decoding stopped before the announced end
   std::vector<int> other_ids_seen;  // tags seen that are not the object
   long rejected = 0;  // object-id detections rejected (margin or jump)
+  // tag.bundle: tags left out of a frame's fused pose as outliers.
+  long bundle_tags_dropped = 0;
   std::vector<std::string> warnings;  // e.g. "video.mp4: decoding stopped..."
 };
 

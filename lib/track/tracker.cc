@@ -23,88 +23,17 @@
 #include "pushlab/io/jobs.h"
 #include "pushlab/io/read_ahead.h"
 #include "pushlab/io/video_source.h"
+#include "pushlab/track/bundle_detection.h"
+#include "pushlab/track/bundle_frame.h"
 #include "pushlab/track/excursions.h"
 #include "pushlab/track/photometric_refinement.h"
+#include "pushlab/track/tag_candidates.h"
 #include "pushlab/track/tag_detector.h"
 #include "pushlab/track/tag_pose.h"
+#include "pushlab/track/tracker_token.h"
 
 namespace pushlab {
 namespace {
-
-// One solution of the planar ambiguity, possibly refined.
-struct Candidate {
-  TagPose pose;
-  // Of (omega, dt): rotation in the tag frame (rad), translation in the
-  // camera frame (m).
-  Eigen::Matrix<double, 6, 6> covariance =
-      Eigen::Matrix<double, 6, 6>::Identity();
-  double cost = 0;  // photometric cost per pixel (refined only)
-  bool refined = false;
-};
-
-// A frame on its way through the pipeline.
-struct Token {
-  Frame frame;
-  bool detected = false;
-  TagDetection detection;
-  // Planar solutions from the corners, the one continuing the track first.
-  std::vector<TagPose> poses;
-  bool refine_all = true;  // no recent track: refine every solution
-  std::vector<Candidate> candidates;
-};
-
-// Corner-only precision: first-order propagation of sigma_px corner noise
-// through the projection, rotation block expressed in the tag frame.
-Eigen::Matrix<double, 6, 6> corner_covariance(const CameraModel& camera,
-                                  const TagPose& pose, double size_m,
-                                  double sigma_px) {
-  const double s = size_m / 2;
-  const std::vector<cv::Point3d> object{
-      {-s, s, 0}, {s, s, 0}, {s, -s, 0}, {-s, -s, 0}};
-  const Eigen::AngleAxisd aa(pose.rotation);
-  const Eigen::Vector3d v = aa.axis() * aa.angle();
-  cv::Mat jacobian;
-  std::vector<cv::Point2d> projected;
-  cv::projectPoints(object, cv::Vec3d(v.x(), v.y(), v.z()),
-                    cv::Vec3d(pose.translation.x(), pose.translation.y(),
-                              pose.translation.z()),
-                    camera.camera_matrix, camera.distortion, projected,
-                    jacobian);
-  Eigen::MatrixXd j;
-  cv::cv2eigen(jacobian.colRange(0, 6), j);
-  const Eigen::Matrix<double, 6, 6> info = j.transpose() * j;
-  const Eigen::Matrix<double, 6, 6> cov =
-      info.completeOrthogonalDecomposition().pseudoInverse() * sigma_px *
-      sigma_px;
-  // OpenCV's rvec perturbation is (to first order) in the camera frame;
-  // the tag-frame one is R^T of it.
-  Eigen::Matrix<double, 6, 6> to_tag = Eigen::Matrix<double, 6, 6>::Identity();
-  to_tag.topLeftCorner<3, 3>() = pose.rotation.transpose();
-  return to_tag * cov * to_tag.transpose();
-}
-
-double corner_rms(const CameraModel& camera, const TagPose& pose,
-                  const std::array<cv::Point2d, 4>& corners, double size_m) {
-  const double s = size_m / 2;
-  const std::vector<cv::Point2d> p = project_tag_points(
-      camera, pose, {{-s, s, 0}, {s, s, 0}, {s, -s, 0}, {-s, -s, 0}});
-  double sum = 0;
-  for (int c = 0; c < 4; ++c) {
-    const cv::Point2d d = p[c] - corners[c];
-    sum += d.dot(d);
-  }
-  return std::sqrt(sum / 4);
-}
-
-cv::Point2d centroid(const std::array<cv::Point2d, 4>& corners) {
-  return 0.25 * (corners[0] + corners[1] + corners[2] + corners[3]);
-}
-
-double side_px(const std::array<cv::Point2d, 4>& corners) {
-  double s = 0;
-  for (int i = 0; i < 4; ++i) s += cv::norm(corners[i] - corners[(i + 1) % 4]);
-  return s / 4;
-}
 
 // Serial detection state: window prediction and jump rejection.
 class DetectionStage {
@@ -266,60 +195,6 @@ class DetectionStage {
   long rejected_ = 0;
 };
 
-// Parallel: the planar solutions the detection stage asks for, refined on
-// the tag pattern.
-void solve_candidates(Token& token, const Session& session,
-                      const PhotometricRefiner* refiner) {
-  const double size = session.manifest.tag.size_m;
-  const CameraModel& camera = session.camera;
-  for (size_t i = 0; i < token.poses.size(); ++i) {
-    const TagPose& pose = token.poses[i];
-    Candidate c;
-    c.pose = pose;
-    c.covariance = corner_covariance(camera, pose, size, 0.15);
-    if (refiner != nullptr && (i == 0 || token.refine_all)) {
-      const PhotometricResult r =
-          refiner->refine(cv::Mat1b(token.frame.image), pose);
-      // A refinement that wanders far from the corners has locked onto
-      // something else (an occluding finger); keep the corner pose then.
-      if (r.ok && rotation_angle(r.pose.rotation, pose.rotation) < 0.1 &&
-          (r.pose.translation - pose.translation).norm() < 0.2 * size) {
-        c.pose = r.pose;
-        c.covariance = r.pose_covariance;
-        c.cost = r.cost;
-        c.refined = true;
-      }
-    }
-    c.pose.reproj_px =
-        corner_rms(camera, c.pose, token.detection.corners, size);
-    token.candidates.push_back(c);
-  }
-}
-
-// Index of the candidate to keep, given the previous kept rotation.
-size_t choose(const std::vector<Candidate>& candidates,
-              const Eigen::Matrix3d* previous) {
-  const std::vector<Candidate>& c = candidates;
-  if (c.size() < 2) return 0;
-  if (c[0].refined && !c[1].refined) return 0;  // continuity chose already
-  const bool refined = c[0].refined && c[1].refined;
-  if (refined && rotation_angle(c[0].pose.rotation, c[1].pose.rotation) <
-                     1.0 * M_PI / 180) {
-    return c[1].cost < c[0].cost ? 1 : 0;  // both ended in one minimum
-  }
-  if (refined &&
-      std::abs(c[0].cost - c[1].cost) > 0.02 * std::min(c[0].cost, c[1].cost)) {
-    return c[1].cost < c[0].cost ? 1 : 0;  // the pattern decides
-  }
-  if (previous != nullptr) {
-    return rotation_angle(c[1].pose.rotation, *previous) <
-                   rotation_angle(c[0].pose.rotation, *previous)
-               ? 1
-               : 0;
-  }
-  return 0;  // best corner reprojection
-}
-
 // The frame's sd from the candidate's covariance: the object position
 // t + R offset moves with the rotation too.
 void set_sd(TrackedFrame& out, const Candidate& candidate,
@@ -407,8 +282,16 @@ class VideoTracker {
   void run_pipeline();
   // The pipeline's stages after detection (DetectionStage).
   Token* read_token(tbb::flow_control& control);
+  void detect_token(Token& token) {
+    if (bundle_detection_) {
+      (*bundle_detection_)(token);
+    } else {
+      (*detection_)(token);
+    }
+  }
   void refine_token(Token& token, std::thread::id caller) const;
   void collect(std::unique_ptr<Token> token);
+  TrackedFrame collect_bundle(const Token& token);
   void finish_counts();
   void check_detected() const;
   void smooth();
@@ -424,6 +307,11 @@ class VideoTracker {
   std::optional<ReadAhead> reader_;
   std::unique_ptr<DetectionStage> detection_;
   std::unique_ptr<PhotometricRefiner> refiner_;
+  // tag.bundle sessions instead: the layout, its detection and one refiner
+  // per bundle tag (the template differs per id).
+  std::vector<BundleTagLayout> layout_;
+  std::unique_ptr<BundleDetectionStage> bundle_detection_;
+  std::vector<std::unique_ptr<PhotometricRefiner>> bundle_refiners_;
   Track track_;
   // The alternative planar solution of each frame, for the second pass.
   std::vector<std::optional<Candidate>> alternates_;
@@ -480,10 +368,25 @@ void VideoTracker::check_frame_size() const {
 
 void VideoTracker::make_stages() {
   try {
+    PhotometricOptions photometric;
+    photometric.max_pixels = refinement_pixels(options_, manifest_.video.fps);
+    if (!manifest_.tag.bundle.empty()) {
+      layout_ = bundle_layout(manifest_.tag);
+      bundle_detection_ =
+          std::make_unique<BundleDetectionStage>(session_, options_, layout_);
+      for (const BundleTagLayout& tag : layout_) {
+        bundle_refiners_.push_back(
+            options_.refine
+                ? std::make_unique<PhotometricRefiner>(
+                      session_.camera,
+                      make_tag_template(bundle_detection_->family(), tag.id),
+                      tag.size_m, photometric)
+                : nullptr);
+      }
+      return;
+    }
     detection_ = std::make_unique<DetectionStage>(session_, options_);
     if (options_.refine) {
-      PhotometricOptions photometric;
-      photometric.max_pixels = refinement_pixels(options_, manifest_.video.fps);
       refiner_ = std::make_unique<PhotometricRefiner>(
           session_.camera,
           make_tag_template(detection_->family(), manifest_.tag.id),
@@ -511,7 +414,7 @@ void VideoTracker::run_pipeline() {
             [&](tbb::flow_control& control) { return read_token(control); }) &
             tbb::make_filter<Token*, Token*>(tbb::filter_mode::serial_in_order,
                                              [&](Token* token) {
-                                               (*detection_)(*token);
+                                               detect_token(*token);
                                                return token;
                                              }) &
             tbb::make_filter<Token*, Token*>(tbb::filter_mode::parallel,
@@ -545,7 +448,20 @@ Token* VideoTracker::read_token(tbb::flow_control& control) {
 // Parallel: called on several threads at once.
 void VideoTracker::refine_token(Token& token, std::thread::id caller) const {
   if (jobs_ > 1) run_in_background_once(caller);
-  if (token.detected) solve_candidates(token, session_, refiner_.get());
+  if (token.detected && bundle_detection_) {
+    for (TagView& view : token.views) {
+      view.candidates =
+          solve_candidates(session_.camera, cv::Mat1b(token.frame.image),
+                           view.poses, view.refine_all, view.detection.corners,
+                           layout_[view.layout_index].size_m,
+                           bundle_refiners_[view.layout_index].get());
+    }
+  } else if (token.detected) {
+    token.candidates =
+        solve_candidates(session_.camera, cv::Mat1b(token.frame.image),
+                         token.poses, token.refine_all, token.detection.corners,
+                         manifest_.tag.size_m, refiner_.get());
+  }
   // Only poses travel further: the frame's buffer goes back to the decoder.
   token.frame.image.release();
   token.frame.pixels_owner.reset();
@@ -556,9 +472,12 @@ void VideoTracker::collect(std::unique_ptr<Token> token) {
   f.frame = token->frame.index;
   f.t = token->frame.t;
   std::optional<Candidate> alternate;
-  if (token->detected && !token->candidates.empty()) {
+  if (bundle_detection_) {
+    f = collect_bundle(*token);
+  } else if (token->detected && !token->candidates.empty()) {
     const bool recent = previous_ && f.t - previous_t_ < 0.5;
-    const size_t k = choose(token->candidates, recent ? &*previous_ : nullptr);
+    const size_t k =
+        choose_candidate(token->candidates, recent ? &*previous_ : nullptr);
     f = to_frame(token->frame, *token, token->candidates[k], offset_);
     if (token->candidates.size() > 1) alternate = token->candidates[1 - k];
     previous_ = f.rotation;
@@ -571,11 +490,38 @@ void VideoTracker::collect(std::unique_ptr<Token> token) {
   }
 }
 
+// The bundle pose fused from the frame's tags (bundle_frame.h); the frame
+// is undetected when no bundle tag is seen.
+TrackedFrame VideoTracker::collect_bundle(const Token& token) {
+  TrackedFrame f;
+  f.frame = token.frame.index;
+  f.t = token.frame.t;
+  if (!token.detected) return f;
+  const bool recent = previous_ && f.t - previous_t_ < 0.5;
+  const BundleFrame fused =
+      fuse_views(token.views, layout_, session_.camera,
+                 recent ? &*previous_ : nullptr, options_.bundle_chi2_gate);
+  if (!fused.ok) return f;
+  track_.bundle_tags_dropped += fused.dropped;
+  f.detected = true;
+  f.rotation = fused.fused.pose.rotation;
+  f.position_m =
+      fused.fused.pose.translation + fused.fused.pose.rotation * offset_;
+  f.reproj_px = fused.reproj_px;
+  f.margin = fused.margin;
+  set_sd(f, fused.fused, offset_);
+  previous_ = f.rotation;
+  previous_t_ = f.t;
+  return f;
+}
+
 void VideoTracker::finish_counts() {
   track_.frames_read = source_.frames_read();
   track_.broke_off = source_.broke_off();
-  track_.other_ids_seen = detection_->other_ids();
-  track_.rejected = detection_->rejected();
+  track_.other_ids_seen = bundle_detection_ ? bundle_detection_->other_ids()
+                                            : detection_->other_ids();
+  track_.rejected = bundle_detection_ ? bundle_detection_->rejected()
+                                      : detection_->rejected();
   if (track_.broke_off) {
     track_.warnings.push_back(
         fmt::format("{}: decoding stopped after {} of {} frames", video_,
@@ -591,6 +537,15 @@ void VideoTracker::check_detected() const {
   std::string seen;
   for (int id : track_.other_ids_seen) {
     seen += (seen.empty() ? "" : ", ") + std::to_string(id);
+  }
+  if (!layout_.empty()) {
+    std::vector<int> ids;
+    for (const BundleTagLayout& tag : layout_) ids.push_back(tag.id);
+    throw InputError(fmt::format(
+        "{}: no tag {} of ids {} (tag.bundle in session.yaml) found in any "
+        "of {} frames; ids seen: {}",
+        video_, manifest_.tag.family, fmt::join(ids, ", "), track_.frames_read,
+        seen.empty() ? "none" : seen));
   }
   throw InputError(fmt::format(
       "{}: tag {} id {} (tag.id in session.yaml) not found in any of {} "

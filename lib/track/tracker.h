@@ -21,6 +21,9 @@ struct TrackOptions {
   int jump_memory_frames = 5;
   // Both planar solutions are refined when they are closer than this.
   double near_frontal_deg = 10;
+  // tag.bundle: a tag whose pose residual against the fused bundle pose has
+  // a chi-square (6 dof) above this is left out of that frame.
+  double bundle_chi2_gate = 22.46;  // 99.9 % point
   SmoothingOptions smoothing;
   // Refinement pixels per frame. The smoothing averages over a window fixed
   // in time, so a high frame rate puts more frames in it: the budget is

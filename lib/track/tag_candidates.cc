@@ -1,0 +1,104 @@
+#include "pushlab/track/tag_candidates.h"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
+
+namespace pushlab {
+
+Eigen::Matrix<double, 6, 6> corner_covariance(const CameraModel& camera,
+                                              const TagPose& pose,
+                                              double size_m, double sigma_px) {
+  const double s = size_m / 2;
+  const std::vector<cv::Point3d> object{
+      {-s, s, 0}, {s, s, 0}, {s, -s, 0}, {-s, -s, 0}};
+  const Eigen::AngleAxisd aa(pose.rotation);
+  const Eigen::Vector3d v = aa.axis() * aa.angle();
+  cv::Mat jacobian;
+  std::vector<cv::Point2d> projected;
+  cv::projectPoints(object, cv::Vec3d(v.x(), v.y(), v.z()),
+                    cv::Vec3d(pose.translation.x(), pose.translation.y(),
+                              pose.translation.z()),
+                    camera.camera_matrix, camera.distortion, projected,
+                    jacobian);
+  Eigen::MatrixXd j;
+  cv::cv2eigen(jacobian.colRange(0, 6), j);
+  const Eigen::Matrix<double, 6, 6> info = j.transpose() * j;
+  const Eigen::Matrix<double, 6, 6> cov =
+      info.completeOrthogonalDecomposition().pseudoInverse() * sigma_px *
+      sigma_px;
+  // OpenCV's rvec perturbation is (to first order) in the camera frame;
+  // the tag-frame one is R^T of it.
+  Eigen::Matrix<double, 6, 6> to_tag = Eigen::Matrix<double, 6, 6>::Identity();
+  to_tag.topLeftCorner<3, 3>() = pose.rotation.transpose();
+  return to_tag * cov * to_tag.transpose();
+}
+
+double corner_rms(const CameraModel& camera, const TagPose& pose,
+                  const std::array<cv::Point2d, 4>& corners, double size_m) {
+  const double s = size_m / 2;
+  const std::vector<cv::Point2d> p = project_tag_points(
+      camera, pose, {{-s, s, 0}, {s, s, 0}, {s, -s, 0}, {-s, -s, 0}});
+  double sum = 0;
+  for (int c = 0; c < 4; ++c) {
+    const cv::Point2d d = p[c] - corners[c];
+    sum += d.dot(d);
+  }
+  return std::sqrt(sum / 4);
+}
+
+std::vector<Candidate> solve_candidates(
+    const CameraModel& camera, const cv::Mat1b& image,
+    const std::vector<TagPose>& poses, bool refine_all,
+    const std::array<cv::Point2d, 4>& corners, double size_m,
+    const PhotometricRefiner* refiner) {
+  const double size = size_m;
+  std::vector<Candidate> candidates;
+  for (size_t i = 0; i < poses.size(); ++i) {
+    const TagPose& pose = poses[i];
+    Candidate c;
+    c.pose = pose;
+    c.covariance = corner_covariance(camera, pose, size, 0.15);
+    if (refiner != nullptr && (i == 0 || refine_all)) {
+      const PhotometricResult r = refiner->refine(image, pose);
+      // A refinement that wanders far from the corners has locked onto
+      // something else (an occluding finger); keep the corner pose then.
+      if (r.ok && rotation_angle(r.pose.rotation, pose.rotation) < 0.1 &&
+          (r.pose.translation - pose.translation).norm() < 0.2 * size) {
+        c.pose = r.pose;
+        c.covariance = r.pose_covariance;
+        c.cost = r.cost;
+        c.refined = true;
+      }
+    }
+    c.pose.reproj_px = corner_rms(camera, c.pose, corners, size);
+    candidates.push_back(c);
+  }
+  return candidates;
+}
+
+size_t choose_candidate(const std::vector<Candidate>& candidates,
+                        const Eigen::Matrix3d* previous) {
+  const std::vector<Candidate>& c = candidates;
+  if (c.size() < 2) return 0;
+  if (c[0].refined && !c[1].refined) return 0;  // continuity chose already
+  const bool refined = c[0].refined && c[1].refined;
+  if (refined && rotation_angle(c[0].pose.rotation, c[1].pose.rotation) <
+                     1.0 * M_PI / 180) {
+    return c[1].cost < c[0].cost ? 1 : 0;  // both ended in one minimum
+  }
+  if (refined &&
+      std::abs(c[0].cost - c[1].cost) > 0.02 * std::min(c[0].cost, c[1].cost)) {
+    return c[1].cost < c[0].cost ? 1 : 0;  // the pattern decides
+  }
+  if (previous != nullptr) {
+    return rotation_angle(c[1].pose.rotation, *previous) <
+                   rotation_angle(c[0].pose.rotation, *previous)
+               ? 1
+               : 0;
+  }
+  return 0;  // best corner reprojection
+}
+
+}  // namespace pushlab

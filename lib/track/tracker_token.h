@@ -1,0 +1,60 @@
+#pragma once
+
+// The tracker's per-frame state on its way through the pipeline (internal to
+// lib/track: tracker.cc and the bundle stages).
+
+#include <Eigen/Core>
+#include <array>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "pushlab/io/video_source.h"
+#include "pushlab/track/tag_detector.h"
+#include "pushlab/track/tag_pose.h"
+
+namespace pushlab {
+
+// One solution of the planar ambiguity, possibly refined.
+struct Candidate {
+  TagPose pose;
+  // Of (omega, dt): rotation in the tag frame (rad), translation in the
+  // camera frame (m).
+  Eigen::Matrix<double, 6, 6> covariance =
+      Eigen::Matrix<double, 6, 6>::Identity();
+  double cost = 0;  // photometric cost per pixel (refined only)
+  bool refined = false;
+};
+
+// One tag of a bundle seen in a frame.
+struct TagView {
+  size_t layout_index = 0;
+  TagDetection detection;
+  std::vector<TagPose> poses;  // planar solutions, the likelier first
+  bool refine_all = true;
+  std::vector<Candidate> candidates;
+};
+
+// A frame on its way through the pipeline.
+struct Token {
+  Frame frame;
+  bool detected = false;
+  TagDetection detection;
+  // Planar solutions from the corners, the one continuing the track first.
+  std::vector<TagPose> poses;
+  bool refine_all = true;  // no recent track: refine every solution
+  std::vector<Candidate> candidates;
+  // tag.bundle sessions: every bundle tag seen, instead of the fields above.
+  std::vector<TagView> views;
+};
+
+inline cv::Point2d centroid(const std::array<cv::Point2d, 4>& corners) {
+  return 0.25 * (corners[0] + corners[1] + corners[2] + corners[3]);
+}
+
+inline double side_px(const std::array<cv::Point2d, 4>& corners) {
+  double s = 0;
+  for (int i = 0; i < 4; ++i) s += cv::norm(corners[i] - corners[(i + 1) % 4]);
+  return s / 4;
+}
+
+}  // namespace pushlab

@@ -1,0 +1,172 @@
+// Tag bundles on real frames (issue 18): visp-rbt-a's board of 12 tags
+// (tag36h11 ids 0-11, edge 0.0955 m, 4 x 3). Its layout is not given, so it
+// is calibrated from the frames (per tag, the robust mean pose relative to
+// tag 0, as apriltag_ros's bundle calibration does). Two disjoint bundles of
+// six tags must keep their relative pose better than any single pair of
+// tags 2-6 does, and a bundle must keep its pose with one tag covered.
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "pushlab/track/bundle_pose.h"
+#include "real_rigidity.h"
+#include "test_support.h"
+
+namespace pushlab {
+namespace {
+
+constexpr double kSize = 0.0955;
+const std::vector<int> kBundleA{0, 2, 5, 7, 8, 10};  // a checkerboard of
+const std::vector<int> kBundleB{1, 3, 4, 6, 9, 11};  // the 4 x 3 board
+
+TrackOptions per_frame() {
+  TrackOptions options;
+  options.smooth = false;  // the per-frame precision
+  options.jobs = 2;
+  return options;
+}
+
+struct Board {
+  std::filesystem::path dir = test::real_data("visp-rbt-a");
+  CameraModel camera = test::visp_camera(dir / "cam.json");
+  std::map<int, Track> singles;  // every tag alone
+  std::vector<SessionManifest::BundleTag> layout;
+};
+
+const Board& board() {
+  static const Board* b = [] {
+    auto* out = new Board;
+    for (int id = 0; id < 12; ++id) {
+      out->singles[id] =
+          track_video(test::image_session(out->dir / "frames", out->camera, 30,
+                                          "tag36h11", id, kSize),
+                      per_frame());
+    }
+    out->layout = test::calibrate_layout(out->singles, 0, kSize);
+    return out;
+  }();
+  return *b;
+}
+
+Track track_bundle(const std::filesystem::path& frames,
+                   const std::vector<int>& ids) {
+  const Board& b = board();
+  return track_video(test::bundle_session(frames, b.camera, 30, "tag36h11",
+                                          test::layout_of(b.layout, ids)),
+                     per_frame());
+}
+
+TEST(RealBundle, CalibratedLayoutIsTheBoardGrid) {
+  // Independent of the tracker's fusion: the calibrated layout must be a
+  // flat 4 x 3 grid of one pitch, every tag parallel to tag 0.
+  const Board& b = board();
+  ASSERT_EQ(b.layout.size(), 12u);
+  const double pitch = b.layout[1].position_m[0];
+  EXPECT_GT(pitch, kSize);
+  EXPECT_LT(pitch, 1.6 * kSize);
+  for (const auto& tag : b.layout) {
+    const int column = tag.id % 4, row = tag.id / 4;
+    EXPECT_NEAR(tag.position_m[0], column * pitch, 0.004) << tag.id;
+    EXPECT_NEAR(std::abs(tag.position_m[1]), row * pitch, 0.004) << tag.id;
+    EXPECT_NEAR(tag.position_m[2], 0, 0.004) << tag.id;
+    EXPECT_GT(std::abs(tag.quaternion[0]), std::cos(1.0 * M_PI / 360))
+        << tag.id;
+  }
+}
+
+TEST(RealBundle, DisjointBundlesAreMoreRigidThanAnySingleTagPair) {
+  const Board& b = board();
+  const Track a = track_bundle(b.dir / "frames", kBundleA);
+  const Track c = track_bundle(b.dir / "frames", kBundleB);
+  const test::PairDeviations d =
+      test::pair_deviations(a.frames, c.frames, 0, 1);
+  ASSERT_GE(d.rotation_deg.size(), 45u);
+  const double rot50 = test::percentile(d.rotation_deg, 0.5);
+  const double rot95 = test::percentile(d.rotation_deg, 0.95);
+  const double tr95 = test::percentile(d.translation_mm, 0.95);
+  const std::vector<int> ids{2, 3, 4, 5, 6};
+  double best50 = INFINITY, best95 = INFINITY, best_tr95 = INFINITY;
+  for (size_t i = 0; i < ids.size(); ++i) {
+    for (size_t j = i + 1; j < ids.size(); ++j) {
+      const test::PairDeviations s =
+          test::pair_deviations(b.singles.at(ids[i]).frames,
+                                b.singles.at(ids[j]).frames, ids[i], ids[j]);
+      best50 = std::min(best50, test::percentile(s.rotation_deg, 0.5));
+      best95 = std::min(best95, test::percentile(s.rotation_deg, 0.95));
+      best_tr95 = std::min(best_tr95, test::percentile(s.translation_mm, 0.95));
+    }
+  }
+  std::printf(
+      "bundles A-B: rot p50 %.3f p95 %.3f deg, trans p95 %.2f mm; best single "
+      "pair of 2-6: rot p50 %.3f p95 %.3f deg, trans p95 %.2f mm\n",
+      rot50, rot95, tr95, best50, best95, best_tr95);
+  EXPECT_LT(rot50, best50);
+  EXPECT_LT(rot95, best95);
+  EXPECT_LT(tr95, best_tr95);
+  EXPECT_EQ(a.bundle_tags_dropped + c.bundle_tags_dropped, 0);
+}
+
+// Tag 5 of bundle A painted over (grey, its quad grown by a third) in frames
+// 10-29: the single tag is lost there, the bundle is not, and its pose moves
+// less than the best single pair deviates.
+TEST(RealBundle, BundleKeepsItsPoseWithATagCovered) {
+  const Board& b = board();
+  const std::filesystem::path masked = test::fresh_dir("real-bundle-masked");
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(b.dir / "frames")) {
+    files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  const Track& five = b.singles.at(5);
+  for (size_t i = 0; i < files.size(); ++i) {
+    cv::Mat image = cv::imread(files[i].string(), cv::IMREAD_GRAYSCALE);
+    if (i >= 10 && i < 30 && five.frames[i].detected) {
+      TagPose pose;
+      pose.rotation = five.frames[i].rotation;
+      pose.translation = five.frames[i].position_m;
+      const double s = 0.67 * kSize;
+      std::vector<cv::Point> quad;
+      for (const cv::Point2d& p : project_tag_points(
+               b.camera, pose,
+               {{-s, s, 0}, {s, s, 0}, {s, -s, 0}, {-s, -s, 0}})) {
+        quad.emplace_back(cvRound(p.x), cvRound(p.y));
+      }
+      cv::fillConvexPoly(image, quad, cv::Scalar(128));
+    }
+    cv::imwrite((masked / files[i].stem()).string() + ".png", image);
+  }
+  const Track covered = track_video(
+      test::image_session(masked, b.camera, 30, "tag36h11", 5, kSize),
+      per_frame());
+  for (size_t i = 10; i < 30; ++i) EXPECT_FALSE(covered.frames[i].detected);
+  const Track whole = track_bundle(b.dir / "frames", kBundleA);
+  const Track part = track_bundle(masked, kBundleA);
+  ASSERT_EQ(part.frames.size(), whole.frames.size());
+  std::vector<double> rotation_deg, translation_mm;
+  for (size_t i = 0; i < whole.frames.size(); ++i) {
+    EXPECT_EQ(part.frames[i].detected, whole.frames[i].detected) << i;
+    if (i < 10 || i >= 30 || !whole.frames[i].detected) continue;
+    rotation_deg.push_back(
+        rotation_angle(part.frames[i].rotation, whole.frames[i].rotation) *
+        180 / M_PI);
+    translation_mm.push_back(
+        (part.frames[i].position_m - whole.frames[i].position_m).norm() * 1e3);
+  }
+  ASSERT_EQ(rotation_deg.size(), 20u);
+  const test::PairDeviations s = test::pair_deviations(
+      b.singles.at(2).frames, b.singles.at(7).frames, 2, 7);
+  std::printf(
+      "tag 5 covered: bundle A moves rot p50 %.3f max %.3f deg, trans max "
+      "%.2f mm\n",
+      test::percentile(rotation_deg, 0.5), test::percentile(rotation_deg, 1),
+      test::percentile(translation_mm, 1));
+  // Five tags left: the move stays within what one pair of tags scatters.
+  EXPECT_LT(test::percentile(rotation_deg, 1),
+            test::percentile(s.rotation_deg, 0.95));
+  EXPECT_LT(test::percentile(translation_mm, 1), 2.0);
+}
+
+}  // namespace
+}  // namespace pushlab
