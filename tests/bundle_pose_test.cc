@@ -97,11 +97,13 @@ TEST(BundlePose, ExactMeasurementsRecoverTheBundlePose) {
             0.5e-4 + 1e-12);
 }
 
-// A tag 10 sigma off is dropped and the others' mean is kept.
+// Of four tags, one 10 sigma off is dropped and the others' mean is kept;
+// three tags in line with each other stay, although their covariances are
+// optimistic (chi-squares relative to the frame's median).
 TEST(BundlePose, AnOutlierTagIsDropped) {
   std::vector<BundleTagLayout> layout;
   std::vector<TagMeasurement> m;
-  for (int k = 0; k < 3; ++k) {
+  for (int k = 0; k < 4; ++k) {
     layout.push_back(at_origin(k));
     TagMeasurement t;
     t.layout_index = static_cast<size_t>(k);
@@ -111,12 +113,21 @@ TEST(BundlePose, AnOutlierTagIsDropped) {
   }
   m[0].pose.rotation = rot_z(0.001);
   m[1].pose.rotation = rot_z(-0.001);
-  m[2].pose.rotation = rot_z(0.1);  // 10 sd
+  m[2].pose.rotation = rot_z(0);
+  m[3].pose.rotation = rot_z(0.1);  // 10 sd
   const RobustBundleFit robust = fuse_bundle_robust(layout, m, 22.46);
   ASSERT_TRUE(robust.fit.ok);
   EXPECT_EQ(robust.dropped, 1);
-  EXPECT_EQ(robust.kept, (std::vector<size_t>{0, 1}));
+  EXPECT_EQ(robust.kept, (std::vector<size_t>{0, 1, 2}));
   EXPECT_NEAR(rotation_angle(robust.fit.pose.rotation, rot_z(0)), 0, 1e-12);
+  // Three tags 5 sd apart (chi-squares 27.8, 27.8, 11.1: over the plain
+  // gate) are in line with each other: all kept.
+  m.pop_back();
+  m[0].pose.rotation = rot_z(0.05);
+  m[1].pose.rotation = rot_z(-0.05);
+  m[2].pose.translation.x() = 0.005;
+  const RobustBundleFit spread = fuse_bundle_robust(layout, m, 22.46);
+  EXPECT_EQ(spread.dropped, 0);
 }
 
 // The consensus picks, of two tags' mirror-ambiguous solutions, the pair

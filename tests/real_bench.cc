@@ -12,8 +12,7 @@ using namespace pushlab;
 
 int main(int argc, char** argv) {
   const std::filesystem::path dir =
-      argc > 1 ? std::filesystem::path(argv[1])
-               : test::real_data("visp-rbt-a");
+      argc > 1 ? std::filesystem::path(argv[1]) : test::real_data("visp-rbt-a");
   const CameraModel camera = test::visp_camera(dir / "cam.json");
   struct Mode {
     const char* name;
@@ -30,9 +29,8 @@ int main(int argc, char** argv) {
     options.jobs = 1;
     std::map<int, Track> tracks;
     for (int id : ids) {
-      const Session s =
-          test::image_session(dir / "frames", camera, 30, "tag36h11", id,
-                              0.0955);
+      const Session s = test::image_session(dir / "frames", camera, 30,
+                                            "tag36h11", id, 0.0955);
       tracks[id] = track_video(s, options);
     }
     std::vector<double> rot, tr, z, zt;

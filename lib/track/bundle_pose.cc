@@ -8,6 +8,8 @@
 namespace pushlab {
 namespace {
 
+constexpr double kChi2Median6 = 5.348;  // median of chi-square, 6 dof
+
 Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
   Eigen::Matrix3d s;
   s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
@@ -132,9 +134,20 @@ RobustBundleFit fuse_bundle_robust(
   while (true) {
     out.fit = fuse_bundle(layout, used);
     if (!out.fit.ok || used.size() < 2) return out;
+    // Covariances of real images are optimistic (real_bench: residuals 4x
+    // the rotation sd, 18x the position sd), so the chi-square is taken
+    // relative to the frame's own median once that exceeds its expected
+    // value (5.35 for 6 dof): only a tag far out of line with the others
+    // is dropped.
+    std::vector<double> sorted = out.fit.chi2;
+    std::sort(sorted.begin(), sorted.end());
+    const size_t n = sorted.size();
+    const double median =
+        n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
+    const double scale = std::max(1.0, median / kChi2Median6);
     const auto worst =
         std::max_element(out.fit.chi2.begin(), out.fit.chi2.end());
-    if (*worst <= chi2_gate) return out;
+    if (*worst <= chi2_gate * scale) return out;
     const size_t k = static_cast<size_t>(worst - out.fit.chi2.begin());
     used.erase(used.begin() + static_cast<long>(k));
     out.kept.erase(out.kept.begin() + static_cast<long>(k));

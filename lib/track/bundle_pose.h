@@ -55,7 +55,9 @@ struct RobustBundleFit {
 };
 
 // fuse_bundle, dropping the worst tag while its chi-square (6 dof) exceeds
-// chi2_gate and more than one tag is left.
+// chi2_gate and more than one tag is left; the chi-squares are first divided
+// by the frame's median over its expected 5.35 when that ratio exceeds 1
+// (optimistic covariances).
 RobustBundleFit fuse_bundle_robust(
     const std::vector<BundleTagLayout>& layout,
     const std::vector<TagMeasurement>& measurements, double chi2_gate);
