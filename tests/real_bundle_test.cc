@@ -1,8 +1,8 @@
 // Tag bundles on real frames (issue 18): visp-rbt-a's board of 12 tags
 // (tag36h11 ids 0-11, edge 0.0955 m, 4 x 3). Its layout is not given, so it
 // is calibrated from the frames (per tag, the robust mean pose relative to
-// tag 0, as apriltag_ros's bundle calibration does). Two disjoint bundles of
-// six tags must keep their relative pose better than any single pair of
+// tag 0, as apriltag_ros's bundle calibration does). Two disjoint bundles
+// (3 and 4 tags) must keep their relative pose better than any single pair of
 // tags 2-6 does, and a bundle must keep its pose with one tag covered.
 
 #include <gtest/gtest.h>
@@ -18,15 +18,18 @@ namespace pushlab {
 namespace {
 
 constexpr double kSize = 0.0955;
-// Ids in rows of 4; 7 and 11 are never seen whole in these frames.
-const std::vector<int> kBundleA{0, 2, 5};     // a checkerboard of
-const std::vector<int> kBundleB{1, 3, 4, 6};  // the 4 x 3 board
+// Ids in rows of 4; 7 and 11 are never seen whole, 8-10 (the bottom row) in
+// 19-34 of the 50 frames. Bundles of the tags seen in nearly every frame, a
+// checkerboard of the top two rows: bundles of the bottom row too (A 0 2 5 8
+// 10, B 1 3 4 6 9) deviate more (rotation p50 0.31 deg), their pose shifting
+// with the tags in view where the calibrated layout is not exact.
+const std::vector<int> kBundleA{0, 2, 5};
+const std::vector<int> kBundleB{1, 3, 4, 6};
 
 TrackOptions per_frame() {
   TrackOptions options;
   options.smooth = false;  // the per-frame precision
   options.jobs = 2;
-  if (getenv("GATE")) options.bundle_chi2_gate = atof(getenv("GATE"));
   return options;
 }
 
