@@ -1,6 +1,8 @@
 // Not a test: the rigidity precision of the tracker on visp-rbt-a
 // (scripts/bench-real). Prints, per mode, the relative-rotation and
-// relative-translation deviations pooled over every pair of tags 2-6.
+// relative-translation deviations pooled over every pair of tags 2-6; then
+// (bundle mode) those of two disjoint tag bundles against each other, the
+// layout calibrated from the frames, beside the best single pair's.
 #include <fmt/format.h>
 
 #include <cstdio>
@@ -9,6 +11,53 @@
 #include "test_support.h"
 
 using namespace pushlab;
+
+namespace {
+
+void print_deviations(const char* name, const test::PairDeviations& d) {
+  fmt::print(
+      "{:24s} frames {:2d}  rot p50 {:.3f} p95 {:.3f} deg  trans p50 {:.2f} "
+      "p95 {:.2f} mm\n",
+      name, d.rotation_deg.size(), test::percentile(d.rotation_deg, 0.5),
+      test::percentile(d.rotation_deg, 0.95),
+      test::percentile(d.translation_mm, 0.5),
+      test::percentile(d.translation_mm, 0.95));
+}
+
+// Per-frame (refined, not smoothed) relative pose of bundle A against B.
+void print_bundles(const std::filesystem::path& dir) {
+  TrackOptions options;
+  options.smooth = false;
+  options.jobs = 1;
+  const test::VispBoard board(dir, options);
+  const test::SingleTagFigures single =
+      test::single_tag_figures(board.singles, {2, 3, 4, 5, 6});
+  fmt::print(
+      "bundle mode (refined, per frame; layout calibrated from the "
+      "frames)\n");
+  print_deviations(
+      fmt::format("best single pair {}-{}", single.best.a, single.best.b)
+          .c_str(),
+      single.best);
+  struct Split {
+    const char* name;
+    std::vector<int> a, b;
+  };
+  const Split splits[] = {
+      {"A 0 2 5 / B 1 3 4 6", {0, 2, 5}, {1, 3, 4, 6}},
+      {"A 0 2 5 8 10 / B 1 3 4 6 9", {0, 2, 5, 8, 10}, {1, 3, 4, 6, 9}},
+      {"A 0 4 8 1 5 9 / B 2 6 10 3", {0, 4, 8, 1, 5, 9}, {2, 6, 10, 3}}};
+  for (const Split& split : splits) {
+    const Track a = board.track_bundle(dir / "frames", split.a, options);
+    const Track b = board.track_bundle(dir / "frames", split.b, options);
+    print_deviations(split.name,
+                     test::pair_deviations(a.frames, b.frames, 0, 1));
+    fmt::print("{:24s} tags dropped as outliers: {}\n", "",
+               a.bundle_tags_dropped + b.bundle_tags_dropped);
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   const std::filesystem::path dir =
@@ -73,5 +122,6 @@ int main(int argc, char** argv) {
         test::percentile(rot, 0.95), test::percentile(tr, 0.5),
         test::percentile(tr, 0.95), test::sd_of(z), test::sd_of(zt));
   }
+  print_bundles(dir);
   return 0;
 }

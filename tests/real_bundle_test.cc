@@ -17,7 +17,7 @@
 namespace pushlab {
 namespace {
 
-constexpr double kSize = 0.0955;
+constexpr double kSize = test::VispBoard::kSize;
 // Ids in rows of 4; 7 and 11 are never seen whole, 8-10 (the bottom row) in
 // 19-34 of the 50 frames. Bundles of the tags seen in nearly every frame, a
 // checkerboard of the top two rows: bundles of the bottom row too (A 0 2 5 8
@@ -33,35 +33,14 @@ TrackOptions per_frame() {
   return options;
 }
 
-struct Board {
-  std::filesystem::path dir = test::real_data("visp-rbt-a");
-  CameraModel camera = test::visp_camera(dir / "cam.json");
-  std::map<int, Track> singles;  // every tag alone
-  std::vector<SessionManifest::BundleTag> layout;
-};
-
-const Board& board() {
-  static const Board* b = [] {
-    auto* out = new Board;
-    for (int id = 0; id < 12; ++id) {
-      if (id == 7 || id == 11) continue;
-      out->singles[id] =
-          track_video(test::image_session(out->dir / "frames", out->camera, 30,
-                                          "tag36h11", id, kSize),
-                      per_frame());
-    }
-    out->layout = test::calibrate_layout(out->singles, 0, kSize);
-    return out;
-  }();
-  return *b;
+const test::VispBoard& board() {
+  static const test::VispBoard b(test::real_data("visp-rbt-a"), per_frame());
+  return b;
 }
 
 Track track_bundle(const std::filesystem::path& frames,
                    const std::vector<int>& ids) {
-  const Board& b = board();
-  return track_video(test::bundle_session(frames, b.camera, 30, "tag36h11",
-                                          test::layout_of(b.layout, ids)),
-                     per_frame());
+  return board().track_bundle(frames, ids, per_frame());
 }
 
 TEST(RealBundle, CalibratedLayoutIsTheBoardGrid) {
@@ -69,7 +48,7 @@ TEST(RealBundle, CalibratedLayoutIsTheBoardGrid) {
   // board's grid of 4 columns of one pitch. The board is not flat (the
   // calibration puts the bottom row 2 cm out of tag 0's plane, tilted by
   // 3-5 deg), so the grid is checked to 1 cm.
-  const Board& b = board();
+  const test::VispBoard& b = board();
   ASSERT_EQ(b.layout.size(), 10u);
   const double pitch = b.layout[1].position_m[0];
   EXPECT_GT(pitch, kSize);
@@ -84,7 +63,7 @@ TEST(RealBundle, CalibratedLayoutIsTheBoardGrid) {
 }
 
 TEST(RealBundle, DisjointBundlesAreMoreRigidThanAnySingleTagPair) {
-  const Board& b = board();
+  const test::VispBoard& b = board();
   const Track a = track_bundle(b.dir / "frames", kBundleA);
   const Track c = track_bundle(b.dir / "frames", kBundleB);
   const test::PairDeviations d =
@@ -119,7 +98,7 @@ TEST(RealBundle, DisjointBundlesAreMoreRigidThanAnySingleTagPair) {
 // 10-29: the single tag is lost there, the bundle is not, and its pose moves
 // less than the best single pair deviates.
 TEST(RealBundle, BundleKeepsItsPoseWithATagCovered) {
-  const Board& b = board();
+  const test::VispBoard& b = board();
   const std::filesystem::path masked = test::fresh_dir("real-bundle-masked");
   std::vector<std::filesystem::path> files;
   for (const auto& e : std::filesystem::directory_iterator(b.dir / "frames")) {
@@ -148,7 +127,9 @@ TEST(RealBundle, BundleKeepsItsPoseWithATagCovered) {
       test::image_session(masked, b.camera, 30, "tag36h11", 5, kSize),
       per_frame());
   for (size_t i = 10; i < 30; ++i) {
-    if (five.frames[i].detected) EXPECT_FALSE(covered.frames[i].detected) << i;
+    if (five.frames[i].detected) {
+      EXPECT_FALSE(covered.frames[i].detected) << i;
+    }
   }
   const Track whole = track_bundle(b.dir / "frames", kBundleA);
   const Track part = track_bundle(masked, kBundleA);

@@ -246,4 +246,34 @@ inline SingleTagFigures single_tag_figures(const std::map<int, Track>& tracks,
   return out;
 }
 
+// visp-rbt-a's board: every tag tracked alone (7 and 11 are never seen
+// whole) and the layout calibrated from those tracks in tag 0's frame.
+struct VispBoard {
+  std::filesystem::path dir;
+  CameraModel camera;
+  std::map<int, Track> singles;
+  std::vector<SessionManifest::BundleTag> layout;
+  static constexpr double kSize = 0.0955;
+
+  VispBoard(const std::filesystem::path& data, const TrackOptions& options)
+      : dir(data), camera(visp_camera(data / "cam.json")) {
+    for (int id = 0; id < 12; ++id) {
+      if (id == 7 || id == 11) continue;
+      singles[id] = track_video(
+          image_session(dir / "frames", camera, 30, "tag36h11", id, kSize),
+          options);
+    }
+    layout = calibrate_layout(singles, 0, kSize);
+  }
+
+  // The bundle of `ids` (calibrated layout) through `frames`.
+  Track track_bundle(const std::filesystem::path& frames,
+                     const std::vector<int>& ids,
+                     const TrackOptions& options) const {
+    return track_video(
+        bundle_session(frames, camera, 30, "tag36h11", layout_of(layout, ids)),
+        options);
+  }
+};
+
 }  // namespace pushlab::test
