@@ -105,8 +105,18 @@ void print_overview(const Session& session) {
       session.camera.width, session.camera.height, session.camera.fx(),
       session.camera.fy(), session.camera.cx(), session.camera.cy(),
       session.camera.distortion.size());
-  fmt::print("tag           {} id {}, {:g} m\n", m.tag.family, m.tag.id,
-             m.tag.size_m);
+  if (m.tag.bundle.empty()) {
+    fmt::print("tag           {} id {}, {:g} m\n", m.tag.family, m.tag.id,
+               m.tag.size_m);
+    return;
+  }
+  std::string tags;
+  for (const SessionManifest::BundleTag& t : m.tag.bundle) {
+    tags +=
+        fmt::format("{}{} ({:g} m)", tags.empty() ? "" : ", ", t.id, t.size_m);
+  }
+  fmt::print("tag           {} bundle of {}: {}\n", m.tag.family,
+             m.tag.bundle.size(), tags);
 }
 
 void print_biotac(const Session& session) {

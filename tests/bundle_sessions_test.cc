@@ -139,5 +139,37 @@ TEST(BundleSessions, CoveredTagLosesNoFrame) {
             2 * percentile(before.translation_mm, 0.95));
 }
 
+// The window around the whole bundle finds what the full frame does.
+TEST(BundleSessions, WindowSearchEqualsFullFrameDetection) {
+  const auto dir = test::generated_session(
+      "bundle-covered", kArgs + " --bundle 3 --bundle-cover 4,9");
+  const Session session = open_session(dir.string());
+  TrackOptions roi;
+  roi.smooth = false;
+  TrackOptions full = roi;
+  full.use_roi = false;
+  const Track a = track_video(session, roi);
+  const Track b = track_video(session, full);
+  ASSERT_EQ(a.frames.size(), b.frames.size());
+  double worst = 0;
+  int both = 0, only_one = 0;
+  for (size_t i = 0; i < a.frames.size(); ++i) {
+    if (a.frames[i].detected != b.frames[i].detected) ++only_one;
+    if (!a.frames[i].detected || !b.frames[i].detected) continue;
+    ++both;
+    worst = std::max(worst, Eigen::AngleAxisd(a.frames[i].rotation.transpose() *
+                                              b.frames[i].rotation)
+                                    .angle() *
+                                kDeg);
+  }
+  std::printf(
+      "bundle ROI vs full frame: %d in both, %d in one only, largest "
+      "rotation difference %.5f deg\n",
+      both, only_one, worst);
+  EXPECT_GT(both, 600);
+  EXPECT_LE(only_one, 2);
+  EXPECT_LE(worst, 0.05);
+}
+
 }  // namespace
 }  // namespace pushlab
