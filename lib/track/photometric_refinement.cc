@@ -100,24 +100,28 @@ uint32_t pixel_key(int column, int row) {
 // xc, yc and the blur sigma. The 3x3 cells around the pixel's initial cell
 // are enough because the blur is a small fraction of a cell.
 struct TemplateValue {
-  double value, d_x, d_y, d_sigma;
+  double value, d_x, d_y, d_sigma_x, d_sigma_y;
 };
 
+// The edge blur is two sigmas, across the template's x and y edges: a
+// Gaussian blur of any shape in the tag plane (motion blur is one) spreads
+// each edge by its covariance along the edge's normal, and every edge is
+// along x or y, so the two diagonal terms are all an edge sees.
 inline TemplateValue template_value(const NormalCdfTable& cdf,
                                     const PixelData& pixel, double xc,
-                                    double yc, double sigma) {
-  const double inv = 1 / sigma;
+                                    double yc, const double* sigma) {
+  const double inv_x = 1 / sigma[0], inv_y = 1 / sigma[1];
   double px[4], dpx[4], spx[4], py[4], dpy[4], spy[4];
   for (int k = 0; k < 4; ++k) {
-    const double zx = (xc - (pixel.ci - 1 + k)) * inv;
-    const double zy = (yc - (pixel.cj - 1 + k)) * inv;
+    const double zx = (xc - (pixel.ci - 1 + k)) * inv_x;
+    const double zy = (yc - (pixel.cj - 1 + k)) * inv_y;
     double gx, gy;
-    px[k] = normal_cdf(cdf, zx, &gx), dpx[k] = gx * inv,
-    spx[k] = -gx * zx * inv;
-    py[k] = normal_cdf(cdf, zy, &gy), dpy[k] = gy * inv,
-    spy[k] = -gy * zy * inv;
+    px[k] = normal_cdf(cdf, zx, &gx), dpx[k] = gx * inv_x,
+    spx[k] = -gx * zx * inv_x;
+    py[k] = normal_cdf(cdf, zy, &gy), dpy[k] = gy * inv_y,
+    spy[k] = -gy * zy * inv_y;
   }
-  TemplateValue t{0, 0, 0, 0};
+  TemplateValue t{0, 0, 0, 0, 0};
   for (int b = 0; b < 3; ++b) {
     double g = 0, dg = 0, sg = 0;  // sum over the row of white cells
     for (int a = 0; a < 3; ++a) {
@@ -131,7 +135,8 @@ inline TemplateValue template_value(const NormalCdfTable& cdf,
     t.value += fy * g;
     t.d_x += fy * dg;
     t.d_y += (dpy[b] - dpy[b + 1]) * g;
-    t.d_sigma += (spy[b] - spy[b + 1]) * g + fy * sg;
+    t.d_sigma_x += fy * sg;
+    t.d_sigma_y += (spy[b] - spy[b + 1]) * g;
   }
   return t;
 }
@@ -139,12 +144,12 @@ inline TemplateValue template_value(const NormalCdfTable& cdf,
 // The value alone.
 inline double template_value_only(const NormalCdfTable& cdf,
                                   const PixelData& pixel, double xc, double yc,
-                                  double sigma) {
-  const double inv = 1 / sigma;
+                                  const double* sigma) {
+  const double inv_x = 1 / sigma[0], inv_y = 1 / sigma[1];
   double px[4], py[4];
   for (int k = 0; k < 4; ++k) {
-    px[k] = normal_cdf(cdf, (xc - (pixel.ci - 1 + k)) * inv);
-    py[k] = normal_cdf(cdf, (yc - (pixel.cj - 1 + k)) * inv);
+    px[k] = normal_cdf(cdf, (xc - (pixel.ci - 1 + k)) * inv_x);
+    py[k] = normal_cdf(cdf, (yc - (pixel.cj - 1 + k)) * inv_y);
   }
   double value = 0;
   for (int b = 0; b < 3; ++b) {
@@ -155,6 +160,13 @@ inline double template_value_only(const NormalCdfTable& cdf,
     value += (py[b] - py[b + 1]) * g;
   }
   return value;
+}
+
+// The camera's tone curve bends a blurred edge's profile (gamma, JPEG and
+// demosaicing too), which moves where the fit puts the edge: the blurred
+// template value v in [0, 1] becomes v + c v (1 - v), c = 0 being linear.
+inline double tone(double value, double c) {
+  return value + c * value * (1 - value);
 }
 
 // A plane homography (row-major) and its derivatives in (omega, dt).
@@ -168,7 +180,7 @@ struct HomographyJet {
 // iteratively reweighted least squares: fixed per-pixel weights.
 class PixelsCost : public ceres::CostFunction {
  public:
-  static constexpr int kParameters = 11;  // omega, dt, photo, sigma
+  static constexpr int kParameters = 13;  // omega, dt, photo, sigma x y
 
   PixelsCost(const FrameContext& context, const std::vector<PixelData>& pixels,
              const std::vector<double>& weights)
@@ -177,7 +189,7 @@ class PixelsCost : public ceres::CostFunction {
         weights_(weights),
         cdf_(normal_cdf_table()) {
     set_num_residuals(static_cast<int>(pixels.size()));
-    *mutable_parameter_block_sizes() = {3, 3, 4, 1};
+    *mutable_parameter_block_sizes() = {3, 3, 5, 2};
   }
 
   // Keep the unweighted residuals and Jacobian rows of the latest
@@ -215,7 +227,7 @@ class PixelsCost : public ceres::CostFunction {
   void evaluate_residuals(double const* const* parameters,
                           double* residuals) const {
     const double* photo = parameters[2];
-    const double sigma = parameters[3][0];
+    const double* sigma = parameters[3];
     const double scale = c_.cell_m / c_.half_size;
     double r[9], t[3], h[9];
     frame_pose(c_, parameters[0], parameters[1], r, t);
@@ -228,8 +240,8 @@ class PixelsCost : public ceres::CostFunction {
       const double xn = (xc - c_.half_n) * scale;
       const double yn = (yc - c_.half_n) * scale;
       const double gain = photo[1] + photo[2] * xn + photo[3] * yn;
-      residuals[i] =
-          std::sqrt(weights_[i]) * (px.observed - photo[0] - gain * value);
+      residuals[i] = std::sqrt(weights_[i]) *
+                     (px.observed - photo[0] - gain * tone(value, photo[4]));
     }
   }
 
@@ -253,7 +265,8 @@ class PixelsCost : public ceres::CostFunction {
 
   // The unweighted residual of one pixel and its gradient in all parameters.
   double pixel_linearization(const PixelData& px, const double* photo,
-                             double sigma, const HomographyJet& homography,
+                             const double* sigma,
+                             const HomographyJet& homography,
                              double* gradient) const {
     const double* h = homography.h;
     const auto& hd = homography.hd;
@@ -267,9 +280,11 @@ class PixelsCost : public ceres::CostFunction {
     const double xn = (xc - c_.half_n) * scale;
     const double yn = (yc - c_.half_n) * scale;
     const double gain = photo[1] + photo[2] * xn + photo[3] * yn;
-    const double residual = px.observed - photo[0] - gain * t.value;
-    const double dr_dx = -(gain * t.d_x + photo[2] * scale * t.value);
-    const double dr_dy = -(gain * t.d_y + photo[3] * scale * t.value);
+    const double tv = tone(t.value, photo[4]);
+    const double dv = 1 + photo[4] * (1 - 2 * t.value);  // dv / d value
+    const double residual = px.observed - photo[0] - gain * tv;
+    const double dr_dx = -(gain * dv * t.d_x + photo[2] * scale * tv);
+    const double dr_dy = -(gain * dv * t.d_y + photo[3] * scale * tv);
     // d(xc)/dp = (dq0 - xc dq2) / q2, likewise yc: the chain rule through
     // the homography's rows with weights a, b, e.
     const double a = dr_dx * inv, b = dr_dy * inv, e = -(a * xc + b * yc);
@@ -278,15 +293,17 @@ class PixelsCost : public ceres::CostFunction {
              b * (hd[3][k] * u + hd[4][k] * v + hd[5][k]) +
              e * (hd[6][k] * u + hd[7][k] * v + hd[8][k]);
     }
-    g[6] = -1, g[7] = -t.value, g[8] = -xn * t.value, g[9] = -yn * t.value;
-    g[10] = -gain * t.d_sigma;
+    g[6] = -1, g[7] = -tv, g[8] = -xn * tv, g[9] = -yn * tv;
+    g[10] = -gain * t.value * (1 - t.value);
+    g[11] = -gain * dv * t.d_sigma_x;
+    g[12] = -gain * dv * t.d_sigma_y;
     return residual;
   }
 
   void evaluate_linearization(double const* const* parameters,
                               double* residuals, double** jacobians) const {
     const double* photo = parameters[2];
-    const double sigma = parameters[3][0];
+    const double* sigma = parameters[3];
     const HomographyJet homography = homography_jet(parameters);
     const bool record = !rows_.empty();
     for (size_t i = 0; i < pixels_.size(); ++i) {
@@ -306,9 +323,12 @@ class PixelsCost : public ceres::CostFunction {
         for (int k = 0; k < 3; ++k) jacobians[1][3 * i + k] = sw * g[3 + k];
       }
       if (jacobians[2] != nullptr) {
-        for (int k = 0; k < 4; ++k) jacobians[2][4 * i + k] = sw * g[6 + k];
+        for (int k = 0; k < 5; ++k) jacobians[2][5 * i + k] = sw * g[6 + k];
       }
-      if (jacobians[3] != nullptr) jacobians[3][i] = sw * g[10];
+      if (jacobians[3] != nullptr) {
+        jacobians[3][2 * i] = sw * g[11];
+        jacobians[3][2 * i + 1] = sw * g[12];
+      }
     }
     if (record) {
       double* at = at_.data();
@@ -335,7 +355,7 @@ class PixelsCost : public ceres::CostFunction {
 // given.
 double pixel_residual(const FrameContext& context, const NormalCdfTable& cdf,
                       const PixelData& pixel, const double* homography,
-                      const double* photo, double sigma) {
+                      const double* photo, const double* sigma) {
   double xc, yc;
   tag_plane_point(homography, pixel.u, pixel.v, &xc, &yc);
   const double value = template_value_only(cdf, pixel, xc, yc, sigma);
@@ -343,7 +363,7 @@ double pixel_residual(const FrameContext& context, const NormalCdfTable& cdf,
   const double xn = (xc - context.half_n) * scale,
                yn = (yc - context.half_n) * scale;
   return pixel.observed - photo[0] -
-         (photo[1] + photo[2] * xn + photo[3] * yn) * value;
+         (photo[1] + photo[2] * xn + photo[3] * yn) * tone(value, photo[4]);
 }
 
 FrameContext make_frame_context(const TagPose& init, const TagTemplate& tag,
@@ -546,8 +566,9 @@ class IrlsSolve {
         pixels_(pixels),
         options_(options),
         cell_px_(cell_px),
-        photo_{black_level, white_level - black_level, 0, 0},
-        sigma_{options.initial_blur_px / cell_px},
+        photo_{black_level, white_level - black_level, 0, 0, 0},
+        sigma_{options.initial_blur_px / cell_px,
+               options.initial_blur_px / cell_px},
         weights_(pixels.size(), 1.0),
         abs_residuals_(pixels.size()),
         s2_(options.loss_scale * options.loss_scale),
@@ -561,15 +582,21 @@ class IrlsSolve {
 
   // False when a solve ends without a usable solution.
   bool solve();
-  // Covariance of the pose perturbation (omega, dt), unscaled; none when
-  // the information matrix is singular.
+  // Covariance of the pose perturbation (omega, dt); none when the
+  // information matrix is singular.
   std::optional<Eigen::Matrix<double, 6, 6>> pose_covariance();
+  Eigen::MatrixXd clustered_score_covariance(
+      const Eigen::Map<const Eigen::Matrix<
+          double, Eigen::Dynamic, PixelsCost::kParameters, Eigen::RowMajor>>&
+          jacobian) const;
   // Robust (MAD) scatter of the residuals; reorders them.
   double residual_sd() { return 1.4826 * median(abs_residuals_); }
 
   const double* omega() const { return omega_; }
   const double* dt() const { return dt_; }
-  double sigma() const { return sigma_[0]; }
+  double sigma() const { return std::sqrt(sigma_[0] * sigma_[1]); }
+  double sigma_x() const { return sigma_[0]; }
+  double sigma_y() const { return sigma_[1]; }
   double robust_cost() const { return robust_cost_; }
   int iterations() const {
     return static_cast<int>(summary_.iterations.size());
@@ -592,8 +619,8 @@ class IrlsSolve {
   const PhotometricOptions& options_;
   const double cell_px_;
   double omega_[3] = {0, 0, 0}, dt_[3] = {0, 0, 0};
-  double photo_[4];
-  double sigma_[1];
+  double photo_[5];
+  double sigma_[2];
   std::vector<double> weights_;
   std::vector<double> abs_residuals_;
   double robust_cost_ = 0;
@@ -605,13 +632,18 @@ class IrlsSolve {
 
 void IrlsSolve::add_pixels(ceres::Problem& problem, PixelsCost& cost) {
   problem.AddResidualBlock(&cost, nullptr, omega_, dt_, photo_, sigma_);
-  problem.SetParameterLowerBound(sigma_, 0, 0.05 / cell_px_);
-  problem.SetParameterUpperBound(sigma_, 0, 3.0 / cell_px_);
+  for (int k = 0; k < 2; ++k) {
+    problem.SetParameterLowerBound(sigma_, k, 0.05 / cell_px_);
+    problem.SetParameterUpperBound(sigma_, k, 3.0 / cell_px_);
+  }
+  // |c| <= 1 keeps the tone curve monotonic.
+  problem.SetParameterLowerBound(photo_, 4, -1);
+  problem.SetParameterUpperBound(photo_, 4, 1);
 }
 
 ceres::Solver::Options IrlsSolve::solver_options() const {
   ceres::Solver::Options options;
-  // 11 parameters: the normal equations are tiny; QR on the N x 11
+  // 13 parameters: the normal equations are tiny; QR on the N x 11
   // Jacobian cost more than the residuals.
   options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
   options.max_num_iterations = options_.max_iterations;
@@ -643,8 +675,7 @@ void IrlsSolve::update(bool coarse_only) {
   const NormalCdfTable& cdf = normal_cdf_table();
   for (size_t i = 0; i < pixels_.size(); ++i) {
     if (coarse_only && !in_coarse_quarter(pixels_[i])) continue;
-    reweight(i,
-             pixel_residual(context_, cdf, pixels_[i], h, photo_, sigma_[0]));
+    reweight(i, pixel_residual(context_, cdf, pixels_[i], h, photo_, sigma_));
   }
 }
 
@@ -697,14 +728,56 @@ bool IrlsSolve::solve() {
   return true;
 }
 
-// Covariance of all 11 parameters from the weighted Jacobian at the
-// solution; the pose block.
+// The residuals of real images are not independent pixel by pixel: a model
+// error (an edge a little off in print, a tone or blur the model does not
+// have, JPEG blocks, demosaicing) is shared along a cell edge. The score
+// (weighted residual times Jacobian row) is summed per edge line of the
+// template, the nearer of x = k and y = k, and the lines taken as the
+// independent pieces of evidence: the meat of a cluster-robust sandwich.
+Eigen::MatrixXd IrlsSolve::clustered_score_covariance(
+    const Eigen::Map<const Eigen::Matrix<
+        double, Eigen::Dynamic, PixelsCost::kParameters, Eigen::RowMajor>>&
+        jacobian) const {
+  constexpr int kP = PixelsCost::kParameters;
+  constexpr int kLines = 64;  // per direction, more than any family's width
+  std::vector<Eigen::Matrix<double, kP, 1>> scores(
+      2 * kLines, Eigen::Matrix<double, kP, 1>::Zero());
+  std::vector<bool> used(2 * kLines, false);
+  double rm[9], tv[3], h[9];
+  frame_pose(context_, omega_, dt_, rm, tv);
+  plane_homography(context_, rm, tv, h);
+  for (size_t i = 0; i < pixels_.size(); ++i) {
+    double xc, yc;
+    tag_plane_point(h, pixels_[i].u, pixels_[i].v, &xc, &yc);
+    const long lx = std::lround(xc), ly = std::lround(yc);
+    const int line =
+        std::abs(xc - lx) < std::abs(yc - ly)
+            ? static_cast<int>(std::clamp(lx, 0L, kLines - 1L))
+            : kLines + static_cast<int>(std::clamp(ly, 0L, kLines - 1L));
+    scores[line] += weights_[i] * cost_.residuals()[i] *
+                    jacobian.row(static_cast<Eigen::Index>(i)).transpose();
+    used[line] = true;
+  }
+  Eigen::MatrixXd meat = Eigen::MatrixXd::Zero(kP, kP);
+  int clusters = 0;
+  for (int line = 0; line < 2 * kLines; ++line) {
+    if (!used[line]) continue;
+    meat += scores[line] * scores[line].transpose();
+    ++clusters;
+  }
+  if (clusters > 1) meat *= clusters / (clusters - 1.0);
+  return meat;
+}
+
+// Covariance of all 13 parameters at the solution, the pose block: the
+// line-clustered sandwich H^-1 M H^-1 (H the weighted information), times
+// the model-error factor.
 std::optional<Eigen::Matrix<double, 6, 6>> IrlsSolve::pose_covariance() {
   const double* params[4] = {omega_, dt_, photo_, sigma_};
   if (!cost_.linearized_at(params)) {
     std::vector<double> r(pixels_.size());
     std::vector<double> j0(3 * pixels_.size()), j1(3 * pixels_.size()),
-        j2(4 * pixels_.size()), j3(pixels_.size());
+        j2(5 * pixels_.size()), j3(2 * pixels_.size());
     double* jac[4] = {j0.data(), j1.data(), j2.data(), j3.data()};
     if (!cost_.Evaluate(params, r.data(), jac)) return std::nullopt;
   }
@@ -714,14 +787,17 @@ std::optional<Eigen::Matrix<double, 6, 6>> IrlsSolve::pose_covariance() {
       const Eigen::Matrix<double, Eigen::Dynamic, kP, Eigen::RowMajor>>
       jacobian(cost_.rows().data(), n_pixels, kP);
   const Eigen::Map<const Eigen::VectorXd> weight(weights_.data(), n_pixels);
-  // Dynamic size: Eigen's condition estimate warns at fixed size 11.
+  // Dynamic size: Eigen's condition estimate warns at fixed size 13.
   const Eigen::MatrixXd full_information =
       jacobian.transpose() * weight.asDiagonal() * jacobian;
   Eigen::LDLT<Eigen::MatrixXd> ldlt(full_information);
   if (ldlt.info() != Eigen::Success || ldlt.rcond() < 1e-14) {
     return std::nullopt;
   }
-  const Eigen::MatrixXd full = ldlt.solve(Eigen::MatrixXd::Identity(kP, kP));
+  const Eigen::MatrixXd inverse = ldlt.solve(Eigen::MatrixXd::Identity(kP, kP));
+  const Eigen::MatrixXd meat = clustered_score_covariance(jacobian);
+  const double k2 = options_.model_error_factor * options_.model_error_factor;
+  const Eigen::MatrixXd full = k2 * inverse * meat * inverse;
   return Eigen::Matrix<double, 6, 6>(full.topLeftCorner<6, 6>());
 }
 
@@ -789,7 +865,7 @@ PhotometricResult PhotometricRefiner::refine(const cv::Mat1b& image,
   result.pose.rotation = init.rotation * rw;
   result.pose.translation =
       init.translation + Eigen::Vector3d(dt[0], dt[1], dt[2]);
-  result.pose_covariance = *cov * sd * sd;
+  result.pose_covariance = *cov;
   result.residual_sd = sd;
   result.blur_px = solve.sigma() * cell_px;
   result.cost = solve.robust_cost() / pixels.size();

@@ -18,6 +18,12 @@ struct PhotometricOptions {
   double initial_blur_px = 0.8;  // Gaussian edge spread, also estimated
   double band_px = 2.5;          // pixels this close to a cell edge are used
   int max_pixels = 2000;         // even subsample beyond this; 0: all
+  // The pose's errors are mostly model error that varies slowly with the
+  // view, which the residuals of one frame under-report: the line-clustered
+  // sandwich covariance times this factor is what the errors are. 2 brings
+  // the z-scores to sd ~1 on rendered sessions (against truth) and on the
+  // real board sequence (rigidity), README "Precision on real images".
+  double model_error_factor = 2.0;
 };
 
 struct PhotometricResult {
@@ -44,11 +50,11 @@ struct PhotometricResult {
   int iterations = 0;  // of the last IRLS round
 };
 
-// Direct photometric alignment of the known tag image: the 6-DoF pose, an
-// affine photometric model (offset, gain, linear gain gradient) and the edge
-// blur are fitted by Ceres to the pixels around every cell edge, each pixel's
-// distortion-corrected ray intersected with the tag plane. Thread-safe
-// (const); the per-pixel rays are computed once.
+// Direct photometric alignment of the known tag image: the 6-DoF pose, a
+// photometric model (offset, gain, linear gain gradient, a tone curve) and
+// the edge blur across x and y edges are fitted by Ceres to the pixels around
+// every cell edge, each pixel's distortion-corrected ray intersected with the
+// tag plane. Thread-safe (const); the per-pixel rays are computed once.
 class PhotometricRefiner {
  public:
   PhotometricRefiner(const CameraModel& camera, TagTemplate tag, double size_m,

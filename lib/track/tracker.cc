@@ -56,8 +56,8 @@ struct Token {
 // Corner-only precision: first-order propagation of sigma_px corner noise
 // through the projection, rotation block expressed in the tag frame.
 Eigen::Matrix<double, 6, 6> corner_covariance(const CameraModel& camera,
-                                  const TagPose& pose, double size_m,
-                                  double sigma_px) {
+                                              const TagPose& pose,
+                                              double size_m, double sigma_px) {
   const double s = size_m / 2;
   const std::vector<cv::Point3d> object{
       {-s, s, 0}, {s, s, 0}, {s, -s, 0}, {-s, -s, 0}};
