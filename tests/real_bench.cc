@@ -1,79 +1,112 @@
-// Not a test: the rigidity precision of the tracker on visp-rbt-a
-// (scripts/bench-real). Prints, per mode, the relative-rotation and
-// relative-translation deviations pooled over every pair of tags 2-6.
+// Not a test: the tracker's precision on real images (scripts/bench-real).
+// visp-rbt-a: the relative pose of every pair of tags 2-6 of one rigid
+// board over the frames (rigidity), pooled; per pair with --pairs. The
+// dt-apriltags rotation set: each neighbour pair's turn against the nominal
+// 10 deg. Modes: corners alone (libapriltag + IPPE), the refined per-frame
+// track, and extract's track (smoothed, with extract's pixel budget).
 #include <fmt/format.h>
 
-#include <cstdio>
+#include <cstring>
 
 #include "real_rigidity.h"
 #include "test_support.h"
 
-using namespace pushlab;
+namespace pushlab {
+namespace {
+
+struct Mode {
+  const char* name;
+  bool refine, smooth;
+};
+
+constexpr Mode kModes[] = {{"corners", false, false},
+                           {"refined", true, false},
+                           {"extract", true, true}};
+
+TrackOptions mode_options(const Mode& mode) {
+  TrackOptions options;
+  options.refine = mode.refine;
+  options.smooth = mode.smooth;
+  options.jobs = 1;
+  return options;
+}
+
+void print_board(const std::filesystem::path& dir, const std::vector<int>& ids,
+                 bool pairs) {
+  fmt::print(
+      "visp-rbt-a, tags {}: relative pose deviation over the frames, every "
+      "pair pooled\n",
+      fmt::join(ids, " "));
+  fmt::print("{:8s} {:>9s} {:>8s} {:>8s} {:>8s} {:>8s} {:>7s} {:>7s}\n", "mode",
+             "detected", "rot p50", "rot p95", "mm p50", "mm p95", "z rot",
+             "z mm");
+  for (const Mode& mode : kModes) {
+    const test::BoardTracks board =
+        test::track_board(dir, ids, mode_options(mode));
+    const test::RigidityStats s = test::board_rigidity(board, ids);
+    fmt::print(
+        "{:8s} {:>4}/{:<4} {:8.3f} {:8.3f} {:8.2f} {:8.2f} {:7.2f} {:7.2f}\n",
+        mode.name, s.detected, s.frames, s.rotation_p50_deg, s.rotation_p95_deg,
+        s.translation_p50_mm, s.translation_p95_mm, s.z_rotation_sd,
+        s.z_translation_sd);
+    if (!pairs) continue;
+    for (const test::PairDeviations& d : s.pairs) {
+      fmt::print(
+          "    {}-{}: {} frames, rot p50 {:.3f} p95 {:.3f} deg, "
+          "mm p95 {:.2f}\n",
+          d.a, d.b, d.rotation_deg.size(),
+          test::percentile(d.rotation_deg, 0.5),
+          test::percentile(d.rotation_deg, 0.95),
+          test::percentile(d.translation_mm, 0.95));
+    }
+  }
+}
+
+void print_rotation_set(const std::filesystem::path& dir) {
+  const std::filesystem::path scratch =
+      std::filesystem::temp_directory_path() / "pushlab-bench-real";
+  fmt::print(
+      "\ndt-apriltags rotation set: neighbour turns against the nominal 10 "
+      "deg (set by hand)\n");
+  for (const Mode& mode : kModes) {
+    if (mode.smooth) continue;  // one image per pose: nothing to smooth
+    const auto poses =
+        test::track_rotation_set(dir, scratch, mode_options(mode));
+    const test::TurnErrors e = test::rotation_set_turn_errors(poses);
+    std::vector<double> abs_error;
+    for (double x : e.error_deg) abs_error.push_back(std::abs(x));
+    fmt::print(
+        "{:8s} {} turns: |turn - 10| p50 {:.3f} max {:.3f} deg, z sd {:.2f}; "
+        "errors {:.2f}\n",
+        mode.name, e.error_deg.size(), test::percentile(abs_error, 0.5),
+        test::percentile(abs_error, 1.0), test::sd_of(e.z),
+        fmt::join(e.error_deg, " "));
+  }
+  std::filesystem::remove_all(scratch);
+}
+
+}  // namespace
+}  // namespace pushlab
 
 int main(int argc, char** argv) {
-  const std::filesystem::path dir =
-      argc > 1 ? std::filesystem::path(argv[1])
-               : test::real_data("visp-rbt-a");
-  const CameraModel camera = test::visp_camera(dir / "cam.json");
-  struct Mode {
-    const char* name;
-    bool refine, smooth;
-  };
-  const Mode modes[] = {{"corners", false, false},
-                        {"refined", true, false},
-                        {"extract", true, true}};
+  using namespace pushlab;
+  bool pairs = false;
   std::vector<int> ids = {2, 3, 4, 5, 6};
-  for (const Mode& mode : modes) {
-    TrackOptions options;
-    options.refine = mode.refine;
-    options.smooth = mode.smooth;
-    options.jobs = 1;
-    std::map<int, Track> tracks;
-    for (int id : ids) {
-      const Session s =
-          test::image_session(dir / "frames", camera, 30, "tag36h11", id,
-                              0.0955);
-      tracks[id] = track_video(s, options);
-    }
-    std::vector<double> rot, tr, z, zt;
-    for (size_t i = 0; i < ids.size(); ++i) {
-      for (size_t j = i + 1; j < ids.size(); ++j) {
-        const test::PairDeviations d = test::pair_deviations(
-            tracks[ids[i]].frames, tracks[ids[j]].frames, ids[i], ids[j]);
-        rot.insert(rot.end(), d.rotation_deg.begin(), d.rotation_deg.end());
-        tr.insert(tr.end(), d.translation_mm.begin(), d.translation_mm.end());
-        z.insert(z.end(), d.z.begin(), d.z.end());
-        zt.insert(zt.end(), d.z_translation.begin(), d.z_translation.end());
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--pairs") == 0) {
+      pairs = true;
+    } else if (std::strcmp(argv[i], "--ids") == 0 && i + 1 < argc) {
+      ids.clear();
+      for (const char* c = argv[++i]; *c != '\0'; ++c) {
+        if (*c != ',') ids.push_back(std::atoi(c));
+        while (c[1] != '\0' && c[1] != ',') ++c;
       }
+    } else {
+      fmt::print(stderr, "usage: real_bench [--pairs] [--ids 2,3,4,5,6]\n");
+      return 2;
     }
-    if (getenv("DUMP")) {
-      std::vector<std::vector<double>> m(50, std::vector<double>(10, NAN));
-      int col = 0;
-      for (size_t i = 0; i < ids.size(); ++i) {
-        for (size_t j = i + 1; j < ids.size(); ++j, ++col) {
-          const test::PairDeviations d = test::pair_deviations(
-              tracks[ids[i]].frames, tracks[ids[j]].frames, ids[i], ids[j]);
-          for (size_t k = 0; k < d.frame.size(); ++k)
-            m[d.frame[k]][col] = d.rotation_deg[k];
-        }
-      }
-      for (size_t f = 0; f < 50; ++f) {
-        fmt::print("{:2d}", f);
-        for (double v : m[f]) fmt::print(" {:5.2f}", v);
-        fmt::print("\n");
-      }
-    }
-    long detected = 0, frames = 0;
-    for (auto& [id, t] : tracks) {
-      frames += static_cast<long>(t.frames.size());
-      for (auto& f : t.frames) detected += f.detected;
-    }
-    fmt::print(
-        "{:8s} detected {}/{}  rot p50 {:.3f} p95 {:.3f} deg  trans p50 "
-        "{:.2f} p95 {:.2f} mm  z sd rot {:.2f} trans {:.2f}\n",
-        mode.name, detected, frames, test::percentile(rot, 0.5),
-        test::percentile(rot, 0.95), test::percentile(tr, 0.5),
-        test::percentile(tr, 0.95), test::sd_of(z), test::sd_of(zt));
   }
+  print_board(test::real_data("visp-rbt-a"), ids, pairs);
+  print_rotation_set(test::real_data("dt-apriltags-rotation"));
   return 0;
 }

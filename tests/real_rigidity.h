@@ -40,8 +40,7 @@ inline CameraModel visp_camera(const std::filesystem::path& cam_json) {
 // calibration and one tag.
 inline Session image_session(const std::filesystem::path& frames,
                              const CameraModel& camera, double fps,
-                             const std::string& family, int id,
-                             double size_m) {
+                             const std::string& family, int id, double size_m) {
   Session session;
   session.dir = frames.parent_path().string();
   session.manifest.video.file = frames.filename().string();
@@ -52,11 +51,6 @@ inline Session image_session(const std::filesystem::path& frames,
   session.camera = camera;
   return session;
 }
-
-struct PoseSeries {
-  // Per frame index: detected, rotation, translation, sd.
-  std::vector<TrackedFrame> frames;
-};
 
 inline double percentile(std::vector<double> values, double p) {
   if (values.empty()) return NAN;
@@ -71,26 +65,32 @@ inline double percentile(std::vector<double> values, double p) {
 // z-scores against the two frames' reported uncertainties.
 struct PairDeviations {
   int a = 0, b = 0;
-  std::vector<size_t> frame;  // index into the tracks, per deviation
+  std::vector<size_t> frame;         // index into the tracks, per deviation
   std::vector<double> rotation_deg;  // angle from the mean relative rotation
   std::vector<double> translation_mm;
-  std::vector<double> z;  // per axis of the relative rotation error
+  std::vector<double> z;              // per axis of the relative rotation error
   std::vector<double> z_translation;  // per axis of the translation error
 };
 
-// Rotation mean by iterated tangent-space median-free averaging: the chordal
-// mean, then the mean of the log residuals until it settles.
-inline Eigen::Matrix3d mean_rotation(const std::vector<Eigen::Matrix3d>& rs) {
+// The Karcher mean of the rotations (the mean of the log residuals is zero
+// at it), or with `median` their geodesic median (Weiszfeld: residuals
+// weighted by 1 / angle), which a few blurred frames do not pull.
+inline Eigen::Matrix3d mean_rotation(const std::vector<Eigen::Matrix3d>& rs,
+                                     bool median = false) {
   Eigen::Matrix3d m = rs.front();
-  for (int it = 0; it < 20; ++it) {
+  for (int it = 0; it < (median ? 200 : 20); ++it) {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    double weights = 0;
     for (const Eigen::Matrix3d& r : rs) {
       const Eigen::AngleAxisd aa(m.transpose() * r);
-      sum += aa.angle() * aa.axis();
+      const double w = median ? 1 / std::max(aa.angle(), 1e-9) : 1;
+      sum += w * aa.angle() * aa.axis();
+      weights += w;
     }
-    const Eigen::Vector3d step = sum / static_cast<double>(rs.size());
+    const Eigen::Vector3d step = sum / weights;
     if (step.norm() < 1e-12) break;
-    m = m * Eigen::AngleAxisd(step.norm(), step.normalized()).toRotationMatrix();
+    m = m *
+        Eigen::AngleAxisd(step.norm(), step.normalized()).toRotationMatrix();
   }
   return m;
 }
@@ -127,18 +127,33 @@ inline PairDeviations pair_deviations(const std::vector<TrackedFrame>& ta,
     const TrackedFrame& fb = tb[index[k]];
     const Eigen::Vector3d e = aa.angle() * aa.axis();
     const Eigen::Matrix3d rab = rel[k];  // b's axes in a's frame
-    Eigen::Matrix3d cov = Eigen::Matrix3d(
-        fb.rotation_sd_rad.cwiseAbs2().asDiagonal());
+    Eigen::Matrix3d cov =
+        Eigen::Matrix3d(fb.rotation_sd_rad.cwiseAbs2().asDiagonal());
     cov += rab.transpose() *
            Eigen::Matrix3d(fa.rotation_sd_rad.cwiseAbs2().asDiagonal()) * rab;
     for (int axis = 0; axis < 3; ++axis) {
       out.z.push_back(e(axis) / std::sqrt(cov(axis, axis)));
     }
+    // R_a^T (t_b - t_a): both positions' errors, and a's rotation error
+    // turning the baseline (d = -[rel]x omega_a, omega_a in a's frame).
     const Eigen::Vector3d et = trans[k] - tmean;
-    const Eigen::Vector3d sa = fa.position_sd_m, sb = fb.position_sd_m;
+    const Eigen::Vector3d& rel_t = trans[k];
+    Eigen::Matrix3d skew;
+    skew << 0, -rel_t.z(), rel_t.y(), rel_t.z(), 0, -rel_t.x(), -rel_t.y(),
+        rel_t.x(), 0;
+    const Eigen::Matrix3d ra = fa.rotation;
+    Eigen::Matrix3d tcov = ra.transpose() *
+                           Eigen::Matrix3d((fa.position_sd_m.cwiseAbs2() +
+                                            fb.position_sd_m.cwiseAbs2())
+                                               .asDiagonal()) *
+                           ra;
+    tcov += skew *
+            Eigen::Matrix3d(fa.rotation_sd_rad.cwiseAbs2().asDiagonal()) *
+            skew.transpose();
     for (int axis = 0; axis < 3; ++axis) {
-      const double s = std::hypot(sa(axis), sb(axis));
-      if (s > 0) out.z_translation.push_back(et(axis) / s);
+      if (tcov(axis, axis) > 0) {
+        out.z_translation.push_back(et(axis) / std::sqrt(tcov(axis, axis)));
+      }
     }
   }
   return out;
@@ -152,6 +167,133 @@ inline double sd_of(const std::vector<double>& v) {
   double s = 0;
   for (double x : v) s += (x - m) * (x - m);
   return std::sqrt(s / (v.size() - 1));
+}
+
+// The tracks of the board's tags, one session per tag id.
+using BoardTracks = std::map<int, Track>;
+
+inline BoardTracks track_board(const std::filesystem::path& dir,
+                               const std::vector<int>& ids,
+                               const TrackOptions& options) {
+  const CameraModel camera = visp_camera(dir / "cam.json");
+  BoardTracks tracks;
+  for (int id : ids) {
+    tracks[id] = track_video(
+        image_session(dir / "frames", camera, 30, "tag36h11", id, 0.0955),
+        options);
+  }
+  return tracks;
+}
+
+// Every pair's deviations and the pooled figures.
+struct RigidityStats {
+  std::vector<PairDeviations> pairs;
+  long detected = 0, frames = 0;
+  double rotation_p50_deg = NAN, rotation_p95_deg = NAN;
+  double translation_p50_mm = NAN, translation_p95_mm = NAN;
+  double z_rotation_sd = NAN, z_translation_sd = NAN;
+};
+
+inline RigidityStats board_rigidity(const BoardTracks& tracks,
+                                    const std::vector<int>& ids) {
+  RigidityStats s;
+  std::vector<double> rot, tr, z, zt;
+  for (size_t i = 0; i < ids.size(); ++i) {
+    for (size_t j = i + 1; j < ids.size(); ++j) {
+      PairDeviations d = pair_deviations(
+          tracks.at(ids[i]).frames, tracks.at(ids[j]).frames, ids[i], ids[j]);
+      rot.insert(rot.end(), d.rotation_deg.begin(), d.rotation_deg.end());
+      tr.insert(tr.end(), d.translation_mm.begin(), d.translation_mm.end());
+      z.insert(z.end(), d.z.begin(), d.z.end());
+      zt.insert(zt.end(), d.z_translation.begin(), d.z_translation.end());
+      s.pairs.push_back(std::move(d));
+    }
+  }
+  for (int id : ids) {
+    for (const TrackedFrame& f : tracks.at(id).frames) {
+      ++s.frames;
+      s.detected += f.detected;
+    }
+  }
+  s.rotation_p50_deg = percentile(rot, 0.5);
+  s.rotation_p95_deg = percentile(rot, 0.95);
+  s.translation_p50_mm = percentile(tr, 0.5);
+  s.translation_p95_mm = percentile(tr, 0.95);
+  s.z_rotation_sd = sd_of(z);
+  s.z_translation_sd = sd_of(zt);
+  return s;
+}
+
+}  // namespace pushlab::test
+
+namespace pushlab::test {
+
+// The dt-apriltags rotation set: one 0.065 m tag on a stand, turned by hand
+// about the vertical in 10 deg steps from -70 to +70 deg (test_info.yaml),
+// 1056x792 rectified images. Each image is tracked on its own.
+struct RotationSetPose {
+  int nominal_deg = 0;
+  bool detected = false;
+  TrackedFrame frame;
+};
+
+inline CameraModel rotation_set_camera() {
+  CameraModel camera;
+  camera.width = 1056;
+  camera.height = 792;
+  // rotation_test.K of test_info.yaml.
+  camera.camera_matrix = cv::Matx33d(329.8729619143081, 0, 528.0, 0,
+                                     332.94611303946357, 396.0, 0, 0, 1);
+  return camera;
+}
+
+inline std::vector<RotationSetPose> track_rotation_set(
+    const std::filesystem::path& dir, const std::filesystem::path& scratch,
+    const TrackOptions& options) {
+  std::vector<RotationSetPose> out;
+  for (int deg = -70; deg <= 70; deg += 10) {
+    const std::filesystem::path frames =
+        scratch / fmt::format("rotation_{}", deg) / "frames";
+    std::filesystem::create_directories(frames);
+    const std::filesystem::path link = frames / "0000.png";
+    if (!std::filesystem::exists(link)) {
+      std::filesystem::create_symlink(
+          std::filesystem::absolute(
+              dir / fmt::format("test_image_rotation_{}.png", deg)),
+          link);
+    }
+    const Session s =
+        image_session(frames, rotation_set_camera(), 30, "tag36h11", 76, 0.065);
+    const Track track = track_video(s, options);
+    RotationSetPose pose;
+    pose.nominal_deg = deg;
+    pose.detected = !track.frames.empty() && track.frames[0].detected;
+    if (pose.detected) pose.frame = track.frames[0];
+    out.push_back(pose);
+  }
+  return out;
+}
+
+// Each neighbour pair's measured turn minus the nominal 10 deg, and its
+// z-score against the two frames' sd about the tag's vertical (y) axis.
+struct TurnErrors {
+  std::vector<double> error_deg, z;
+};
+
+inline TurnErrors rotation_set_turn_errors(
+    const std::vector<RotationSetPose>& poses) {
+  TurnErrors out;
+  for (size_t k = 1; k < poses.size(); ++k) {
+    if (!poses[k - 1].detected || !poses[k].detected) continue;
+    const Eigen::AngleAxisd rel(poses[k - 1].frame.rotation.transpose() *
+                                poses[k].frame.rotation);
+    const double turn_deg = rel.angle() * 180 / M_PI;
+    out.error_deg.push_back(turn_deg - 10);
+    const double sa = poses[k - 1].frame.rotation_sd_rad.y();
+    const double sb = poses[k].frame.rotation_sd_rad.y();
+    out.z.push_back((turn_deg - 10) * M_PI / 180 / std::hypot(sa, sb));
+  }
+  return out;
 }
 
 }  // namespace pushlab::test

@@ -6,3 +6,9 @@ add_executable(real_bench real_bench.cc)
 target_link_libraries(real_bench PRIVATE ${PUSHLAB_TEST_LIBS} nlohmann_json::nlohmann_json)
 target_include_directories(real_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 pushlab_target_options(real_bench GLUE)
+
+# The tracker on real images (tests/data/real): precision, sd, frames kept.
+# Accuracy figures, like the sweeps: the Release pass only (the refinement
+# and the excursion rule run under the sanitizers in the other tiers).
+pushlab_test(real_images_test real_images_test.cc LABEL slow)
+target_link_libraries(real_images_test PRIVATE nlohmann_json::nlohmann_json opencv_imgcodecs)
