@@ -1,23 +1,73 @@
-// Not a test: the rigidity precision of the tracker on visp-rbt-a
-// (scripts/bench-real). Prints, per mode, the relative-rotation and
-// relative-translation deviations pooled over every pair of tags 2-6; then
-// (bundle mode) those of two disjoint tag bundles against each other, the
-// layout calibrated from the frames, beside the best single pair's.
+// Not a test: the tracker's precision on real images (scripts/bench-real).
+// visp-rbt-a: the relative pose of every pair of tags 2-6 of one rigid
+// board over the frames (rigidity), pooled; per pair with --pairs. The
+// dt-apriltags rotation set: each neighbour pair's turn against the nominal
+// 10 deg. Modes: corners alone (libapriltag + IPPE), the refined per-frame
+// track, and extract's track (smoothed, with extract's pixel budget). Tag
+// bundles: two disjoint bundles of the board against each other (the layout
+// calibrated from the frames), beside the best single pair.
 #include <fmt/format.h>
 
-#include <cstdio>
+#include <cstring>
 
 #include "real_rigidity.h"
 #include "test_support.h"
 
-using namespace pushlab;
-
+namespace pushlab {
 namespace {
 
-void print_deviations(const char* name, const test::PairDeviations& d) {
+struct Mode {
+  const char* name;
+  bool refine, smooth;
+};
+
+constexpr Mode kModes[] = {{"corners", false, false},
+                           {"refined", true, false},
+                           {"extract", true, true}};
+
+TrackOptions mode_options(const Mode& mode) {
+  TrackOptions options;
+  options.refine = mode.refine;
+  options.smooth = mode.smooth;
+  options.jobs = 1;
+  return options;
+}
+
+void print_board(const std::filesystem::path& dir, const std::vector<int>& ids,
+                 bool pairs) {
   fmt::print(
-      "{:24s} frames {:2d}  rot p50 {:.3f} p95 {:.3f} deg  trans p50 {:.2f} "
-      "p95 {:.2f} mm\n",
+      "visp-rbt-a, tags {}: relative pose deviation over the frames, every "
+      "pair pooled\n",
+      fmt::join(ids, " "));
+  fmt::print("{:8s} {:>9s} {:>8s} {:>8s} {:>8s} {:>8s} {:>7s} {:>7s}\n", "mode",
+             "detected", "rot p50", "rot p95", "mm p50", "mm p95", "z rot",
+             "z mm");
+  for (const Mode& mode : kModes) {
+    const test::BoardTracks board =
+        test::track_board(dir, ids, mode_options(mode));
+    const test::RigidityStats s = test::board_rigidity(board, ids);
+    fmt::print(
+        "{:8s} {:>4}/{:<4} {:8.3f} {:8.3f} {:8.2f} {:8.2f} {:7.2f} {:7.2f}\n",
+        mode.name, s.detected, s.frames, s.rotation_p50_deg, s.rotation_p95_deg,
+        s.translation_p50_mm, s.translation_p95_mm, s.z_rotation_sd,
+        s.z_translation_sd);
+    if (!pairs) continue;
+    for (const test::PairDeviations& d : s.pairs) {
+      fmt::print(
+          "    {}-{}: {} frames, rot p50 {:.3f} p95 {:.3f} deg, "
+          "mm p95 {:.2f}\n",
+          d.a, d.b, d.rotation_deg.size(),
+          test::percentile(d.rotation_deg, 0.5),
+          test::percentile(d.rotation_deg, 0.95),
+          test::percentile(d.translation_mm, 0.95));
+    }
+  }
+}
+
+void print_deviations(const std::string& name, const test::PairDeviations& d) {
+  fmt::print(
+      "{:28s} {:2d} frames  rot p50 {:.3f} p95 {:.3f} deg  mm p50 {:.2f} "
+      "p95 {:.2f}\n",
       name, d.rotation_deg.size(), test::percentile(d.rotation_deg, 0.5),
       test::percentile(d.rotation_deg, 0.95),
       test::percentile(d.translation_mm, 0.5),
@@ -26,102 +76,81 @@ void print_deviations(const char* name, const test::PairDeviations& d) {
 
 // Per-frame (refined, not smoothed) relative pose of bundle A against B.
 void print_bundles(const std::filesystem::path& dir) {
-  TrackOptions options;
-  options.smooth = false;
-  options.jobs = 1;
-  const test::VispBoard board(dir, options);
-  const test::SingleTagFigures single =
-      test::single_tag_figures(board.singles, {2, 3, 4, 5, 6});
+  const test::VispBoard board(dir, mode_options(kModes[1]));
   fmt::print(
-      "bundle mode (refined, per frame; layout calibrated from the "
-      "frames)\n");
-  print_deviations(
-      fmt::format("best single pair {}-{}", single.best.a, single.best.b)
-          .c_str(),
-      single.best);
+      "\nvisp-rbt-a, tag bundles (refined, per frame; layout calibrated from "
+      "the frames): A against B\n");
+  const test::PairDeviations best =
+      test::best_pair(test::board_rigidity(board.singles, {2, 3, 4, 5, 6}));
+  print_deviations(fmt::format("best single pair {}-{}", best.a, best.b), best);
   struct Split {
     const char* name;
     std::vector<int> a, b;
   };
   const Split splits[] = {
       {"A 0 2 5 / B 1 3 4 6", {0, 2, 5}, {1, 3, 4, 6}},
+      {"A 0 2 5 / B 1 3 6", {0, 2, 5}, {1, 3, 6}},
+      {"A 0 2 / B 1 3", {0, 2}, {1, 3}},
       {"A 0 2 5 8 10 / B 1 3 4 6 9", {0, 2, 5, 8, 10}, {1, 3, 4, 6, 9}},
-      {"A 0 4 8 1 5 9 / B 2 6 10 3", {0, 4, 8, 1, 5, 9}, {2, 6, 10, 3}}};
+      {"A 0 1 4 5 8 9 / B 2 3 6 10", {0, 1, 4, 5, 8, 9}, {2, 3, 6, 10}}};
   for (const Split& split : splits) {
-    const Track a = board.track_bundle(dir / "frames", split.a, options);
-    const Track b = board.track_bundle(dir / "frames", split.b, options);
+    const Track a =
+        board.track_bundle(dir / "frames", split.a, mode_options(kModes[1]));
+    const Track b =
+        board.track_bundle(dir / "frames", split.b, mode_options(kModes[1]));
     print_deviations(split.name,
                      test::pair_deviations(a.frames, b.frames, 0, 1));
-    fmt::print("{:24s} tags dropped as outliers: {}\n", "",
+    fmt::print("{:28s} tags dropped as outliers: {}\n", "",
                a.bundle_tags_dropped + b.bundle_tags_dropped);
   }
 }
 
+void print_rotation_set(const std::filesystem::path& dir) {
+  const std::filesystem::path scratch =
+      std::filesystem::temp_directory_path() / "pushlab-bench-real";
+  fmt::print(
+      "\ndt-apriltags rotation set: neighbour turns against the nominal 10 "
+      "deg (set by hand)\n");
+  for (const Mode& mode : kModes) {
+    if (mode.smooth) continue;  // one image per pose: nothing to smooth
+    const auto poses =
+        test::track_rotation_set(dir, scratch, mode_options(mode));
+    const test::TurnErrors e = test::rotation_set_turn_errors(poses);
+    std::vector<double> abs_error;
+    for (double x : e.error_deg) abs_error.push_back(std::abs(x));
+    fmt::print(
+        "{:8s} {} turns: |turn - 10| p50 {:.3f} max {:.3f} deg, z sd {:.2f}; "
+        "errors {:.2f}\n",
+        mode.name, e.error_deg.size(), test::percentile(abs_error, 0.5),
+        test::percentile(abs_error, 1.0), test::sd_of(e.z),
+        fmt::join(e.error_deg, " "));
+  }
+  std::filesystem::remove_all(scratch);
+}
+
 }  // namespace
+}  // namespace pushlab
 
 int main(int argc, char** argv) {
-  const std::filesystem::path dir =
-      argc > 1 ? std::filesystem::path(argv[1]) : test::real_data("visp-rbt-a");
-  const CameraModel camera = test::visp_camera(dir / "cam.json");
-  struct Mode {
-    const char* name;
-    bool refine, smooth;
-  };
-  const Mode modes[] = {{"corners", false, false},
-                        {"refined", true, false},
-                        {"extract", true, true}};
+  using namespace pushlab;
+  bool pairs = false;
   std::vector<int> ids = {2, 3, 4, 5, 6};
-  for (const Mode& mode : modes) {
-    TrackOptions options;
-    options.refine = mode.refine;
-    options.smooth = mode.smooth;
-    options.jobs = 1;
-    std::map<int, Track> tracks;
-    for (int id : ids) {
-      const Session s = test::image_session(dir / "frames", camera, 30,
-                                            "tag36h11", id, 0.0955);
-      tracks[id] = track_video(s, options);
-    }
-    std::vector<double> rot, tr, z, zt;
-    for (size_t i = 0; i < ids.size(); ++i) {
-      for (size_t j = i + 1; j < ids.size(); ++j) {
-        const test::PairDeviations d = test::pair_deviations(
-            tracks[ids[i]].frames, tracks[ids[j]].frames, ids[i], ids[j]);
-        rot.insert(rot.end(), d.rotation_deg.begin(), d.rotation_deg.end());
-        tr.insert(tr.end(), d.translation_mm.begin(), d.translation_mm.end());
-        z.insert(z.end(), d.z.begin(), d.z.end());
-        zt.insert(zt.end(), d.z_translation.begin(), d.z_translation.end());
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--pairs") == 0) {
+      pairs = true;
+    } else if (std::strcmp(argv[i], "--ids") == 0 && i + 1 < argc) {
+      ids.clear();
+      for (const char* c = argv[++i]; *c != '\0'; ++c) {
+        if (*c != ',') ids.push_back(std::atoi(c));
+        while (c[1] != '\0' && c[1] != ',') ++c;
       }
+    } else {
+      fmt::print(stderr, "usage: real_bench [--pairs] [--ids 2,3,4,5,6]\n");
+      return 2;
     }
-    if (getenv("DUMP")) {
-      std::vector<std::vector<double>> m(50, std::vector<double>(10, NAN));
-      int col = 0;
-      for (size_t i = 0; i < ids.size(); ++i) {
-        for (size_t j = i + 1; j < ids.size(); ++j, ++col) {
-          const test::PairDeviations d = test::pair_deviations(
-              tracks[ids[i]].frames, tracks[ids[j]].frames, ids[i], ids[j]);
-          for (size_t k = 0; k < d.frame.size(); ++k)
-            m[d.frame[k]][col] = d.rotation_deg[k];
-        }
-      }
-      for (size_t f = 0; f < 50; ++f) {
-        fmt::print("{:2d}", f);
-        for (double v : m[f]) fmt::print(" {:5.2f}", v);
-        fmt::print("\n");
-      }
-    }
-    long detected = 0, frames = 0;
-    for (auto& [id, t] : tracks) {
-      frames += static_cast<long>(t.frames.size());
-      for (auto& f : t.frames) detected += f.detected;
-    }
-    fmt::print(
-        "{:8s} detected {}/{}  rot p50 {:.3f} p95 {:.3f} deg  trans p50 "
-        "{:.2f} p95 {:.2f} mm  z sd rot {:.2f} trans {:.2f}\n",
-        mode.name, detected, frames, test::percentile(rot, 0.5),
-        test::percentile(rot, 0.95), test::percentile(tr, 0.5),
-        test::percentile(tr, 0.95), test::sd_of(z), test::sd_of(zt));
   }
-  print_bundles(dir);
+  print_board(test::real_data("visp-rbt-a"), ids, pairs);
+  print_bundles(test::real_data("visp-rbt-a"));
+  print_rotation_set(test::real_data("dt-apriltags-rotation"));
   return 0;
 }
