@@ -128,6 +128,14 @@ TEST(BundlePose, AnOutlierTagIsDropped) {
   m[2].pose.translation.x() = 0.005;
   const RobustBundleFit spread = fuse_bundle_robust(layout, m, 22.46);
   EXPECT_EQ(spread.dropped, 0);
+  // Their scatter widens the fused covariance by the reduced chi-square:
+  // rotations 0.05 rad from their mean, x 5/3 and 10/3 mm, 12 dof.
+  const double chi2 =
+      2 * 0.05 * 0.05 / 1e-4 +
+      (2 * std::pow(0.005 / 3, 2) + std::pow(0.01 / 3, 2)) / 1e-6;
+  EXPECT_NEAR(spread.covariance_scale, chi2 / 12, 1e-9);
+  EXPECT_NEAR(spread.fit.covariance(2, 2), 1e-4 / 3 * chi2 / 12, 1e-12);
+  EXPECT_NEAR(spread.fit.covariance(3, 3), 1e-6 / 3 * chi2 / 12, 1e-14);
 }
 
 // The consensus picks, of two tags' mirror-ambiguous solutions, the pair

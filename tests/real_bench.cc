@@ -67,11 +67,12 @@ void print_board(const std::filesystem::path& dir, const std::vector<int>& ids,
 void print_deviations(const std::string& name, const test::PairDeviations& d) {
   fmt::print(
       "{:28s} {:2d} frames  rot p50 {:.3f} p95 {:.3f} deg  mm p50 {:.2f} "
-      "p95 {:.2f}\n",
+      "p95 {:.2f}  z sd rot {:.2f} mm {:.2f}\n",
       name, d.rotation_deg.size(), test::percentile(d.rotation_deg, 0.5),
       test::percentile(d.rotation_deg, 0.95),
       test::percentile(d.translation_mm, 0.5),
-      test::percentile(d.translation_mm, 0.95));
+      test::percentile(d.translation_mm, 0.95), test::sd_of(d.z),
+      test::sd_of(d.z_translation));
 }
 
 // Per-frame (refined, not smoothed) relative pose of bundle A against B.

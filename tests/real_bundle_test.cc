@@ -94,6 +94,12 @@ TEST(RealBundle, DisjointBundlesAreMoreRigidThanSingleTagPairs) {
   EXPECT_LT(rot50, single.rotation_p50_deg);
   EXPECT_LT(rot95, single.rotation_p95_deg);
   EXPECT_LT(tr95, single.translation_p95_mm);
+  // The fused sd says what the error is (z-scores of the relative rotation
+  // against both bundles' sd; 5 before the reduced chi-square widened it).
+  std::printf("z sd rotation %.2f translation %.2f\n", test::sd_of(d.z),
+              test::sd_of(d.z_translation));
+  EXPECT_GT(test::sd_of(d.z), 0.6);
+  EXPECT_LT(test::sd_of(d.z), 1.6);
   // Every frame with a tag of the bundle is tracked.
   for (size_t i = 0; i < a.frames.size(); ++i) {
     bool any = false;

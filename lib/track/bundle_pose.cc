@@ -147,7 +147,17 @@ RobustBundleFit fuse_bundle_robust(
     const double scale = std::max(1.0, median / kChi2Median6);
     const auto worst =
         std::max_element(out.fit.chi2.begin(), out.fit.chi2.end());
-    if (*worst <= chi2_gate * scale) return out;
+    if (*worst <= chi2_gate * scale) {
+      // The kept tags' scatter beyond their covariances (reduced
+      // chi-square, 6 (n - 1) dof) widens the fused covariance: tags of one
+      // frame share errors the fusion would otherwise average away.
+      double total = 0;
+      for (double c : out.fit.chi2) total += c;
+      out.covariance_scale =
+          std::max(1.0, total / (6.0 * static_cast<double>(n - 1)));
+      out.fit.covariance *= out.covariance_scale;
+      return out;
+    }
     const size_t k = static_cast<size_t>(worst - out.fit.chi2.begin());
     used.erase(used.begin() + static_cast<long>(k));
     out.kept.erase(out.kept.begin() + static_cast<long>(k));

@@ -49,15 +49,18 @@ BundleFit fuse_bundle(const std::vector<BundleTagLayout>& layout,
                       int iterations = 5);
 
 struct RobustBundleFit {
-  BundleFit fit;
+  BundleFit fit;             // its covariance times covariance_scale
   std::vector<size_t> kept;  // indices into the measurements
   long dropped = 0;
+  // The kept tags' reduced chi-square (6 (n - 1) dof) when above 1, else 1.
+  double covariance_scale = 1;
 };
 
 // fuse_bundle, dropping the worst tag while its chi-square (6 dof) exceeds
 // chi2_gate and more than one tag is left; the chi-squares are first divided
 // by the frame's median over its expected 5.35 when that ratio exceeds 1
-// (optimistic covariances).
+// (optimistic covariances). The fused covariance is then scaled by the kept
+// tags' reduced chi-square when above 1.
 RobustBundleFit fuse_bundle_robust(
     const std::vector<BundleTagLayout>& layout,
     const std::vector<TagMeasurement>& measurements, double chi2_gate);
