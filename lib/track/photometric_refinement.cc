@@ -582,9 +582,15 @@ class IrlsSolve {
 
   // False when a solve ends without a usable solution.
   bool solve();
-  // Covariance of the pose perturbation (omega, dt); none when the
+  // Covariance of the pose perturbation (omega, dt): the model-based one
+  // (residual variance times H^-1, times the model-error factor squared)
+  // and how much larger the line-clustered sandwich is. None when the
   // information matrix is singular.
-  std::optional<Eigen::Matrix<double, 6, 6>> pose_covariance();
+  struct PoseCovariance {
+    Eigen::Matrix<double, 6, 6> model;
+    double inflation = 1;
+  };
+  std::optional<PoseCovariance> pose_covariance(double residual_sd2);
   Eigen::MatrixXd clustered_score_covariance(
       const Eigen::Map<const Eigen::Matrix<
           double, Eigen::Dynamic, PixelsCost::kParameters, Eigen::RowMajor>>&
@@ -770,9 +776,11 @@ Eigen::MatrixXd IrlsSolve::clustered_score_covariance(
 }
 
 // Covariance of all 13 parameters at the solution, the pose block: the
-// line-clustered sandwich H^-1 M H^-1 (H the weighted information), times
-// the model-error factor.
-std::optional<Eigen::Matrix<double, 6, 6>> IrlsSolve::pose_covariance() {
+// model-based s^2 H^-1 (H the weighted information, s the robust residual
+// sd) and the line-clustered sandwich H^-1 M H^-1, both times the
+// model-error factor squared.
+std::optional<IrlsSolve::PoseCovariance> IrlsSolve::pose_covariance(
+    double residual_sd2) {
   const double* params[4] = {omega_, dt_, photo_, sigma_};
   if (!cost_.linearized_at(params)) {
     std::vector<double> r(pixels_.size());
@@ -795,10 +803,23 @@ std::optional<Eigen::Matrix<double, 6, 6>> IrlsSolve::pose_covariance() {
     return std::nullopt;
   }
   const Eigen::MatrixXd inverse = ldlt.solve(Eigen::MatrixXd::Identity(kP, kP));
-  const Eigen::MatrixXd meat = clustered_score_covariance(jacobian);
+  const Eigen::MatrixXd sandwich =
+      inverse * clustered_score_covariance(jacobian) * inverse;
   const double k2 = options_.model_error_factor * options_.model_error_factor;
-  const Eigen::MatrixXd full = k2 * inverse * meat * inverse;
-  return Eigen::Matrix<double, 6, 6>(full.topLeftCorner<6, 6>());
+  const double s2 = residual_sd2;
+  PoseCovariance out;
+  out.model = k2 * s2 * inverse.topLeftCorner<6, 6>();
+  // The sandwich's size relative to the model's, averaged over the pose's
+  // directions: tr(A^-1 B) / 6.
+  const Eigen::Matrix<double, 6, 6> pose_sandwich =
+      k2 * sandwich.topLeftCorner<6, 6>();
+  Eigen::LDLT<Eigen::Matrix<double, 6, 6>> model_ldlt(out.model);
+  if (model_ldlt.info() != Eigen::Success) return std::nullopt;
+  out.inflation = model_ldlt.solve(pose_sandwich).trace() / 6;
+  if (!(out.inflation > 0) || !std::isfinite(out.inflation)) {
+    return std::nullopt;
+  }
+  return out;
 }
 
 }  // namespace
@@ -851,8 +872,8 @@ PhotometricResult PhotometricRefiner::refine(const cv::Mat1b& image,
   IrlsSolve solve(context, pixels, options_, cell_px, black_level, white_level);
   if (!solve.solve()) return result;
   const double sd = solve.residual_sd();
-  const std::optional<Eigen::Matrix<double, 6, 6>> cov =
-      solve.pose_covariance();
+  const std::optional<IrlsSolve::PoseCovariance> cov =
+      solve.pose_covariance(sd * sd);
   if (!cov) return result;
 
   const double* omega = solve.omega();
@@ -865,7 +886,9 @@ PhotometricResult PhotometricRefiner::refine(const cv::Mat1b& image,
   result.pose.rotation = init.rotation * rw;
   result.pose.translation =
       init.translation + Eigen::Vector3d(dt[0], dt[1], dt[2]);
-  result.pose_covariance = *cov;
+  result.model_covariance = cov->model;
+  result.inflation = cov->inflation;
+  result.pose_covariance = cov->model * cov->inflation;
   result.residual_sd = sd;
   result.blur_px = solve.sigma() * cell_px;
   result.cost = solve.robust_cost() / pixels.size();

@@ -37,7 +37,14 @@ struct PhotometricResult {
   TagPose pose;  // reproj_px left to the caller (corners vs detection)
   // Covariance of the pose perturbation (omega, dt): the rotation
   // R Exp(omega) in the tag frame (rad), the translation t + dt in the
-  // camera frame (m), scaled by the robust residual variance.
+  // camera frame (m). model_covariance is the residual variance times the
+  // inverse information (pixels independent), times model_error_factor^2;
+  // inflation is how much larger the line-clustered sandwich is (edge
+  // errors shared along a line), a noisy per-frame figure;
+  // pose_covariance = inflation x model_covariance.
+  Eigen::Matrix<double, 6, 6> model_covariance =
+      Eigen::Matrix<double, 6, 6>::Identity();
+  double inflation = 1;
   Eigen::Matrix<double, 6, 6> pose_covariance =
       Eigen::Matrix<double, 6, 6>::Identity();
   Eigen::Matrix3d rotation_covariance() const {

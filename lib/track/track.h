@@ -30,6 +30,10 @@ struct Track {
   bool broke_off = false;           // decoding stopped before the announced end
   std::vector<int> other_ids_seen;  // tags seen that are not the object
   long rejected = 0;  // object-id detections rejected (margin or jump)
+  // The session's median of the refinement's sandwich inflation (the
+  // refined frames' covariance is it times their model covariance); 0
+  // when no frame was refined.
+  double refinement_inflation = 0;
   std::vector<std::string> warnings;  // e.g. "video.mp4: decoding stopped..."
 };
 

@@ -38,6 +38,11 @@ struct Candidate {
   // camera frame (m).
   Eigen::Matrix<double, 6, 6> covariance =
       Eigen::Matrix<double, 6, 6>::Identity();
+  // Refined only: the refinement's model-based covariance and its frame's
+  // sandwich inflation (PhotometricResult).
+  Eigen::Matrix<double, 6, 6> model_covariance =
+      Eigen::Matrix<double, 6, 6>::Identity();
+  double inflation = 1;
   double cost = 0;  // photometric cost per pixel (refined only)
   bool refined = false;
 };
@@ -286,6 +291,8 @@ void solve_candidates(Token& token, const Session& session,
           (r.pose.translation - pose.translation).norm() < 0.2 * size) {
         c.pose = r.pose;
         c.covariance = r.pose_covariance;
+        c.model_covariance = r.model_covariance;
+        c.inflation = r.inflation;
         c.cost = r.cost;
         c.refined = true;
       }
@@ -411,6 +418,7 @@ class VideoTracker {
   void collect(std::unique_ptr<Token> token);
   void finish_counts();
   void check_detected() const;
+  void apply_session_inflation();
   void smooth();
 
   const Session& session_;
@@ -427,6 +435,8 @@ class VideoTracker {
   Track track_;
   // The alternative planar solution of each frame, for the second pass.
   std::vector<std::optional<Candidate>> alternates_;
+  // The kept solution of each frame, for the session's inflation.
+  std::vector<std::optional<Candidate>> kept_;
   bool at_end_ = false;
   std::optional<Eigen::Matrix3d> previous_;
   double previous_t_ = 0;
@@ -555,17 +565,19 @@ void VideoTracker::collect(std::unique_ptr<Token> token) {
   TrackedFrame f;
   f.frame = token->frame.index;
   f.t = token->frame.t;
-  std::optional<Candidate> alternate;
+  std::optional<Candidate> alternate, kept;
   if (token->detected && !token->candidates.empty()) {
     const bool recent = previous_ && f.t - previous_t_ < 0.5;
     const size_t k = choose(token->candidates, recent ? &*previous_ : nullptr);
     f = to_frame(token->frame, *token, token->candidates[k], offset_);
+    kept = token->candidates[k];
     if (token->candidates.size() > 1) alternate = token->candidates[1 - k];
     previous_ = f.rotation;
     previous_t_ = f.t;
   }
   track_.frames.push_back(f);
   alternates_.push_back(alternate);
+  kept_.push_back(kept);
   if (progress_) {
     progress_(static_cast<long>(track_.frames.size()), track_.frames_expected);
   }
@@ -625,10 +637,38 @@ void VideoTracker::smooth() {
   }
 }
 
+// One frame's sandwich inflation rests on ~20 edge lines and scatters by
+// ~30 %; as weights of the smoothing such noise cost precision (V_r p95 up
+// 5-15 % on generated sessions). How much the edges' errors are shared is a
+// property of the camera and the scene: the session's median inflation
+// scales every refined frame's model covariance, whose shape and relative
+// size come from the frame's own residuals and geometry.
+void VideoTracker::apply_session_inflation() {
+  std::vector<double> inflation;
+  for (const auto& c : kept_) {
+    if (c && c->refined) inflation.push_back(c->inflation);
+  }
+  if (inflation.empty()) return;
+  std::nth_element(inflation.begin(), inflation.begin() + inflation.size() / 2,
+                   inflation.end());
+  const double session = inflation[inflation.size() / 2];
+  for (size_t i = 0; i < track_.frames.size(); ++i) {
+    for (std::optional<Candidate>* c : {&kept_[i], &alternates_[i]}) {
+      if (!*c || !(*c)->refined) continue;
+      (*c)->covariance = (*c)->model_covariance * session;
+    }
+    if (kept_[i] && kept_[i]->refined && track_.frames[i].detected) {
+      set_sd(track_.frames[i], *kept_[i], offset_);
+    }
+  }
+  track_.refinement_inflation = session;
+}
+
 Track VideoTracker::run() {
   run_pipeline();
   finish_counts();
   check_detected();
+  apply_session_inflation();
   // Before smoothing, which would keep an excursion as a segment of its own.
   track_.rejected += reject_excursions(track_.frames, options_.smoothing);
   if (options_.smooth) smooth();
