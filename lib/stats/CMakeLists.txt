@@ -3,6 +3,7 @@
 pushlab_library(stats
   correlation.cc
   linear_regression.cc
+  local_polynomial.cc
   pointwise.cc
   repeatability.cc
   resampling.cc

@@ -9,6 +9,6 @@ pushlab_library(track
   tracker.cc
 )
 target_link_libraries(pushlab_track
-  PUBLIC pushlab_io pushlab_tag Eigen3::Eigen opencv_core
+  PUBLIC pushlab_io pushlab_stats pushlab_tag Eigen3::Eigen opencv_core
   PRIVATE apriltag::apriltag opencv_imgproc opencv_calib3d Ceres::ceres
           TBB::tbb)

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pushlab/stats/local_polynomial.h"
+
 namespace pushlab {
 namespace {
 
@@ -19,33 +21,61 @@ Eigen::Matrix3d exp_rotation(const Eigen::Vector3d& v) {
   return Eigen::AngleAxisd(angle, v / angle).toRotationMatrix();
 }
 
-// Weights of the local polynomial fit at t0 (the smoother's row of the hat
-// matrix): estimate = sum_j l_j y_j. Empty when under-determined.
-std::vector<double> local_fit_row(const std::vector<double>& dt,
-                                  const std::vector<double>& w, int degree) {
-  const int m = static_cast<int>(dt.size());
-  int p = std::min(degree, m - 1) + 1;
-  if (p < 1) return {};
-  Eigen::MatrixXd x(m, p);
-  for (int j = 0; j < m; ++j) {
-    double power = 1;
-    for (int k = 0; k < p; ++k, power *= dt[j]) x(j, k) = power;
+// One coordinate of one frame smoothed: the fit's value, its variance and
+// the measurement's squared residual about the fit over that residual's
+// variance (for the sd calibration).
+struct CoordinateFit {
+  bool ok = false;
+  double value = 0;
+  double variance = 0;  // NaN when a measurement's sd is unknown (zero)
+  double spread = 0;    // sum_j l_j sd_j: the sd of an error all share
+  double residual_variance = 0;  // of measurement - fit
+  double z2 = NAN;
+};
+
+// Weights kernel / sd^2, or the kernel alone where an sd is unknown;
+// y[self] is the measurement at the frame being smoothed.
+CoordinateFit fit_coordinate(const std::vector<double>& dt,
+                             const std::vector<double>& kernel,
+                             const std::vector<double>& y,
+                             const std::vector<double>& sd, size_t self,
+                             int degree) {
+  const bool known =
+      std::all_of(sd.begin(), sd.end(), [](double s) { return s > 0; });
+  std::vector<double> w(kernel);
+  if (known) {
+    for (size_t j = 0; j < w.size(); ++j) w[j] /= sd[j] * sd[j];
   }
-  const Eigen::VectorXd wv = Eigen::Map<const Eigen::VectorXd>(w.data(), m);
-  const Eigen::MatrixXd xtw = x.transpose() * wv.asDiagonal();
-  const Eigen::MatrixXd normal = xtw * x;
-  Eigen::LDLT<Eigen::MatrixXd> ldlt(normal);
-  if (ldlt.info() != Eigen::Success || ldlt.rcond() < 1e-12) return {};
-  // Row 0 of (X^T W X)^-1 X^T W: the value at dt = 0.
-  const Eigen::VectorXd e0 = Eigen::VectorXd::Unit(p, 0);
-  const Eigen::VectorXd a = ldlt.solve(e0);
-  const Eigen::VectorXd row = xtw.transpose() * a;
-  return std::vector<double>(row.data(), row.data() + m);
+  const std::vector<double> row = local_fit_row(dt, w, degree);
+  CoordinateFit fit;
+  if (row.empty()) return fit;
+  fit.ok = true;
+  double residual_variance = 0;
+  for (size_t j = 0; j < row.size(); ++j) {
+    fit.value += row[j] * y[j];
+    fit.variance += row[j] * row[j] * sd[j] * sd[j];
+    fit.spread += row[j] * sd[j];
+    // measurement - fit = (1 - l_self) y_self - sum_{j != self} l_j y_j.
+    const double l = j == self ? 1 - row[j] : row[j];
+    residual_variance += l * l * sd[j] * sd[j];
+  }
+  fit.residual_variance = residual_variance;
+  if (!known) {
+    fit.variance = NAN;
+  } else if (residual_variance > 0) {
+    const double r = y[self] - fit.value;
+    fit.z2 = r * r / residual_variance;
+  }
+  return fit;
 }
 
-double tricube(double u) {
-  const double a = 1 - std::abs(u) * std::abs(u) * std::abs(u);
-  return a > 0 ? a * a * a : 0;
+// The squared normalised residuals' median over that of a chi-square with
+// one degree of freedom (0.455): about 1 when the sd are right and the
+// errors independent; NaN below 20 residuals.
+double residual_ratio(std::vector<double>& z2) {
+  if (z2.size() < 20) return NAN;
+  std::nth_element(z2.begin(), z2.begin() + z2.size() / 2, z2.end());
+  return z2[z2.size() / 2] / 0.455;
 }
 
 }  // namespace
@@ -79,105 +109,231 @@ std::vector<std::pair<size_t, size_t>> track_segments(
   return segments;
 }
 
+namespace {
+
+// The smoothed coordinates of one frame: 0..2 the rotation vector relative
+// to the frame's own measurement, 3..5 the position.
+struct FrameFit {
+  bool ok = false;
+  Eigen::Vector3d v_hat = Eigen::Vector3d::Zero();
+  Eigen::Vector3d p_hat = Eigen::Vector3d::Zero();
+  Eigen::Matrix<double, 6, 1> sd = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Matrix<double, 6, 1> spread = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Matrix<double, 6, 1> residual_variance =
+      Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Matrix<double, 6, 1> z2 = Eigen::Matrix<double, 6, 1>::Constant(NAN);
+};
+
+FrameFit fit_frame(const std::vector<TrackedFrame>& measured,
+                   const std::vector<size_t>& near, size_t centre,
+                   const std::vector<double>& dt,
+                   const std::vector<double>& kernel, int degree) {
+  FrameFit out;
+  const size_t m = near.size();
+  size_t self = 0;
+  std::vector<Eigen::Vector3d> v(m);
+  for (size_t j = 0; j < m; ++j) {
+    if (near[j] == centre) self = j;
+    v[j] = log_rotation(measured[centre].rotation.transpose() *
+                        measured[near[j]].rotation);
+  }
+  std::vector<double> y(m), sd(m);
+  for (int c = 0; c < 6; ++c) {
+    for (size_t j = 0; j < m; ++j) {
+      const TrackedFrame& f = measured[near[j]];
+      y[j] = c < 3 ? v[j][c] : f.position_m[c - 3];
+      // A rotation sd is always estimated (floored against zero weight);
+      // a position sd of zero means unknown.
+      sd[j] =
+          c < 3 ? std::max(1e-6, f.rotation_sd_rad[c]) : f.position_sd_m[c - 3];
+    }
+    const CoordinateFit fit = fit_coordinate(dt, kernel, y, sd, self, degree);
+    if (!fit.ok) return out;
+    (c < 3 ? out.v_hat[c] : out.p_hat[c - 3]) = fit.value;
+    out.sd[c] = std::isfinite(fit.variance) ? std::sqrt(fit.variance) : 0;
+    out.spread[c] = std::isfinite(fit.variance) ? fit.spread : 0;
+    out.z2[c] = fit.z2;
+    out.residual_variance[c] = fit.residual_variance;
+  }
+  out.ok = true;
+  return out;
+}
+
+double median_gap(const std::vector<TrackedFrame>& frames,
+                  const std::vector<size_t>& idx) {
+  std::vector<double> gaps;
+  for (size_t a = 1; a < idx.size(); ++a) {
+    gaps.push_back(frames[idx[a]].t - frames[idx[a - 1]].t);
+  }
+  if (gaps.empty()) return 0;
+  std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
+  return gaps[gaps.size() / 2];
+}
+
+
+// Per coordinate, whether the smoothed track around frame idx[a] moves less
+// than the frame's measurement sd from the previous to the next frame: a
+// frame still enough that its residual shows no fit bias.
+Eigen::Matrix<bool, 6, 1> still_frame(const std::vector<TrackedFrame>& frames,
+                                      const std::vector<TrackedFrame>& measured,
+                                      const std::vector<FrameFit>& fits,
+                                      const std::vector<size_t>& idx,
+                                      size_t a) {
+  Eigen::Matrix<bool, 6, 1> still = Eigen::Matrix<bool, 6, 1>::Constant(false);
+  if (a == 0 || a + 1 >= idx.size() || !fits[idx[a - 1]].ok ||
+      !fits[idx[a + 1]].ok) {
+    return still;
+  }
+  const TrackedFrame& prev = frames[idx[a - 1]];
+  const TrackedFrame& next = frames[idx[a + 1]];
+  const Eigen::Vector3d turn =
+      log_rotation(prev.rotation.transpose() * next.rotation);
+  const Eigen::Vector3d move = next.position_m - prev.position_m;
+  const TrackedFrame& m = measured[idx[a]];
+  for (int c = 0; c < 3; ++c) {
+    still[c] = std::abs(turn[c]) < m.rotation_sd_rad[c];
+    still[c + 3] = std::abs(move[c]) < m.position_sd_m[c];
+  }
+  return still;
+}
+
+// The smoothed frames of one segment, each with its FrameFit.
+void smooth_segment(const std::vector<TrackedFrame>& measured,
+                    const std::vector<size_t>& idx,
+                    const SmoothingKernel& kernel_used,
+                    std::vector<TrackedFrame>& frames,
+                    std::vector<FrameFit>& fits) {
+  for (size_t a = 0; a < idx.size(); ++a) {
+    const TrackedFrame& centre = measured[idx[a]];
+    std::vector<size_t> near;
+    std::vector<double> dt, kernel;
+    for (size_t b = 0; b < idx.size(); ++b) {
+      const double d = measured[idx[b]].t - centre.t;
+      const double k = tricube(d / kernel_used.half_window_s);
+      if (k <= 0) continue;
+      near.push_back(idx[b]);
+      dt.push_back(d);
+      kernel.push_back(k);
+    }
+    if (near.size() < 3) continue;
+    FrameFit fit =
+        fit_frame(measured, near, idx[a], dt, kernel, kernel_used.degree);
+    if (!fit.ok) continue;
+    TrackedFrame& f = frames[idx[a]];
+    f.rotation = centre.rotation * exp_rotation(fit.v_hat);
+    f.position_m = fit.p_hat;
+    f.smoothing = kernel_used;
+    fits[idx[a]] = fit;
+  }
+}
+
+// Per coordinate, the fit's squared bias at frame idx[a]: the kernel-
+// weighted mean of the normalised squared residuals around it beyond what
+// the still frames show (`still`), times the frame's residual variance.
+Eigen::Matrix<double, 6, 1> local_bias2(
+    const std::vector<TrackedFrame>& frames, const std::vector<FrameFit>& fits,
+    const std::vector<size_t>& idx, size_t a,
+    const Eigen::Matrix<double, 6, 1>& still) {
+  // Over twice the smoothing window: fewer than ~10 residuals would add
+  // their noise as bias.
+  const double h = 2 * frames[idx[a]].smoothing.half_window_s;
+  Eigen::Matrix<double, 6, 1> sum = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Matrix<double, 6, 1> weight = Eigen::Matrix<double, 6, 1>::Zero();
+  for (size_t b = 0; b < idx.size(); ++b) {
+    const FrameFit& fit = fits[idx[b]];
+    const double k = tricube((frames[idx[b]].t - frames[idx[a]].t) / h);
+    if (k <= 0 || !fit.ok) continue;
+    for (int c = 0; c < 6; ++c) {
+      if (!std::isfinite(fit.z2[c])) continue;
+      sum[c] += k * fit.z2[c];
+      weight[c] += k;
+    }
+  }
+  Eigen::Matrix<double, 6, 1> out = Eigen::Matrix<double, 6, 1>::Zero();
+  for (int c = 0; c < 6; ++c) {
+    if (weight[c] > 0 && std::isfinite(still[c])) {
+      out[c] = std::max(0.0, sum[c] / weight[c] - still[c]) *
+               fits[idx[a]].residual_variance[c];
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 void smooth_track(std::vector<TrackedFrame>& frames,
                   const SmoothingOptions& o) {
   const std::vector<TrackedFrame> measured = frames;
-  // Per axis: normalised squared residuals of the measurements about the
-  // fit, for the sd calibration.
-  std::vector<double> z2[3];
-  std::vector<Eigen::Vector3d> smoothed_sd(frames.size(),
-                                           Eigen::Vector3d::Zero());
+  std::vector<FrameFit> fits(frames.size());
+  // Per coordinate: normalised squared residuals of the measurements about
+  // the fit, of every frame and of the still frames, for the calibration.
+  std::vector<double> z2[6], z2_still[6];
+  std::vector<std::vector<size_t>> segments;
   for (const auto& [begin, end] : track_segments(measured, o)) {
-    std::vector<size_t> idx;
+    std::vector<size_t>& idx = segments.emplace_back();
     for (size_t i = begin; i < end; ++i) {
       if (measured[i].detected) idx.push_back(i);
     }
-    std::vector<double> gaps;
-    for (size_t a = 1; a < idx.size(); ++a) {
-      gaps.push_back(measured[idx[a]].t - measured[idx[a - 1]].t);
-    }
-    double half_window = o.half_window_s;
-    if (!gaps.empty()) {
-      std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2,
-                       gaps.end());
-      half_window = std::max(half_window,
-                             o.min_half_window_frames * gaps[gaps.size() / 2]);
-    }
+    const double gap = median_gap(measured, idx);
+    const double half_window =
+        std::max(o.half_window_s, o.min_half_window_frames * gap);
+    const long id = static_cast<long>(segments.size()) - 1;
+    smooth_segment(measured, idx, {id, half_window, gap, o.degree}, frames,
+                   fits);
     for (size_t a = 0; a < idx.size(); ++a) {
-      const TrackedFrame& centre = measured[idx[a]];
-      std::vector<size_t> near;
-      std::vector<double> dt, kernel;
-      for (size_t b = 0; b < idx.size(); ++b) {
-        const double d = measured[idx[b]].t - centre.t;
-        const double k = tricube(d / half_window);
-        if (k <= 0) continue;
-        near.push_back(idx[b]);
-        dt.push_back(d);
-        kernel.push_back(k);
+      const FrameFit& fit = fits[idx[a]];
+      if (!fit.ok) continue;
+      const auto still = still_frame(frames, measured, fits, idx, a);
+      for (int c = 0; c < 6; ++c) {
+        if (!std::isfinite(fit.z2[c])) continue;
+        z2[c].push_back(fit.z2[c]);
+        if (still[c]) z2_still[c].push_back(fit.z2[c]);
       }
-      if (near.size() < 3) continue;
-      // Rotation: each component on its own, weights kernel / sd^2.
-      Eigen::Vector3d v_hat, sd_hat;
-      bool ok = true;
-      for (int axis = 0; axis < 3 && ok; ++axis) {
-        std::vector<double> w(near.size());
-        for (size_t j = 0; j < near.size(); ++j) {
-          const double sd =
-              std::max(1e-6, measured[near[j]].rotation_sd_rad[axis]);
-          w[j] = kernel[j] / (sd * sd);
-        }
-        const std::vector<double> row = local_fit_row(dt, w, o.degree);
-        if (row.empty()) {
-          ok = false;
-          break;
-        }
-        double value = 0, variance = 0, self = 0;
-        for (size_t j = 0; j < near.size(); ++j) {
-          const Eigen::Vector3d v = log_rotation(centre.rotation.transpose() *
-                                                 measured[near[j]].rotation);
-          value += row[j] * v[axis];
-          const double sd = measured[near[j]].rotation_sd_rad[axis];
-          variance += row[j] * row[j] * sd * sd;
-          if (near[j] == idx[a]) self = row[j];
-        }
-        v_hat[axis] = value;
-        sd_hat[axis] = std::sqrt(variance);
-        // Measurement minus fit = -value (the centre's own v is 0).
-        const double sd = centre.rotation_sd_rad[axis];
-        const double expected = std::max(1e-3, 1 - self);
-        z2[axis].push_back(value * value / (sd * sd * expected));
-      }
-      if (!ok) continue;
-      std::vector<double> w(kernel);
-      const std::vector<double> row = local_fit_row(dt, w, o.degree);
-      if (row.empty()) continue;
-      Eigen::Vector3d p = Eigen::Vector3d::Zero();
-      for (size_t j = 0; j < near.size(); ++j) {
-        p += row[j] * measured[near[j]].position_m;
-      }
-      TrackedFrame& f = frames[idx[a]];
-      f.rotation = centre.rotation * exp_rotation(v_hat);
-      f.position_m = p;
-      smoothed_sd[idx[a]] = sd_hat;
     }
   }
-  Eigen::Vector3d inflation = Eigen::Vector3d::Ones();
+  // The still frames' residuals against the sd: larger, the sd is
+  // optimistic (inflate by their ratio); smaller, the errors of neighbouring
+  // frames share a part (correlation 1 - ratio) that the fit does not average
+  // out. What the residuals around a moving frame add to theirs is the fit's
+  // bias there, added as variance.
+  Eigen::Matrix<double, 6, 1> inflation = Eigen::Matrix<double, 6, 1>::Ones();
+  Eigen::Matrix<double, 6, 1> shared = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Matrix<double, 6, 1> still =
+      Eigen::Matrix<double, 6, 1>::Constant(NAN);
   if (o.calibrate_sd) {
-    for (int axis = 0; axis < 3; ++axis) {
-      std::vector<double>& v = z2[axis];
-      if (v.size() < 20) continue;
-      std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-      // Median of a chi-square with one degree of freedom is 0.455.
-      inflation[axis] = std::max(1.0, std::sqrt(v[v.size() / 2] / 0.455));
+    for (int c = 0; c < 6; ++c) {
+      still[c] = residual_ratio(z2_still[c]);
+      if (!std::isfinite(still[c])) still[c] = residual_ratio(z2[c]);
+      if (!std::isfinite(still[c])) continue;
+      inflation[c] = std::sqrt(std::max(1.0, still[c]));
+      shared[c] = std::clamp(1 - still[c], 0.0, 1.0);
+    }
+  }
+  std::vector<Eigen::Matrix<double, 6, 1>> bias2(
+      frames.size(), Eigen::Matrix<double, 6, 1>::Zero());
+  for (const std::vector<size_t>& idx : segments) {
+    for (size_t a = 0; a < idx.size(); ++a) {
+      if (fits[idx[a]].ok)
+        bias2[idx[a]] = local_bias2(frames, fits, idx, a, still);
     }
   }
   for (size_t i = 0; i < frames.size(); ++i) {
     if (!frames[i].detected) continue;
-    const Eigen::Vector3d sd =
-        smoothed_sd[i].allFinite() && smoothed_sd[i].squaredNorm() > 0
-            ? smoothed_sd[i]
-            : measured[i].rotation_sd_rad;
-    frames[i].rotation_sd_rad = sd.cwiseProduct(inflation);
+    // An unsmoothed frame keeps its measurement's sd.
+    Eigen::Matrix<double, 6, 1> sd;
+    sd << measured[i].rotation_sd_rad, measured[i].position_sd_m;
+    sd = sd.cwiseProduct(inflation);
+    if (fits[i].ok) {
+      frames[i].smoothing.shared = shared;
+      for (int c = 0; c < 6; ++c) {
+        if (!(fits[i].sd[c] > 0)) continue;
+        const double a = fits[i].spread[c], b = fits[i].sd[c];
+        const double variance = shared[c] * a * a + (1 - shared[c]) * b * b;
+        sd[c] = std::sqrt(inflation[c] * inflation[c] * variance + bias2[i][c]);
+      }
+    }
+    frames[i].rotation_sd_rad = sd.head<3>();
+    frames[i].position_sd_m = sd.tail<3>();
   }
 }
 

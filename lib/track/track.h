@@ -6,6 +6,19 @@
 
 namespace pushlab {
 
+// How temporal_smoothing.h made a frame's pose: smoothed frames of one
+// segment share measurements, so their errors are correlated.
+struct SmoothingKernel {
+  long segment = -1;  // -1: not smoothed
+  double half_window_s = 0;
+  double frame_interval_s = 0;  // the segment's median
+  int degree = 0;
+  // Correlation of the measurement errors of frames within one window, per
+  // coordinate (rotation x y z, position x y z), from the scatter
+  // calibration: 0 for independent errors.
+  Eigen::Matrix<double, 6, 1> shared = Eigen::Matrix<double, 6, 1>::Zero();
+};
+
 // One video frame of the re-tracked object (track.csv row).
 struct TrackedFrame {
   long frame = 0;
@@ -21,6 +34,7 @@ struct TrackedFrame {
   Eigen::Vector3d rotation_sd_rad = Eigen::Vector3d::Constant(1e-3);
   // Of the position, per camera axis (m); zero when not estimated.
   Eigen::Vector3d position_sd_m = Eigen::Vector3d::Zero();
+  SmoothingKernel smoothing;
 };
 
 struct Track {
