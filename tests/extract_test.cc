@@ -95,7 +95,7 @@ TEST(Extract, WritesEveryOutputWithProvenance) {
                 truth.number(i, truth.require_column("delta_deg")), 0.5);
   }
   const CsvTable track = read_csv((out / "track.csv").string());
-  EXPECT_EQ(track.header.size(), 11u);
+  EXPECT_EQ(track.header.size(), 17u);
   EXPECT_EQ(track.header[3], "rx");
   EXPECT_GT(track.rows.size(), 20u);
 

@@ -104,9 +104,9 @@ TEST(FingerSessions, SpringPdcFollowsTruthAndFingersCsv) {
   const auto fingers = finger_rows(out / "fingers.csv");
   ASSERT_EQ(pushes.rows.size(), 21u);
   ASSERT_EQ(truth.rows.size(), 21u);
-  // spring_pdc right after slip.
-  const int slip = pushes.require_column("slip");
-  EXPECT_EQ(pushes.header.at(slip + 1), "spring_pdc");
+  // spring_pdc right after the last of push_table_columns().
+  const int last = pushes.require_column("trans_sd_mm");
+  EXPECT_EQ(pushes.header.at(last + 1), "spring_pdc");
   ASSERT_EQ(fingers.size(), 21u * 5);
   // The error of a peak: PDC noise sd 0.6 plus integer rounding (sd 0.29) is
   // 0.67 per sample, 0.3 on a +-25 ms mean of ~5 samples, 0.12 on the

@@ -257,7 +257,7 @@ TEST(FitCommand, ExtractedMultiDistanceSessionRecoversTheSlopes) {
 TEST(FitCommand, HybridDistanceTableRecoversTheStiffnessLaw) {
   const fs::path table = synth_table("fit-stiff", "hybrid-distance --seed 2");
   const CsvTable t = read_csv(table.string());
-  EXPECT_EQ(t.header.at(t.require_column("slip") + 1), "spring_pdc");
+  EXPECT_EQ(t.header.at(t.require_column("trans_sd_mm") + 1), "spring_pdc");
   const fs::path out = test::fresh_dir("fit-stiff-out");
   const auto r = fit(table, out, "--law stiffness");
   ASSERT_EQ(r.exit_code, 0) << r.output;

@@ -100,6 +100,47 @@ TEST(VisualFeatures, RotationVectorDeltaAndAnglesAtThePeak) {
   EXPECT_NEAR(*v.return_deg, 0.0, 1e-9);  // back at rest 1 s after
 }
 
+// Unsmoothed frames (independent errors) of sd (a, a, b) rad and s m: V_r
+// about z of angle theta moves by J_r^-1 (e* - R_V^T e_ref), so vr_z_sd =
+// b sqrt(1 + 1/N) and, J_r^-1 J_r^-T being ((theta/2) / sin(theta/2))^2 on
+// the x-y plane, vr_x_sd = a sqrt(1 + 1/N) (theta/2) / sin(theta/2).
+TEST(VisualFeatures, FeatureSdFromTheFramesSd) {
+  const double a = 2e-3, b = 1e-4, s = 3e-5;
+  Track track = make_track(rot({0.2, 1, 0.1}, 2.5), {0, 0, 1}, bump, shift2mm);
+  for (TrackedFrame& f : track.frames) {
+    f.rotation_sd_rad = {a, a, b};
+    f.position_sd_m = Eigen::Vector3d::Constant(s);
+  }
+  const SessionManifest::Timing timing;
+  const VisualFeatures v =
+      compute_visual_features(track, 0.0, timing, {0, 0, -1});
+  ASSERT_TRUE(v.rotation_vector_sd && v.delta_sd_deg && v.rot_sd_deg &&
+              v.trans_sd_mm);
+  const double n = static_cast<double>(
+      reference_pose(track, 0.0, timing, 0.5)->frames.size());
+  ASSERT_EQ(n, 6);  // -0.5, -0.4, ..., 0
+  const double k = std::sqrt(1 + 1 / n), half = 0.05;
+  EXPECT_NEAR((*v.rotation_vector_sd)[2], b * k, 1e-15);
+  EXPECT_NEAR((*v.rotation_vector_sd)[0], a * k * half / std::sin(half), 1e-12);
+  EXPECT_NEAR((*v.rotation_vector_sd)[1], a * k * half / std::sin(half), 1e-12);
+  EXPECT_NEAR(*v.delta_sd_deg, b * k * kDeg, 1e-12);
+  EXPECT_NEAR(*v.rot_sd_deg, b * k * kDeg, 1e-12);
+  // The displacement is along camera x: its sd, in mm.
+  EXPECT_NEAR(*v.trans_sd_mm, s * k * 1000, 1e-12);
+
+  // track.csv: the frames' sd; a position sd of zero is not known.
+  track.frames[0].position_sd_m = Eigen::Vector3d::Zero();
+  const CsvTable csv = parse_csv(track_table_csv(track), "track.csv");
+  EXPECT_NEAR(csv.number(1, csv.require_column("rx_sd")), a, 1e-15);
+  EXPECT_NEAR(csv.number(1, csv.require_column("rz_sd")), b, 1e-15);
+  EXPECT_NEAR(csv.number(1, csv.require_column("ty_sd")), s, 1e-15);
+  EXPECT_FALSE(csv.optional_number(0, csv.require_column("tx_sd")));
+  // Without a position sd the displacement has none either.
+  for (TrackedFrame& f : track.frames) f.position_sd_m.setZero();
+  EXPECT_FALSE(
+      compute_visual_features(track, 0.0, timing, {0, 0, -1}).trans_sd_mm);
+}
+
 TEST(VisualFeatures, ReferenceIsTheMeanOfTheFramesBeforeT0) {
   // Before t0 the frames alternate +-0.02 rad about x around `start`: the
   // reference is `start`, so V_r at the peak is still exactly 0.1 about z.

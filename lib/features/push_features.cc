@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "pushlab/features/pose_uncertainty.h"
 #include "pushlab/features/rotation.h"
 #include "pushlab/io/csv_writer.h"
 #include "pushlab/io/push_table.h"
@@ -44,6 +45,43 @@ std::pair<size_t, size_t> frames_between(const Track& track, double from,
           static_cast<size_t>(std::max(lo, hi) - f.begin())};
 }
 
+// The sd of V_r, rot_deg, delta_deg (the frame at t*) and trans_mm (the
+// frame of the largest displacement) against the reference's frames.
+void set_feature_sd(VisualFeatures& v, const Track& track,
+                    const ReferencePose& ref, size_t i_star, size_t i_trans,
+                    const Eigen::Vector3d& expected_axis) {
+  FrameCombination mean;
+  for (size_t i : ref.frames) {
+    mean.frames.push_back(&track.frames[i]);
+    mean.weights.push_back(1.0 / static_cast<double>(ref.frames.size()));
+  }
+  const Eigen::Vector3d& vr = *v.rotation_vector;
+  const Eigen::Matrix3d cov =
+      rotation_vector_covariance(vr, mean, track.frames[i_star]);
+  v.rotation_vector_sd = cov.diagonal().cwiseMax(0).cwiseSqrt();
+  v.delta_sd_deg =
+      std::sqrt(std::max(0.0, expected_axis.dot(cov * expected_axis))) *
+      kDegPerRad;
+  // |V_r| to first order: its sd along V_r (biased when |V_r| ~ sd).
+  if (vr.norm() > 0) {
+    const Eigen::Vector3d u = vr.normalized();
+    v.rot_sd_deg = std::sqrt(std::max(0.0, u.dot(cov * u))) * kDegPerRad;
+  }
+  const TrackedFrame& moved = track.frames[i_trans];
+  const Eigen::Vector3d d = moved.position_m - ref.position_m;
+  bool known = (moved.position_sd_m.array() > 0).all();
+  for (const TrackedFrame* f : mean.frames) {
+    known = known && (f->position_sd_m.array() > 0).all();
+  }
+  if (!known || !(d.norm() > 0)) return;
+  const FrameCombination single{{&moved}, {1.0}};
+  const Eigen::Vector3d var = position_error_covariance(single, single) +
+                              position_error_covariance(mean, mean) -
+                              2 * position_error_covariance(single, mean);
+  const Eigen::Vector3d u = d.normalized();
+  v.trans_sd_mm = std::sqrt(std::max(0.0, u.cwiseProduct(u).dot(var))) * 1000.0;
+}
+
 }  // namespace
 
 std::optional<ReferencePose> reference_pose(
@@ -51,12 +89,14 @@ std::optional<ReferencePose> reference_pose(
     double lead_s) {
   // Rotation average of the tracked frames just before t0.
   std::vector<Eigen::Matrix3d> rotations;
+  std::vector<size_t> frames;
   Eigen::Vector3d p_sum = Eigen::Vector3d::Zero();
   const auto [rlo, rhi] = frames_between(track, t0 - lead_s, t0);
   for (size_t i = rlo; i < rhi; ++i) {
     if (!track.frames[i].detected) continue;
     rotations.push_back(track.frames[i].rotation);
     p_sum += track.frames[i].position_m;
+    frames.push_back(i);
   }
   if (rotations.empty()) {
     const auto [lo, hi] =
@@ -65,6 +105,7 @@ std::optional<ReferencePose> reference_pose(
       if (!track.frames[i].detected) continue;
       rotations.push_back(track.frames[i].rotation);
       p_sum = track.frames[i].position_m;
+      frames.push_back(i);
       break;
     }
   }
@@ -72,6 +113,7 @@ std::optional<ReferencePose> reference_pose(
   ReferencePose ref;
   ref.rotation = chordal_mean_rotation(rotations);
   ref.position_m = p_sum / static_cast<double>(rotations.size());
+  ref.frames = std::move(frames);
   return ref;
 }
 
@@ -126,7 +168,8 @@ VisualFeatures compute_visual_features(const Track& track, double t0,
   }
 
   double best_score = -1;
-  double trans = 0;
+  double trans = -1;
+  size_t i_star = lo, i_trans = lo;
   Eigen::Matrix3d best_r = Eigen::Matrix3d::Identity();
   Eigen::Vector3d best_v = Eigen::Vector3d::Zero();
   for (size_t i = lo; i < hi; ++i) {
@@ -141,8 +184,10 @@ VisualFeatures compute_visual_features(const Track& track, double t0,
       best_r = r;
       best_v = rv;
       v.t_star = f.t;
+      i_star = i;
     }
-    trans = std::max(trans, (f.position_m - v.p_ref).norm() * 1000.0);
+    const double moved = (f.position_m - v.p_ref).norm() * 1000.0;
+    if (moved > trans) trans = moved, i_trans = i;
   }
   v.visual_ok = true;
   v.rotation_vector = best_v;
@@ -153,6 +198,7 @@ VisualFeatures compute_visual_features(const Track& track, double t0,
   v.pitch_deg = tb[1] * kDegPerRad;
   v.roll_deg = tb[2] * kDegPerRad;
   v.trans_mm = trans;
+  set_feature_sd(v, track, *ref, i_star, i_trans, expected_axis);
 
   // Has the object come back? The last tracked pose up to the return instant.
   double t_return = w1 + options.return_delay_s;
@@ -287,6 +333,12 @@ std::string push_table_csv(const SessionFeatures& features) {
         .cell(h.haptic_ok ? 1 : 0)
         .cell(v.visual_ok ? 1 : 0)
         .cell(flag(f.slip));
+    for (int k = 0; k < 3; ++k) {
+      csv.cell(v.rotation_vector_sd
+                   ? std::optional<double>((*v.rotation_vector_sd)[k])
+                   : std::nullopt);
+    }
+    csv.cell(v.rot_sd_deg).cell(v.delta_sd_deg).cell(v.trans_sd_mm);
     if (features.spring_finger) {
       const FingerFeatures* spring = find_finger(f, *features.spring_finger);
       csv.cell(spring ? spring->pdc_peak : std::nullopt);
@@ -306,7 +358,8 @@ std::string push_table_csv(const SessionFeatures& features) {
 
 std::string track_table_csv(const Track& track) {
   CsvWriter csv({"frame", "t", "detected", "rx", "ry", "rz", "tx", "ty", "tz",
-                 "reproj_px", "margin"});
+                 "reproj_px", "margin", "rx_sd", "ry_sd", "rz_sd", "tx_sd",
+                 "ty_sd", "tz_sd"});
   const std::optional<double> none;
   for (const TrackedFrame& f : track.frames) {
     csv.cell(static_cast<long long>(f.frame))
@@ -317,8 +370,14 @@ std::string track_table_csv(const Track& track) {
       csv.cell(r.x()).cell(r.y()).cell(r.z());
       csv.cell(f.position_m.x()).cell(f.position_m.y()).cell(f.position_m.z());
       csv.cell(f.reproj_px).cell(f.margin);
+      for (int k = 0; k < 3; ++k) csv.cell(f.rotation_sd_rad[k]);
+      // A position sd of zero was not estimated.
+      for (int k = 0; k < 3; ++k) {
+        const double sd = f.position_sd_m[k];
+        csv.cell(sd > 0 ? std::optional<double>(sd) : none);
+      }
     } else {
-      for (int k = 0; k < 8; ++k) csv.cell(none);
+      for (int k = 0; k < 14; ++k) csv.cell(none);
     }
     csv.end_row();
   }

@@ -44,6 +44,11 @@ struct VisualFeatures {
   std::optional<double> trans_mm;
   // Angle of R_ref^T R at the return instant (for slip), degrees.
   std::optional<double> return_deg;
+  // Standard deviations, first order from the frames' pose sd (docs/
+  // methods.md section 1, "Uncertainty"); missing with their feature, and
+  // trans_sd_mm where a frame's position sd is unknown.
+  std::optional<Eigen::Vector3d> rotation_vector_sd;  // rad
+  std::optional<double> rot_sd_deg, delta_sd_deg, trans_sd_mm;
 };
 
 // A push's reference pose R_ref, p_ref (docs/methods.md section 1): the
@@ -52,6 +57,7 @@ struct VisualFeatures {
 struct ReferencePose {
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // object in camera
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
+  std::vector<size_t> frames;  // the track's frames averaged
 };
 std::optional<ReferencePose> reference_pose(
     const Track& track, double t0, const SessionManifest::Timing& timing,
@@ -115,8 +121,10 @@ const FingerFeatures* find_finger(const PushFeatures& push,
 // repeat, label and (when any push has it) spring_disp_mm, then its other
 // carried columns in their order (the layout of `synth --table-only`).
 std::string push_table_csv(const SessionFeatures& features);
-// track.csv: frame,t,detected,rx,ry,rz,tx,ty,tz,reproj_px,margin, with
-// empty pose fields where the tag was not found.
+// track.csv: frame,t,detected,rx,ry,rz,tx,ty,tz,reproj_px,margin, then the
+// pose sd rx_sd,ry_sd,rz_sd (object axes, rad), tx_sd,ty_sd,tz_sd (camera
+// axes, m), with empty fields where the tag was not found (and a position sd
+// where it was not estimated).
 std::string track_table_csv(const Track& track);
 
 }  // namespace pushlab

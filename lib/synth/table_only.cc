@@ -82,6 +82,17 @@ void generate_table(const SynthOptions& o, OutputDir& out) {
         .cell(1)
         .cell(1)
         .cell(static_cast<long long>(r.slip));
+    // The sd columns say the noise drawn above, to first order.
+    const Eigen::Vector3d vr_sd = Eigen::Vector3d(0.004, 0.004, 0.0005) * n;
+    const Eigen::Vector3d u =
+        vr.norm() > 0 ? Eigen::Vector3d(vr.normalized()) : axis;
+    w.cell(vr_sd.x()).cell(vr_sd.y()).cell(vr_sd.z());
+    w.cell(std::sqrt(u.cwiseProduct(u).dot(vr_sd.cwiseProduct(vr_sd))) *
+           kDegPerRad)
+        .cell(
+            std::sqrt(axis.cwiseProduct(axis).dot(vr_sd.cwiseProduct(vr_sd))) *
+            kDegPerRad)
+        .cell(0.05 * n);
     // Extract's spring_pdc: the drawn value with ~0.3 counts of PDC noise.
     if (has_spring) {
       w.cell(r.spring_pdc + 0.3 * n * spring_normal(spring_rng));
