@@ -1,8 +1,17 @@
 pushlab_test(tracker_test tracker_test.cc LABEL sessions SLOW "Track.AccuracyAgainstTruth")
 pushlab_test(excursions_test excursions_test.cc)
+# Monte Carlo on generated sessions' true tracks (sessions tier).
+pushlab_test(pose_uncertainty_test pose_uncertainty_test.cc SESSIONS "PoseUncertainty.*FrameErrors")
 
 # Not a test: the tracker's precision on real images (scripts/bench-real).
 add_executable(real_bench real_bench.cc)
 target_link_libraries(real_bench PRIVATE ${PUSHLAB_TEST_LIBS} nlohmann_json::nlohmann_json)
 target_include_directories(real_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 pushlab_target_options(real_bench GLUE)
+
+# Not a test: the sd of track.csv and pushes.csv against the errors of the
+# tracker on rendered sessions (docs/methods.md section 1, "Uncertainty").
+add_executable(uncertainty_bench uncertainty_bench.cc)
+target_link_libraries(uncertainty_bench PRIVATE ${PUSHLAB_TEST_LIBS})
+target_include_directories(uncertainty_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+pushlab_target_options(uncertainty_bench GLUE)

@@ -1,0 +1,148 @@
+// The propagation of the frames' pose sd through the smoothing to track.csv
+// and to the push features' sd (docs/methods.md section 1, "Uncertainty"),
+// by Monte Carlo: a generated session's true track (truth/poses.csv) plus
+// errors drawn at the frames' stated sd, independent or correlated between
+// neighbouring frames, smoothed and turned into features; the z-scores
+// against the true track's frames and features must have an sd in
+// [0.8, 1.25].
+#include "pushlab/features/pose_uncertainty.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "pushlab/features/push_features.h"
+#include "pushlab/io/session.h"
+#include "pushlab/stats/local_polynomial.h"
+#include "pushlab/track/temporal_smoothing.h"
+#include "test_support.h"
+#include "truth_track.h"
+#include "z_scores.h"
+
+namespace pushlab {
+namespace {
+
+// The true track plus AR(1) errors of lag-one correlation phi, with
+// heteroscedastic sd (the tilt axes ten times the viewing axis, as for a
+// near-frontal tag).
+Track noisy_track(const Track& truth, double phi, std::mt19937_64& rng) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Track track = truth;
+  Eigen::Matrix<double, 6, 1> state;
+  for (size_t i = 0; i < track.frames.size(); ++i) {
+    TrackedFrame& f = track.frames[i];
+    const double scale = 1 + 0.5 * std::sin(2 * M_PI * f.t / 3.0);
+    f.rotation_sd_rad = Eigen::Vector3d(5e-4, 5e-4, 5e-5) * scale;
+    f.position_sd_m = Eigen::Vector3d(1.2e-5, 1.2e-5, 1e-5) * scale;
+    Eigen::Matrix<double, 6, 1> u;
+    for (int c = 0; c < 6; ++c) u[c] = normal(rng);
+    state = i == 0 ? u : phi * state + std::sqrt(1 - phi * phi) * u;
+    const Eigen::Vector3d e = state.head<3>().cwiseProduct(f.rotation_sd_rad);
+    f.rotation = f.rotation * rotation_matrix(e);
+    f.position_m += state.tail<3>().cwiseProduct(f.position_sd_m);
+  }
+  return track;
+}
+
+struct Case {
+  const char* name;
+  const char* args;
+};
+
+const Case kCases[] = {
+    {"extract-small",
+     "hybrid-direction --noise 0 --occlusion 0 --duration-scale 0.25 "
+     "--pushes 4 --fps 10 --seed 41 --resolution 320x240"},
+    {"uncertainty-pitch-30fps",
+     "multi-direction --manipulation pitch --noise 0 --occlusion 0 "
+     "--duration-scale 0.25 --pushes 4 --fps 30 --seed 42 "
+     "--resolution 320x240"},
+};
+
+test::Calibration monte_carlo(double phi, int draws) {
+  test::Calibration c;
+  std::mt19937_64 rng(7);
+  for (const Case& k : kCases) {
+    const auto dir = test::generated_session(k.name, k.args);
+    const Session session = open_session(dir.string());
+    const Track truth = test::track_from_truth(dir);
+    std::vector<Eigen::Matrix3d> rotation;
+    std::vector<Eigen::Vector3d> position;
+    for (const TrackedFrame& f : truth.frames) {
+      rotation.push_back(f.rotation);
+      position.push_back(f.position_m);
+    }
+    std::vector<VisualFeatures> true_features;
+    for (const PushFeatures& p :
+         compute_session_features(session, truth).pushes) {
+      true_features.push_back(p.visual);
+    }
+    for (int d = 0; d < draws; ++d) {
+      Track track = noisy_track(truth, phi, rng);
+      smooth_track(track.frames);
+      test::add_frame_errors(c, track, rotation, position,
+                             [](size_t) { return true; });
+      test::add_push_errors(c, compute_session_features(session, track),
+                            true_features);
+    }
+  }
+  return c;
+}
+
+void expect_calibrated(const test::ZScores& z, size_t min_n,
+                       const std::string& what) {
+  EXPECT_GE(z.z.size(), min_n) << what;
+  EXPECT_GE(z.sd(), 0.8) << what;
+  EXPECT_LE(z.sd(), 1.25) << what;
+}
+
+void expect_calibrated(const test::Calibration& c, const std::string& what) {
+  for (int k = 0; k < 3; ++k) {
+    expect_calibrated(c.rotation[k], 2000,
+                      what + " rotation " + std::to_string(k));
+    expect_calibrated(c.position[k], 2000,
+                      what + " position " + std::to_string(k));
+    expect_calibrated(c.vr[k], 100, what + " vr " + std::to_string(k));
+  }
+  expect_calibrated(c.delta, 100, what + " delta");
+  expect_calibrated(c.trans, 100, what + " trans");
+}
+
+TEST(PoseUncertainty, IndependentFrameErrors) {
+  const test::Calibration c = monte_carlo(0.0, 20);
+  test::print_calibration("independent errors", c);
+  expect_calibrated(c, "independent");
+}
+
+// Errors of neighbouring frames correlated as measured on rendered video
+// (lag-one correlation 0.2-0.5 at 10 fps): the smoothing must not average
+// them as if independent.
+TEST(PoseUncertainty, CorrelatedFrameErrors) {
+  const test::Calibration c = monte_carlo(0.5, 20);
+  test::print_calibration("AR(1) errors, lag-one correlation 0.5", c);
+  expect_calibrated(c, "correlated");
+}
+
+// Closed forms of the kernel: a local constant (degree 0) on the grid
+// -1, 0, 1 with tricube weights w = (t, 1, t), t = tricube(1/h).
+TEST(PoseUncertainty, KernelAutocovariance) {
+  const double h = 1.5, t = tricube(1 / h);
+  const std::vector<double> r = local_fit_autocovariance(h, 0, 3);
+  const double s = 1 + 2 * t;
+  ASSERT_EQ(r.size(), 4u);
+  EXPECT_NEAR(r[0], (1 + 2 * t * t) / (s * s), 1e-12);
+  EXPECT_NEAR(r[1], 2 * t / (s * s), 1e-12);
+  EXPECT_NEAR(r[2], t * t / (s * s), 1e-12);
+  EXPECT_EQ(r[3], 0);
+}
+
+// J_r^-1 against the definition: log(exp(v) exp(e)) - v = J_r^-1 e + O(e^2).
+TEST(PoseUncertainty, InverseRightJacobian) {
+  const Eigen::Vector3d v(0.3, -0.5, 0.9), e(1e-6, -2e-6, 1.5e-6);
+  const Eigen::Vector3d moved =
+      rotation_vector(rotation_matrix(v) * rotation_matrix(e)) - v;
+  EXPECT_LT((moved - inverse_right_jacobian(v) * e).norm(), 1e-11);
+}
+
+}  // namespace
+}  // namespace pushlab

@@ -1,0 +1,85 @@
+// Not a test: how well the sd of track.csv and pushes.csv describe the
+// errors of the tracker on rendered sessions (docs/methods.md section 1,
+// "Uncertainty"). For each session directory given (from `pushlab synth`),
+// the z-scores of every clearly visible frame's pose against
+// truth/poses.csv and of every push's V_r, rot_deg, delta_deg, trans_mm
+// against truth/pushes.csv, for the smoothed track (what extract writes)
+// and for the refined frames unsmoothed (the per-frame covariance alone).
+//   uncertainty_bench SESSION_DIR...
+#include <cstdio>
+
+#include "pushlab/io/csv_reader.h"
+#include "pushlab/io/session.h"
+#include "pushlab/track/tracker.h"
+#include "truth_track.h"
+#include "z_scores.h"
+
+namespace pushlab {
+namespace {
+
+struct Truth {
+  std::vector<Eigen::Matrix3d> rotation;
+  std::vector<Eigen::Vector3d> position;
+  std::vector<bool> clear;  // in view and not occluded
+  std::vector<VisualFeatures> pushes;
+};
+
+Truth read_truth(const std::filesystem::path& dir) {
+  Truth truth;
+  for (const TrackedFrame& f : test::track_from_truth(dir).frames) {
+    truth.rotation.push_back(f.rotation);
+    truth.position.push_back(f.position_m);
+  }
+  const CsvTable frames = read_csv((dir / "truth" / "frames.csv").string());
+  const int in_view = frames.require_column("tag_in_view");
+  const int occluded = frames.require_column("occluded_frac");
+  for (size_t i = 0; i < frames.rows.size(); ++i) {
+    truth.clear.push_back(frames.number(i, in_view) == 1 &&
+                          frames.number(i, occluded) == 0);
+  }
+  const CsvTable t = read_csv((dir / "truth" / "pushes.csv").string());
+  const int vr[3] = {t.require_column("vr_x"), t.require_column("vr_y"),
+                     t.require_column("vr_z")};
+  for (size_t i = 0; i < t.rows.size(); ++i) {
+    VisualFeatures v;
+    if (t.optional_number(i, vr[0])) {
+      v.rotation_vector = Eigen::Vector3d(
+          t.number(i, vr[0]), t.number(i, vr[1]), t.number(i, vr[2]));
+      v.rot_deg = t.number(i, t.require_column("rot_deg"));
+      v.delta_deg = t.number(i, t.require_column("delta_deg"));
+      v.trans_mm = t.number(i, t.require_column("trans_mm"));
+    }
+    truth.pushes.push_back(v);
+  }
+  return truth;
+}
+
+}  // namespace
+}  // namespace pushlab
+
+int main(int argc, char** argv) {
+  using namespace pushlab;
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: uncertainty_bench SESSION_DIR...\n");
+    return 2;
+  }
+  test::Calibration smoothed, raw;
+  for (int a = 1; a < argc; ++a) {
+    const Session session = open_session(argv[a]);
+    const Truth truth = read_truth(argv[a]);
+    for (bool smooth : {true, false}) {
+      TrackOptions options;
+      options.jobs = 2;
+      options.smooth = smooth;
+      const Track track = track_video(session, options);
+      test::Calibration& c = smooth ? smoothed : raw;
+      test::add_frame_errors(c, track, truth.rotation, truth.position,
+                             [&](size_t i) { return truth.clear[i]; });
+      test::add_push_errors(c, compute_session_features(session, track),
+                            truth.pushes);
+    }
+  }
+  test::print_calibration("smoothed (track.csv, pushes.csv)", smoothed);
+  test::print_calibration("refined frames, unsmoothed", raw);
+  return 0;
+}
