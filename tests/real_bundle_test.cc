@@ -21,7 +21,7 @@ constexpr double kSize = test::VispBoard::kSize;
 // Ids in rows of 4; 7 and 11 are never seen whole, 8-10 (the bottom row) in
 // 19-34 of the 50 frames. Bundles of the tags seen in nearly every frame, a
 // checkerboard of the top two rows: bundles of the bottom row too (A 0 2 5 8
-// 10, B 1 3 4 6 9) deviate more (rotation p50 0.44 deg), their pose shifting
+// 10, B 1 3 4 6 9) deviate more (rotation p50 0.49 deg), their pose shifting
 // with the tags in view where the calibrated layout is not exact.
 const std::vector<int> kBundleA{0, 2, 5};
 const std::vector<int> kBundleB{1, 3, 4, 6};
@@ -65,10 +65,10 @@ TEST(RealBundle, CalibratedLayoutIsTheBoardGrid) {
 // The bundles' relative pose against the single tags': pooled over every
 // pair of tags 2-6, and the best pair (2-3, neighbours in one row, whose
 // errors are alike). With the refinement of methods.md §9 the bundles beat
-// the pooled pairs by 2x but not the best pair (rotation p50 0.18 vs 0.14,
-// p95 0.54 vs 0.33 deg): the board's tags are not rigid to that level for
-// tags far apart (pairs with tag 4 deviate 0.4-0.7 deg p50), which a fixed
-// layout cannot follow.
+// the pooled pairs by 2-2.5x, and the best pair in translation p95 (2.5 vs
+// 2.7 mm) but not in rotation (p50 0.137 vs 0.135, p95 0.53 vs 0.33 deg):
+// the board's tags are not rigid to that level for tags far apart (pairs
+// with tag 4 deviate 0.4-0.7 deg p50), which a fixed layout cannot follow.
 TEST(RealBundle, DisjointBundlesAreMoreRigidThanSingleTagPairs) {
   const test::VispBoard& b = board();
   const Track a = track_bundle(b.dir / "frames", kBundleA);

@@ -68,6 +68,8 @@ std::vector<Candidate> solve_candidates(
           (r.pose.translation - pose.translation).norm() < 0.2 * size) {
         c.pose = r.pose;
         c.covariance = r.pose_covariance;
+        c.model_covariance = r.model_covariance;
+        c.inflation = r.inflation;
         c.cost = r.cost;
         c.refined = true;
       }

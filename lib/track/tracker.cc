@@ -294,6 +294,7 @@ class VideoTracker {
   TrackedFrame collect_bundle(const Token& token);
   void finish_counts();
   void check_detected() const;
+  void apply_session_inflation();
   void smooth();
 
   const Session& session_;
@@ -315,6 +316,8 @@ class VideoTracker {
   Track track_;
   // The alternative planar solution of each frame, for the second pass.
   std::vector<std::optional<Candidate>> alternates_;
+  // The kept solution of each frame, for the session's inflation.
+  std::vector<std::optional<Candidate>> kept_;
   bool at_end_ = false;
   std::optional<Eigen::Matrix3d> previous_;
   double previous_t_ = 0;
@@ -471,7 +474,7 @@ void VideoTracker::collect(std::unique_ptr<Token> token) {
   TrackedFrame f;
   f.frame = token->frame.index;
   f.t = token->frame.t;
-  std::optional<Candidate> alternate;
+  std::optional<Candidate> alternate, kept;
   if (bundle_detection_) {
     f = collect_bundle(*token);
   } else if (token->detected && !token->candidates.empty()) {
@@ -479,12 +482,14 @@ void VideoTracker::collect(std::unique_ptr<Token> token) {
     const size_t k =
         choose_candidate(token->candidates, recent ? &*previous_ : nullptr);
     f = to_frame(token->frame, *token, token->candidates[k], offset_);
+    kept = token->candidates[k];
     if (token->candidates.size() > 1) alternate = token->candidates[1 - k];
     previous_ = f.rotation;
     previous_t_ = f.t;
   }
   track_.frames.push_back(f);
   alternates_.push_back(alternate);
+  kept_.push_back(kept);
   if (progress_) {
     progress_(static_cast<long>(track_.frames.size()), track_.frames_expected);
   }
@@ -580,10 +585,39 @@ void VideoTracker::smooth() {
   }
 }
 
+// One frame's sandwich inflation rests on ~20 edge lines and scatters by
+// ~30 %; as weights of the smoothing such noise cost precision (V_r p95 up
+// 5-15 % on generated sessions). How much the edges' errors are shared is a
+// property of the camera and the scene: the session's median inflation
+// scales every refined frame's model covariance, whose shape and relative
+// size come from the frame's own residuals and geometry. (Bundle frames keep
+// their fused covariance: the reduced chi-square of their tags scales it.)
+void VideoTracker::apply_session_inflation() {
+  std::vector<double> inflation;
+  for (const auto& c : kept_) {
+    if (c && c->refined) inflation.push_back(c->inflation);
+  }
+  if (inflation.empty()) return;
+  std::nth_element(inflation.begin(), inflation.begin() + inflation.size() / 2,
+                   inflation.end());
+  const double session = inflation[inflation.size() / 2];
+  for (size_t i = 0; i < track_.frames.size(); ++i) {
+    for (std::optional<Candidate>* c : {&kept_[i], &alternates_[i]}) {
+      if (!*c || !(*c)->refined) continue;
+      (*c)->covariance = (*c)->model_covariance * session;
+    }
+    if (kept_[i] && kept_[i]->refined && track_.frames[i].detected) {
+      set_sd(track_.frames[i], *kept_[i], offset_);
+    }
+  }
+  track_.refinement_inflation = session;
+}
+
 Track VideoTracker::run() {
   run_pipeline();
   finish_counts();
   check_detected();
+  apply_session_inflation();
   // Before smoothing, which would keep an excursion as a segment of its own.
   track_.rejected += reject_excursions(track_.frames, options_.smoothing);
   if (options_.smooth) smooth();

@@ -21,6 +21,11 @@ struct Candidate {
   // camera frame (m).
   Eigen::Matrix<double, 6, 6> covariance =
       Eigen::Matrix<double, 6, 6>::Identity();
+  // Refined only: the refinement's model-based covariance and its frame's
+  // sandwich inflation (PhotometricResult).
+  Eigen::Matrix<double, 6, 6> model_covariance =
+      Eigen::Matrix<double, 6, 6>::Identity();
+  double inflation = 1;
   double cost = 0;  // photometric cost per pixel (refined only)
   bool refined = false;
 };
