@@ -89,7 +89,10 @@ void print_bundles(const std::filesystem::path& dir) {
     std::vector<int> a, b;
   };
   const Split splits[] = {
+      {"A 0 2 4 6 / B 1 3 5", {0, 2, 4, 6}, {1, 3, 5}},
       {"A 0 2 5 / B 1 3 4 6", {0, 2, 5}, {1, 3, 4, 6}},
+      {"A 0 1 4 5 / B 2 3 6", {0, 1, 4, 5}, {2, 3, 6}},
+      {"A 0 3 5 / B 1 2 4 6", {0, 3, 5}, {1, 2, 4, 6}},
       {"A 0 2 5 / B 1 3 6", {0, 2, 5}, {1, 3, 6}},
       {"A 0 2 / B 1 3", {0, 2}, {1, 3}},
       {"A 0 2 5 8 10 / B 1 3 4 6 9", {0, 2, 5, 8, 10}, {1, 3, 4, 6, 9}},
@@ -103,6 +106,19 @@ void print_bundles(const std::filesystem::path& dir) {
                      test::pair_deviations(a.frames, b.frames, 0, 1));
     fmt::print("{:28s} tags dropped as outliers: {}\n", "",
                a.bundle_tags_dropped + b.bundle_tags_dropped);
+    // The single tags not in B against B: the board pose from one tag,
+    // judged by the same reference as A's. The best by rotation p50.
+    test::PairDeviations best_single;
+    double best_p50 = INFINITY;
+    for (int id = 0; id <= 6; ++id) {
+      if (std::count(split.b.begin(), split.b.end(), id) != 0) continue;
+      test::PairDeviations t =
+          test::pair_deviations(board.singles.at(id).frames, b.frames, id, 1);
+      const double p50 = test::percentile(t.rotation_deg, 0.5);
+      if (p50 < best_p50) best_p50 = p50, best_single = std::move(t);
+    }
+    print_deviations(fmt::format("  best single tag {} vs B", best_single.a),
+                     best_single);
   }
 }
 
