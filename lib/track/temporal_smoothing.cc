@@ -170,7 +170,6 @@ double median_gap(const std::vector<TrackedFrame>& frames,
   return gaps[gaps.size() / 2];
 }
 
-
 // Per coordinate, whether the smoothed track around frame idx[a] moves less
 // than the frame's measurement sd from the previous to the next frame: a
 // frame still enough that its residual shows no fit bias.
