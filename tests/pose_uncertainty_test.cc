@@ -146,3 +146,40 @@ TEST(PoseUncertainty, InverseRightJacobian) {
 
 }  // namespace
 }  // namespace pushlab
+
+namespace pushlab {
+namespace {
+
+// A still object measured with errors far below rounding of its position's
+// scale: at the segment's first frame the local fit passes through the
+// measurement (expected residual variance ~1e-42), whose rounding residual
+// once read as a fit bias of millimetres and made the smoothed sd of the
+// frames beside it 17 mm where the measurement sd is 7 um. No smoothed sd
+// may exceed what the local fit of still frames can make of them: the
+// largest measurement sd.
+TEST(PoseUncertainty, StillTrackKeepsItsSdAtASegmentsEnd) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<TrackedFrame> frames(60);
+  for (size_t i = 0; i < frames.size(); ++i) {
+    TrackedFrame& f = frames[i];
+    f.frame = static_cast<long>(i);
+    f.t = 0.1 * static_cast<double>(i);
+    f.detected = true;
+    f.rotation_sd_rad = Eigen::Vector3d(8e-4, 2e-4, 3e-5);
+    f.position_sd_m = Eigen::Vector3d(4e-9, 1.6e-8, 7e-9);
+    f.position_m = Eigen::Vector3d(0.0039, -0.0046, 0.2593) +
+                   Eigen::Vector3d(normal(rng), normal(rng), normal(rng))
+                       .cwiseProduct(f.position_sd_m);
+  }
+  smooth_track(frames);
+  for (const TrackedFrame& f : frames) {
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_LE(f.position_sd_m[c], 7e-9 * 4) << f.frame << " axis " << c;
+      EXPECT_LE(f.rotation_sd_rad[c], 8e-4 * 2) << f.frame << " axis " << c;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace pushlab

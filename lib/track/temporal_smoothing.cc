@@ -62,7 +62,11 @@ CoordinateFit fit_coordinate(const std::vector<double>& dt,
   fit.residual_variance = residual_variance;
   if (!known) {
     fit.variance = NAN;
-  } else if (residual_variance > 0) {
+  } else if (residual_variance > 1e-6 * sd[self] * sd[self]) {
+    // Where the fit passes through the measurement (l_self = 1, the others
+    // 0: a segment's end) the residual is rounding error over a variance of
+    // ~1e-42, a z^2 of 1e9 that made the bias and sd of the frames beside it
+    // millimetres on a still object; it says nothing and stays NaN.
     const double r = y[self] - fit.value;
     fit.z2 = r * r / residual_variance;
   }
