@@ -320,7 +320,7 @@ const Malformed kCases[] = {
        replace_in(d / "session.yaml", "  size_m:", "  size_mm:");
      },
      {"session.yaml: key 'tag.size_mm': unknown key (allowed here: family, "
-      "id, size_m, object_offset_m)"}},
+      "id, size_m, object_offset_m, bundle)"}},
     {"manifest-syntax",
      {},
      [](const fs::path& d) {
