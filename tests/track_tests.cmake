@@ -14,7 +14,11 @@ pushlab_target_options(real_bench GLUE)
 # and the excursion rule run under the sanitizers in the other tiers).
 pushlab_test(real_images_test real_images_test.cc LABEL slow)
 target_link_libraries(real_images_test PRIVATE nlohmann_json::nlohmann_json opencv_imgcodecs)
-pushlab_test(bundle_sessions_test bundle_sessions_test.cc LABEL sessions)
+# The covered tag runs the bundle's detection, fusion and outlier paths
+# under the sanitizers; the accuracy against truth and the window search
+# (sweeps of generated sessions) only in the Release pass.
+pushlab_test(bundle_sessions_test bundle_sessions_test.cc LABEL sessions
+  SLOW "BundleSessions.FusedPoseIsAtLeastAsAccurateAsOneTag:BundleSessions.WindowSearchEqualsFullFrameDetection")
 
 # Not a test: the sd of track.csv and pushes.csv against the errors of the
 # tracker on rendered sessions (docs/methods.md section 1, "Uncertainty").
