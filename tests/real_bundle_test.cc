@@ -22,10 +22,11 @@ constexpr double kSize = test::VispBoard::kSize;
 // 19-34 of the 50 frames. Bundles of the tags seen in every frame, even ids
 // against odd ones. The gain depends on the split (README "Precision on real
 // images": of four splits tried this one beats every single tag in all three
-// figures, others in p50 or translation only): the board is not rigid to
-// the level of the rotation precision (the calibration puts the bottom row
-// 2 cm out of tag 0's plane, tilted 3-5 deg; pairs with tag 4 deviate
-// 0.6-0.7 deg), which a fixed layout cannot follow. Bundles of the bottom
+// figures, others in p50 or translation only): a single tag's pose carries
+// a bias that changes with the view (a print not quite flat; the
+// calibration puts the bottom row 2 cm out of tag 0's plane, tilted 3-5
+// deg; pairs with tag 4 deviate 0.6-0.7 deg), which a fixed layout cannot
+// follow. Bundles of the bottom
 // row too (A 0 2 5 8 10, B 1 3 4 6 9) deviate more (rotation p50 0.49 deg).
 const std::vector<int> kBundleA{0, 2, 4, 6};
 const std::vector<int> kBundleB{1, 3, 5};
@@ -68,13 +69,12 @@ TEST(RealBundle, CalibratedLayoutIsTheBoardGrid) {
   }
 }
 
-// The bundles' relative pose against the single tags': pooled over every
-// pair of tags 2-6, and the best pair (2-3, neighbours in one row, whose
-// errors are alike). With the refinement of methods.md §9 the bundles beat
-// the pooled pairs by 2-2.5x, and the best pair in translation p95 (2.5 vs
-// 2.7 mm) but not in rotation (p50 0.137 vs 0.135, p95 0.53 vs 0.33 deg):
-// the board's tags are not rigid to that level for tags far apart (pairs
-// with tag 4 deviate 0.4-0.7 deg p50), which a fixed layout cannot follow.
+// Bundle A's pose against bundle B's, beside (1) the single pairs of tags
+// 2-6 pooled, and (2) each single tag not in B against B, the same
+// reference as A's (issue 18: below the best single tag). For this split
+// A-B gives 0.18/0.34 deg, 1.7 mm against 0.28/0.62 deg, 6.8 mm for the best
+// tag (6). The best neighbour pair (2-3: 0.135/0.331 deg) is not a single
+// tag's precision: two neighbours share most of their errors.
 TEST(RealBundle, DisjointBundlesAreMoreRigidThanSingleTagPairs) {
   const test::VispBoard& b = board();
   const Track a = track_bundle(b.dir / "frames", kBundleA);
