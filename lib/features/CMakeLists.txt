@@ -11,5 +11,5 @@ pushlab_library(features
   rotation.cc
 )
 target_link_libraries(pushlab_features
-  PUBLIC pushlab_io pushlab_haptic pushlab_stats Eigen3::Eigen
+  PUBLIC pushlab_io pushlab_haptic pushlab_stats pushlab_track Eigen3::Eigen
   PRIVATE fmt::fmt)

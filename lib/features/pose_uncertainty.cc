@@ -6,15 +6,10 @@
 
 #include "pushlab/features/rotation.h"
 #include "pushlab/stats/local_polynomial.h"
+#include "pushlab/track/so3.h"
 
 namespace pushlab {
 namespace {
-
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d s;
-  s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return s;
-}
 
 // Lag (in frame intervals) of two frames of one segment; -1 if unrelated.
 long segment_lag(const TrackedFrame& a, const TrackedFrame& b) {

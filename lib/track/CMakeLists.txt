@@ -5,6 +5,7 @@ pushlab_library(track
   excursions.cc
   normal_cdf.cc
   photometric_refinement.cc
+  so3.cc
   tag_detector.cc
   tag_candidates.cc
   tag_family.cc

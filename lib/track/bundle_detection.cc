@@ -68,14 +68,7 @@ std::optional<cv::Rect> BundleDetectionStage::window(long index,
 }
 
 void BundleDetectionStage::operator()(Token& token) {
-  cv::Mat1b image;
-  if (token.frame.image.type() == CV_8UC1) {
-    image = token.frame.image;
-  } else {
-    cv::cvtColor(token.frame.image, image, cv::COLOR_BGR2GRAY);
-    token.frame.image = image;
-    token.frame.pixels_owner.reset();
-  }
+  const cv::Mat1b image = grey_image(token.frame);
   const long index = token.frame.index;
   std::vector<TagView> views;
   double decimate = 0;

@@ -5,27 +5,12 @@
 #include <cmath>
 #include <limits>
 
+#include "pushlab/track/so3.h"
+
 namespace pushlab {
 namespace {
 
 constexpr double kChi2Median6 = 5.348;  // median of chi-square, 6 dof
-
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d s;
-  s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return s;
-}
-
-Eigen::Vector3d log_rotation(const Eigen::Matrix3d& r) {
-  const Eigen::AngleAxisd aa(r);
-  return aa.angle() * aa.axis();
-}
-
-Eigen::Matrix3d exp_rotation(const Eigen::Vector3d& w) {
-  const double angle = w.norm();
-  if (angle < 1e-15) return Eigen::Matrix3d::Identity();
-  return Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
-}
 
 // Residual (rotation in the tag frame, translation in the camera frame) of
 // a measured tag pose against the bundle pose composed with its layout.

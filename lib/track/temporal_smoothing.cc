@@ -6,20 +6,10 @@
 #include <cmath>
 
 #include "pushlab/stats/local_polynomial.h"
+#include "pushlab/track/so3.h"
 
 namespace pushlab {
 namespace {
-
-Eigen::Vector3d log_rotation(const Eigen::Matrix3d& r) {
-  const Eigen::AngleAxisd aa(r);
-  return aa.axis() * aa.angle();
-}
-
-Eigen::Matrix3d exp_rotation(const Eigen::Vector3d& v) {
-  const double angle = v.norm();
-  if (angle < 1e-15) return Eigen::Matrix3d::Identity();
-  return Eigen::AngleAxisd(angle, v / angle).toRotationMatrix();
-}
 
 // One coordinate of one frame smoothed: the fit's value, its variance and
 // the measurement's squared residual about the fit over that residual's

@@ -27,6 +27,7 @@
 #include "pushlab/track/bundle_frame.h"
 #include "pushlab/track/excursions.h"
 #include "pushlab/track/photometric_refinement.h"
+#include "pushlab/track/so3.h"
 #include "pushlab/track/tag_candidates.h"
 #include "pushlab/track/tag_detector.h"
 #include "pushlab/track/tag_pose.h"
@@ -46,14 +47,7 @@ class DetectionStage {
         options_(options) {}
 
   void operator()(Token& token) {
-    cv::Mat1b image;
-    if (token.frame.image.type() == CV_8UC1) {
-      image = token.frame.image;
-    } else {
-      cv::cvtColor(token.frame.image, image, cv::COLOR_BGR2GRAY);
-      token.frame.image = image;
-      token.frame.pixels_owner.reset();
-    }
+    const cv::Mat1b image = grey_image(token.frame);
     const long index = token.frame.index;
     const bool recent = have_last_ && index - last_frame_ == 1;
     std::optional<TagDetection> found;
@@ -204,10 +198,7 @@ void set_sd(TrackedFrame& out, const Candidate& candidate,
       cov.topLeftCorner<3, 3>().diagonal().cwiseMax(0).cwiseSqrt();
   // d(t + R Exp(w) offset) = dt - R [offset]x w.
   Eigen::Matrix<double, 3, 6> j;
-  Eigen::Matrix3d skew;
-  skew << 0, -offset.z(), offset.y(), offset.z(), 0, -offset.x(), -offset.y(),
-      offset.x(), 0;
-  j.leftCols<3>() = -candidate.pose.rotation * skew;
+  j.leftCols<3>() = -candidate.pose.rotation * skew(offset);
   j.rightCols<3>() = Eigen::Matrix3d::Identity();
   const Eigen::Matrix3d position = j * cov * j.transpose();
   out.position_sd_m = position.diagonal().cwiseMax(0).cwiseSqrt();

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 #include <vector>
 
 #include "pushlab/io/video_source.h"
@@ -51,6 +52,17 @@ struct Token {
   // tag.bundle sessions: every bundle tag seen, instead of the fields above.
   std::vector<TagView> views;
 };
+
+// The frame as grey levels; a colour frame is converted once, in place
+// (its decoder buffer goes back: the grey copy owns its pixels).
+inline cv::Mat1b grey_image(Frame& frame) {
+  if (frame.image.type() == CV_8UC1) return frame.image;
+  cv::Mat1b grey;
+  cv::cvtColor(frame.image, grey, cv::COLOR_BGR2GRAY);
+  frame.image = grey;
+  frame.pixels_owner.reset();
+  return grey;
+}
 
 inline cv::Point2d centroid(const std::array<cv::Point2d, 4>& corners) {
   return 0.25 * (corners[0] + corners[1] + corners[2] + corners[3]);
