@@ -77,16 +77,30 @@ Extraction extract_session(const std::string& session_dir,
     progress.update(done);
   });
   progress.finish();
-  if (e.track.broke_off) {
-    spdlog::warn("{}: decoding stopped after {} of {} frames",
-                 e.session.video.path, e.track.frames_read,
-                 e.track.frames_expected);
-  }
+  for (const std::string& w : e.track.warnings) spdlog::warn("{}", w);
   e.features = compute_session_features(e.session, e.track, options);
   return e;
 }
 
 namespace {
+
+// The error inter-frame coding adds to every pose's sd (coding_error.h):
+// zero for intra-only video, null where it could not be measured.
+nlohmann::json video_coding_json(const Track& track) {
+  const auto& sd = track.coding_sd;
+  nlohmann::json j;
+  j["intra_frames_measured"] = track.coding_intra_frames;
+  if (!sd.allFinite()) {
+    j["sd_rotation_deg"] = nullptr;
+    j["sd_position_mm"] = nullptr;
+    return j;
+  }
+  const Eigen::Vector3d r = sd.head<3>() * (180 / M_PI);
+  const Eigen::Vector3d p = sd.tail<3>() * 1000;
+  j["sd_rotation_deg"] = {r[0], r[1], r[2]};
+  j["sd_position_mm"] = {p[0], p[1], p[2]};
+  return j;
+}
 
 int run_extract(const ExtractArgs& a) {
   Provenance provenance("extract", command_line());
@@ -132,6 +146,7 @@ int run_extract(const ExtractArgs& a) {
     }
   }
   provenance.set_extra("frames", track.frames_read);
+  provenance.set_extra("video_coding", video_coding_json(track));
   out.write_text("provenance.json", provenance.dump());
   out.commit();
 

@@ -1,5 +1,6 @@
 pushlab_test(tracker_test tracker_test.cc LABEL sessions SLOW "Track.AccuracyAgainstTruth")
 pushlab_test(excursions_test excursions_test.cc)
+pushlab_test(coding_error_test coding_error_test.cc)
 # Monte Carlo on generated sessions' true tracks (sessions tier).
 pushlab_test(pose_uncertainty_test pose_uncertainty_test.cc SESSIONS "PoseUncertainty.*FrameErrors")
 

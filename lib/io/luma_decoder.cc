@@ -174,6 +174,10 @@ bool LumaDecoder::next(cv::Mat1b* luma, bool decode,
     s.ended = true;
     return false;
   }
+  inter_coded_ =
+      f.pict_type == AV_PICTURE_TYPE_P || f.pict_type == AV_PICTURE_TYPE_B ||
+      f.pict_type == AV_PICTURE_TYPE_S || f.pict_type == AV_PICTURE_TYPE_SP ||
+      f.pict_type == AV_PICTURE_TYPE_BI;
   if (owner != nullptr) owner->reset();
   const bool full = is_full_range(f);
   if (decode && luma != nullptr && owner != nullptr && full) {

@@ -30,6 +30,10 @@ class LumaDecoder {
   bool next(cv::Mat1b* luma, bool decode = true,
             std::shared_ptr<const void>* owner = nullptr);
 
+  // Whether the frame next() returned was predicted from other frames (a
+  // P or B frame of H.264, say) rather than coded on its own.
+  bool inter_coded() const { return inter_coded_; }
+
   int width() const { return width_; }
   int height() const { return height_; }
   // Frames the container announces (stream count, else duration x rate).
@@ -41,6 +45,7 @@ class LumaDecoder {
   std::unique_ptr<State> state_;
   int width_ = 0;
   int height_ = 0;
+  bool inter_coded_ = false;
   std::optional<long> count_hint_;
 };
 

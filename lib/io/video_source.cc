@@ -260,6 +260,7 @@ bool VideoSource::read(Frame& frame) {
   cv::Mat raw;
   std::shared_ptr<const void> owner;
   bool ok = true;
+  frame.inter_coded = false;
   if (have_first_) {
     raw = first_;
     first_.release();
@@ -282,6 +283,7 @@ bool VideoSource::read(Frame& frame) {
       cv::Mat1b luma;
       ok = capture_->luma->next(&luma, options_.decode, &owner);
       raw = luma;
+      frame.inter_coded = ok && capture_->luma->inter_coded();
     } else {
       QuietOpenCv quiet;
       try {

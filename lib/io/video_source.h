@@ -16,6 +16,9 @@ struct Frame {
   long index = 0;
   double t = 0;
   cv::Mat image;  // CV_8UC1 when VideoSourceOptions::gray, else BGR
+  // Predicted from other frames by the video codec (P/B frames); false for
+  // intra-coded frames, images and frames whose coding is not known.
+  bool inter_coded = false;
   // Keeps image's pixels alive when they are a decoder's buffer (image
   // then does not own them): release both together.
   std::shared_ptr<const void> pixels_owner;

@@ -2,6 +2,7 @@ pushlab_library(track
   bundle_detection.cc
   bundle_frame.cc
   bundle_pose.cc
+  coding_error.cc
   excursions.cc
   normal_cdf.cc
   photometric_refinement.cc

@@ -35,6 +35,8 @@ struct TrackedFrame {
   // Of the position, per camera axis (m); zero when not estimated.
   Eigen::Vector3d position_sd_m = Eigen::Vector3d::Zero();
   SmoothingKernel smoothing;
+  // Decoded from a frame the video codec predicted from others (P/B).
+  bool inter_coded = false;
 };
 
 struct Track {
@@ -50,6 +52,12 @@ struct Track {
   // refined frames' covariance is it times their model covariance); 0
   // when no frame was refined.
   double refinement_inflation = 0;
+  // The error inter-frame video coding adds to a pose (sd per rotation axis,
+  // rad, then per position axis, m; coding_error.h), included in every sd.
+  // Zero for intra-only video; NaN when the video is inter-coded but has too
+  // few intra frames among the tracked ones to tell (a warning says so).
+  Eigen::Matrix<double, 6, 1> coding_sd = Eigen::Matrix<double, 6, 1>::Zero();
+  long coding_intra_frames = 0;       // intra frames the estimate rests on
   std::vector<std::string> warnings;  // e.g. "video.mp4: decoding stopped..."
 };
 

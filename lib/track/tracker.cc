@@ -25,6 +25,7 @@
 #include "pushlab/io/video_source.h"
 #include "pushlab/track/bundle_detection.h"
 #include "pushlab/track/bundle_frame.h"
+#include "pushlab/track/coding_error.h"
 #include "pushlab/track/excursions.h"
 #include "pushlab/track/photometric_refinement.h"
 #include "pushlab/track/so3.h"
@@ -478,6 +479,7 @@ void VideoTracker::collect(std::unique_ptr<Token> token) {
     previous_ = f.rotation;
     previous_t_ = f.t;
   }
+  f.inter_coded = token->frame.inter_coded;
   track_.frames.push_back(f);
   alternates_.push_back(alternate);
   kept_.push_back(kept);
@@ -611,7 +613,23 @@ Track VideoTracker::run() {
   apply_session_inflation();
   // Before smoothing, which would keep an excursion as a segment of its own.
   track_.rejected += reject_excursions(track_.frames, options_.smoothing);
+  // The intra frames' jumps on the measured frames (the smoothing would
+  // hide them), whether the object moved on the smoothed ones.
+  const std::vector<TrackedFrame> measured = track_.frames;
   if (options_.smooth) smooth();
+  const CodingError coding = estimate_coding_error(measured, track_.frames);
+  add_coding_error(track_.frames, coding);
+  track_.coding_sd = coding.sd;
+  track_.coding_intra_frames = coding.intra_frames;
+  if (!coding.sd.allFinite()) {
+    track_.warnings.push_back(fmt::format(
+        "{}: {} tracked frames are inter-coded (predicted from other frames) "
+        "but only {} intra frames have the tracked neighbours to measure the "
+        "error this coding adds; the sd of poses and pushes leaves it out (a "
+        "video with an intra frame every second or two, e.g. ffmpeg -g 30, "
+        "has it measured)",
+        video_, coding.inter_frames, coding.intra_frames));
+  }
   return std::move(track_);
 }
 
