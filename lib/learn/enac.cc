@@ -5,7 +5,7 @@
 
 #include "pushlab/learn/episode.h"
 #include "pushlab/learn/policy_gradient.h"
-#include "pushlab/learn/rng.h"
+#include "pushlab/stats/rng.h"
 
 namespace pushlab {
 

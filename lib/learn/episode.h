@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "pushlab/learn/push_environment.h"
-#include "pushlab/learn/rng.h"
+#include "pushlab/stats/rng.h"
 
 namespace pushlab {
 

@@ -3,7 +3,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "pushlab/learn/rng.h"
+#include "pushlab/stats/rng.h"
 
 namespace pushlab {
 namespace {

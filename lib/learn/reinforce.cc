@@ -1,7 +1,7 @@
 #include "pushlab/learn/reinforce.h"
 
 #include "pushlab/learn/episode.h"
-#include "pushlab/learn/rng.h"
+#include "pushlab/stats/rng.h"
 
 namespace pushlab {
 namespace {

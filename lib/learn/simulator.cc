@@ -7,7 +7,7 @@
 #include <numeric>
 
 #include "pushlab/io/input_error.h"
-#include "pushlab/learn/rng.h"
+#include "pushlab/stats/rng.h"
 #include "pushlab/rewards/push_rewards.h"
 
 namespace pushlab {

@@ -2,6 +2,8 @@
 # R_total, the (theta, alpha) grid of cell means, maxima, the sub-grid
 # optimum and the pK' sensitivity family.
 pushlab_library(rewards
+  direction_lattice.cc
+  direction_search.cc
   grid_maxima.cc
   push_rewards.cc
   reward_map.cc

@@ -1,9 +1,12 @@
 # General statistics shared by the analysis stages (reward-map, fit,
 # repeatability, robustness).
 pushlab_library(stats
+  acquisition.cc
   correlation.cc
+  gaussian_process.cc
   linear_regression.cc
   local_polynomial.cc
+  nelder_mead.cc
   pointwise.cc
   repeatability.cc
   resampling.cc

@@ -1,0 +1,89 @@
+#pragma once
+
+// The search for the best push direction (thesis section 6.3, "Haptic
+// efficient"; docs/methods.md section 10): a Gaussian process of the reward
+// over the push commands done so far, the next push(es) by an acquisition
+// rule and the believed best direction with its interval.
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "pushlab/io/push_table_reader.h"
+#include "pushlab/rewards/direction_lattice.h"
+#include "pushlab/rewards/reward_map.h"
+#include "pushlab/stats/gaussian_process.h"
+
+namespace pushlab {
+
+enum class AcquisitionRule { kExpectedImprovement, kUpperConfidenceBound };
+
+struct SearchSettings {
+  AcquisitionRule rule = AcquisitionRule::kExpectedImprovement;
+  double xi = 0;     // EI's margin over the incumbent (reward units)
+  double kappa = 2;  // UCB's sd multiplier
+  int batch = 1;     // suggestions, after the first by the kriging believer
+  // Posterior draws for the believed best's interval (0: none).
+  int best_draws = 1000;
+  uint64_t seed = 1;
+  int fit_evaluations = 150;  // Nelder-Mead budget per start
+  // Whether P_l is an input of the GP: when the pushes or the lattice vary
+  // it. Unset: decided from them.
+  std::optional<bool> use_distance;
+};
+
+// The rewards of the pushes done so far: one row (theta_deg, alpha_deg,
+// P_l mm) per push.
+struct SearchObservations {
+  Eigen::MatrixXd commands;  // n x 3
+  Eigen::VectorXd rewards;
+};
+
+// The pushes of `rows` with reward `kind` (reward-map's, docs/methods.md
+// 2); `left_out` counts those without it.
+SearchObservations reward_observations(const std::vector<PushRow>& rows,
+                                       const RewardSettings& settings,
+                                       RewardKind kind, long* left_out);
+
+struct CellEstimate {
+  double mean = 0, sd = 0;  // posterior of the latent reward
+  double acquisition = 0;   // of the first suggestion's choice
+  long pushes = 0;          // pushes done at the cell
+};
+
+struct DirectionSuggestion {
+  size_t cell = 0;
+  double mean = 0, sd = 0, acquisition = 0;  // when it was chosen
+};
+
+struct BelievedBest {
+  size_t cell = 0;          // the largest posterior mean
+  double mean = 0, sd = 0;  // the reward there
+  // Over the posterior draws: the fraction whose best cell is `cell`, and
+  // the 2.5 and 97.5 percentiles of their best cell's theta, alpha, P_l.
+  std::optional<double> probability;
+  std::optional<std::array<std::array<double, 2>, 3>> interval;
+};
+
+struct DirectionSearch {
+  GaussianProcess gp;
+  bool uses_distance = false;
+  double incumbent = 0;  // the best posterior mean over the pushed cells
+  std::vector<CellEstimate> cells;  // by lattice cell
+  std::vector<DirectionSuggestion> suggestions;
+  BelievedBest best;
+};
+
+// The GP's inputs of a command: (theta, alpha) or (theta, alpha, P_l).
+Eigen::VectorXd search_input(const Eigen::Vector3d& command, bool use_distance);
+
+// Fits the GP (warm_starts: e.g. the previous search's hyperparameters) and
+// picks `settings.batch` cells. Needs at least one observation.
+DirectionSearch search_directions(
+    const SearchObservations& observations, const DirectionLattice& lattice,
+    const SearchSettings& settings,
+    const std::vector<GpHyperparameters>& warm_starts = {});
+
+}  // namespace pushlab
