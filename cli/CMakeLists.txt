@@ -19,6 +19,7 @@ add_executable(pushlab
   bag_info.cc
   import_command.cc
   info_command.cc
+  lattice_option.cc
   learn_command.cc
   learn_outputs.cc
   learn_plots.cc
@@ -27,11 +28,15 @@ add_executable(pushlab
   repeatability_command.cc
   repeatability_plots.cc
   reward_map_command.cc
+  reward_options.cc
   reward_map_outputs.cc
   reward_map_plots.cc
   robustness_command.cc
   robustness_plots.cc
   simulate_command.cc
+  suggest_command.cc
+  suggest_outputs.cc
+  suggest_plots.cc
   simulate_plots.cc
   synth_command.cc
   usage_error.cc

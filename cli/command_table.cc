@@ -17,6 +17,7 @@ std::function<int()> setup_robustness_command(CLI::App& sub);
 std::function<int()> setup_synth_command(CLI::App& sub);
 std::function<int()> setup_simulate_command(CLI::App& sub);
 std::function<int()> setup_learn_command(CLI::App& sub);
+std::function<int()> setup_suggest_command(CLI::App& sub);
 
 const std::vector<CommandSpec>& command_table() {
   static const std::vector<CommandSpec> table{
@@ -32,6 +33,8 @@ const std::vector<CommandSpec>& command_table() {
        setup_check_command},
       {"reward-map", "Haptic, visual and combined rewards over push directions",
        setup_reward_map_command},
+      {"suggest", "The next push direction(s) and the believed best (6.3)",
+       setup_suggest_command},
       {"covariance",
        "The covariance diagram of a push table, per sequence as well",
        setup_covariance_command},

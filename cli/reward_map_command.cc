@@ -28,8 +28,8 @@
 #include "pushlab/rewards/sensitivity.h"
 #include "pushlab/rewards/subgrid_bootstrap.h"
 #include "reward_map.h"
+#include "reward_options.h"
 #include "usage_error.h"
-#include "vector_option.h"
 
 namespace fs = std::filesystem;
 
@@ -39,31 +39,13 @@ namespace {
 struct RewardMapArgs {
   std::string pushes;
   std::string out;
-  std::string pk_ref, pk_weights, axis;
-  std::optional<double> w_h, w_v, distance;
-  std::string manipulation;
+  RewardOptions rewards;
+  std::optional<double> distance;
   bool sensitivity = false;
   long resamples = kSubgridResamples;
   std::uint64_t seed = kSubgridSeed;
   CommonOptions common;
 };
-
-std::string settings_text(const RewardSettings& settings, bool defaults_only) {
-  const std::string source =
-      settings.manipulation.empty()
-          ? "settings"
-          : fmt::format("{} {}", settings.manipulation,
-                        defaults_only ? "thesis settings" : "settings");
-  return fmt::format(
-      "{}: pK' = [{:g}, {:g}, {:g}], w = [{:g}, {:g}, {:g}], V_r' = [{:.3g}, "
-      "{:.3g}, {:.3g}], w_H = {:g}, w_V = {:g}",
-      source, settings.pk_ref[0], settings.pk_ref[1], settings.pk_ref[2],
-      settings.pk_weights[0],
-      // + 0.0: a normalised -0 axis component prints as 0.
-      settings.pk_weights[1], settings.pk_weights[2], settings.axis[0] + 0.0,
-      settings.axis[1] + 0.0, settings.axis[2] + 0.0, settings.w_h,
-      settings.w_v);
-}
 
 std::string distance_dir(double mm) {
   return fmt::format("distance_{:g}mm", mm);
@@ -212,7 +194,7 @@ void write_map(OutputDir& out, const std::string& prefix, const RewardMap& map,
     if (r.member.name == "base") continue;  // the maps above
     const std::string member = prefix + "sensitivity/" + r.member.name + "_";
     MapContext c = context;
-    c.settings = settings_text(r.map.settings, false) + " (" +
+    c.settings = reward_settings_text(r.map.settings, false) + " (" +
                  r.member.description + ")";
     // Its grid (all three rewards) and its haptic map, the figure the
     // thesis shows per pK' (Figs. 4.18, 4.23); pK' changes only R_H and
@@ -230,16 +212,9 @@ void write_map(OutputDir& out, const std::string& prefix, const RewardMap& map,
 int run_reward_map(const RewardMapArgs& args) {
   StepTimer timer;
   Provenance provenance("reward-map", command_line());
-  RewardOverrides given;
-  given.manipulation = args.manipulation;
-  given.pk_ref = parse_vec3(args.pk_ref, "--pk-ref");
-  given.pk_weights = parse_vec3(args.pk_weights, "--pk-weights");
-  given.axis = parse_vec3(args.axis, "--axis");
-  given.w_h = args.w_h;
-  given.w_v = args.w_v;
-  const RewardSettings settings = resolve_reward_settings(given);
-  const bool defaults_only = !given.pk_ref && !given.pk_weights &&
-                             !given.axis && !given.w_h && !given.w_v;
+  bool defaults_only = true;
+  const RewardSettings settings =
+      resolve_reward_options(args.rewards, &defaults_only);
 
   const PushTable table = read_push_table(args.pushes);
   if (table.rows.empty())
@@ -266,7 +241,7 @@ int run_reward_map(const RewardMapArgs& args) {
         "--bootstrap 1: expected 0 (no intervals) or at least 2 resamples");
   }
   MapContext context{table_session_name(table),
-                     settings_text(settings, defaults_only)};
+                     reward_settings_text(settings, defaults_only)};
   // Compute (and check) every map before writing anything.
   std::vector<RewardMap> maps;
   std::vector<PushRow> selected;
@@ -281,12 +256,7 @@ int run_reward_map(const RewardMapArgs& args) {
   }
 
   provenance.add_input(args.pushes);
-  provenance.set_option("manipulation", settings.manipulation);
-  provenance.set_option("pk_ref", settings.pk_ref);
-  provenance.set_option("pk_weights", settings.pk_weights);
-  provenance.set_option("axis", settings.axis);
-  provenance.set_option("w_h", settings.w_h);
-  provenance.set_option("w_v", settings.w_v);
+  set_reward_provenance(provenance, settings);
   provenance.set_option("distance", args.distance
                                         ? nlohmann::json(*args.distance)
                                         : nlohmann::json(nullptr));
@@ -321,18 +291,7 @@ std::function<int()> setup_reward_map_command(CLI::App& sub) {
   sub.add_option("pushes", a->pushes, "pushes.csv (pushlab extract's output)")
       ->required();
   sub.add_option("-o,--out", a->out, "Output directory")->required();
-  sub.add_option("--manipulation", a->manipulation,
-                 "yaw or pitch: the thesis settings (docs/methods.md 2) for "
-                 "anything not given")
-      ->check(CLI::IsMember({"yaw", "pitch"}));
-  sub.add_option("--pk-ref", a->pk_ref,
-                 "Expected haptic feature pK' = pk1,pk2,pk4");
-  sub.add_option("--pk-weights", a->pk_weights,
-                 "Weights w of the standardised distance, all > 0");
-  sub.add_option("--axis", a->axis,
-                 "Expected rotation axis V_r' = x,y,z (normalised)");
-  sub.add_option("--wh", a->w_h, "Weight of R_H in R_total");
-  sub.add_option("--wv", a->w_v, "Weight of R_V in R_total");
+  add_reward_options(sub, a->rewards);
   sub.add_option("--distance", a->distance,
                  "Map only the pushes at this P_l (mm); default: one map "
                  "per distance (in distance_<P_l>mm/ when several)");

@@ -11,6 +11,7 @@
 #include "pushlab/io/csv_writer.h"
 #include "pushlab/stats/correlation.h"
 #include "reward_map.h"
+#include "reward_options.h"
 
 namespace pushlab {
 namespace {
@@ -25,10 +26,6 @@ nlohmann::json grid_point_json(const GridPoint& p) {
   nlohmann::json j = point_json(p.x, p.y, p.value);
   j["on_border"] = p.on_border;
   return j;
-}
-
-nlohmann::json vec_json(const Vec3& vector) {
-  return {vector[0], vector[1], vector[2]};
 }
 
 // The sub-grid optimum with its bootstrap sd and 95 % interval per axis
@@ -131,12 +128,7 @@ std::string best_json(const RewardMap& map, const MapContext& context) {
   nlohmann::json j;
   j["session"] = context.session;
   j["distance_mm"] = map.distance_mm;
-  j["settings"] = {{"manipulation", s.manipulation},
-                   {"pk_ref", vec_json(s.pk_ref)},
-                   {"pk_weights", vec_json(s.pk_weights)},
-                   {"axis", vec_json(s.axis)},
-                   {"w_h", s.w_h},
-                   {"w_v", s.w_v}};
+  j["settings"] = reward_settings_json(s);
   nlohmann::json pushes = {{"total", map.pushes.size()},
                            {"cells", map.cells.size()}};
   for (RewardKind kind : kRewardKinds) {
