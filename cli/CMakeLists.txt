@@ -10,6 +10,9 @@ add_executable(pushlab
   check_command.cc
   covariance_command.cc
   command_table.cc
+  explore_command.cc
+  explore_outputs.cc
+  explore_plots.cc
   extract_command.cc
   extract_plots.cc
   fit_command.cc

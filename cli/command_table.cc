@@ -18,6 +18,7 @@ std::function<int()> setup_synth_command(CLI::App& sub);
 std::function<int()> setup_simulate_command(CLI::App& sub);
 std::function<int()> setup_learn_command(CLI::App& sub);
 std::function<int()> setup_suggest_command(CLI::App& sub);
+std::function<int()> setup_explore_command(CLI::App& sub);
 
 const std::vector<CommandSpec>& command_table() {
   static const std::vector<CommandSpec> table{
@@ -55,6 +56,8 @@ const std::vector<CommandSpec>& command_table() {
        setup_simulate_command},
       {"learn", "Learn push paths in the simulator (REINFORCE, eNAC)",
        setup_learn_command},
+      {"explore", "How many pushes each search needs to find the best (6.2)",
+       setup_explore_command},
   };
   return table;
 }

@@ -26,7 +26,7 @@ struct SuggestArgs {
   RewardOptions rewards;
   std::string reward = "combined";
   std::string theta, alpha, distance;
-  std::string acquisition = "ei";
+  std::string acquisition = "aei";
   double xi = 0, kappa = 2;
   int batch = 1;
   int draws = 1000;
@@ -71,8 +71,8 @@ void print_search(const DirectionSearch& search,
 
 SearchSettings search_settings(const SuggestArgs& a) {
   SearchSettings s;
-  s.rule = a.acquisition == "ucb" ? AcquisitionRule::kUpperConfidenceBound
-                                  : AcquisitionRule::kExpectedImprovement;
+  // CLI has checked the key.
+  s.rule = *acquisition_rule(a.acquisition);
   s.xi = a.xi;
   s.kappa = a.kappa;
   s.batch = a.batch;
@@ -175,9 +175,10 @@ std::function<int()> setup_suggest_command(CLI::App& sub) {
       ->capture_default_str()
       ->check(CLI::Range(1, 100));
   sub.add_option("--acquisition", a->acquisition,
-                 "ei (expected improvement) or ucb (upper confidence bound)")
+                 "aei (augmented expected improvement, for noisy pushes), ei "
+                 "(expected improvement) or ucb (upper confidence bound)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"ei", "ucb"}));
+      ->check(CLI::IsMember({"aei", "ei", "ucb"}));
   sub.add_option("--xi", a->xi, "EI's margin over the incumbent (reward units)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);

@@ -10,10 +10,6 @@
 namespace pushlab {
 namespace {
 
-const char* acquisition_key(AcquisitionRule rule) {
-  return rule == AcquisitionRule::kExpectedImprovement ? "ei" : "ucb";
-}
-
 // The mean reward of the pushes done at each cell, none where none.
 std::vector<std::optional<double>> observed_means(
     const SearchObservations& obs, const DirectionLattice& lattice) {
@@ -141,10 +137,10 @@ std::string suggest_json(const DirectionSearch& search,
   nlohmann::json acquisition = {{"rule", acquisition_key(s.rule)},
                                 {"incumbent", search.incumbent},
                                 {"batch", s.batch}};
-  if (s.rule == AcquisitionRule::kExpectedImprovement) {
-    acquisition["xi"] = s.xi;
-  } else {
+  if (s.rule == AcquisitionRule::kUpperConfidenceBound) {
     acquisition["kappa"] = s.kappa;
+  } else {
+    acquisition["xi"] = s.xi;
   }
   j["acquisition"] = acquisition;
   nlohmann::json suggestions = nlohmann::json::array();

@@ -3,6 +3,7 @@
 # learners (episodic REINFORCE, episodic natural actor-critic).
 pushlab_library(learn
   enac.cc
+  exploration.cc
   kmeans.cc
   learning_curve.cc
   policy_gradient.cc

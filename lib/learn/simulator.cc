@@ -7,8 +7,8 @@
 #include <numeric>
 
 #include "pushlab/io/input_error.h"
-#include "pushlab/stats/rng.h"
 #include "pushlab/rewards/push_rewards.h"
+#include "pushlab/stats/rng.h"
 
 namespace pushlab {
 
@@ -27,6 +27,21 @@ SimulatorOutputs Simulator::evaluate(double theta_deg, double alpha_deg,
   const Eigen::Vector3d z = standardise(theta_deg, alpha_deg, distance_mm);
   return {evaluate(kVisualNet, z), evaluate(kPk1Net, z), evaluate(kPk2Net, z),
           evaluate(kPk4Net, z)};
+}
+
+std::optional<double> network_target(const PushRow& push, int network,
+                                     const RewardSettings& rewards) {
+  switch (network) {
+    case kVisualNet:
+      if (!push.vr) return std::nullopt;
+      return visual_reward(*push.vr, rewards);
+    case kPk1Net:
+      return push.pk1;
+    case kPk2Net:
+      return push.pk2;
+    default:
+      return push.pk4;
+  }
 }
 
 namespace {
@@ -96,11 +111,7 @@ SimulatorTraining train_simulator(const PushTable& table,
     std::vector<std::array<double, 4>> samples;  // theta, alpha, P_l, target
     std::vector<long> lines;
     for (const PushRow* p : rows) {
-      std::optional<double> y;
-      if (net == kVisualNet && p->vr) y = visual_reward(*p->vr, sim.rewards);
-      if (net == kPk1Net) y = p->pk1;
-      if (net == kPk2Net) y = p->pk2;
-      if (net == kPk4Net) y = p->pk4;
+      const std::optional<double> y = network_target(*p, net, sim.rewards);
       if (!y) continue;
       samples.push_back({p->theta_deg, p->alpha_deg, p->distance_mm, *y});
       lines.push_back(p->line);

@@ -49,6 +49,11 @@ struct Simulator {
                             double distance_mm) const;
 };
 
+// What network `network` is trained to give for a push: R_V = V_r . V_r'
+// (with `rewards`' axis), pk1, pk2 or pk4; none when the push lacks it.
+std::optional<double> network_target(const PushRow& push, int network,
+                                     const RewardSettings& rewards);
+
 struct SimulatorTrainOptions {
   int visual_kernels = 45;  // docs/methods.md 6
   int haptic_kernels = 50;

@@ -183,13 +183,38 @@ Simulator parse_simulator(const std::string& text, const std::string& file) {
   return s;
 }
 
-Simulator read_simulator(const std::string& path) {
+namespace {
+
+std::string file_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw_in_file(path, "cannot open the simulator file");
   std::ostringstream text;
   text << in.rdbuf();
   if (!in.good() && !in.eof()) throw_in_file(path, "cannot read the file");
-  return parse_simulator(text.str(), path);
+  return text.str();
+}
+
+}  // namespace
+
+Simulator read_simulator(const std::string& path) {
+  return parse_simulator(file_text(path), path);
+}
+
+std::array<double, kSimulatorNetworks> read_simulator_residual_sd(
+    const std::string& path) {
+  // parse_simulator has checked the document as a whole.
+  const json doc = json::parse(file_text(path), nullptr, false);
+  const Reader r(path);
+  const json& mse = r.at(r.at(doc, "", "training"), "training", "mse");
+  std::array<double, kSimulatorNetworks> sd{};
+  for (int n = 0; n < kSimulatorNetworks; ++n) {
+    const std::string key = fmt::format("training.mse.{}", network_name(n));
+    const double v =
+        r.number(r.at(mse, "training.mse", network_name(n)), key, "mse");
+    if (v < 0) r.fail(key + ".mse", "expected >= 0");
+    sd[n] = std::sqrt(v);
+  }
+  return sd;
 }
 
 }  // namespace pushlab

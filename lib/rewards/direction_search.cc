@@ -24,7 +24,9 @@ std::array<double, 2> step_and_span(std::vector<double> values) {
 }
 
 // Length scales from one lattice step (a reward that changes within less
-// than a cell is beyond what the grid resolves) to ten times the span.
+// than a cell is beyond what the grid resolves) to twice the span (a
+// search over a range assumes the reward varies over it: a longer scale
+// would let a few pushes declare an axis irrelevant).
 GpFitOptions fit_options(const SearchObservations& obs,
                          const DirectionLattice& lattice, bool use_distance,
                          int evaluations) {
@@ -41,7 +43,7 @@ GpFitOptions fit_options(const SearchObservations& obs,
     auto [step, span] = step_and_span(values);
     if (!std::isfinite(step)) step = 1;
     o.length_lower[k] = step;
-    o.length_upper[k] = std::max(10 * span, 10 * step);
+    o.length_upper[k] = std::max(2 * span, 2 * step);
   }
   o.evaluations_per_start = evaluations;
   return o;
@@ -58,15 +60,28 @@ Eigen::MatrixXd lattice_inputs(const DirectionLattice& lattice,
 }
 
 double acquisition(const SearchSettings& s, double mean, double sd,
-                   double incumbent) {
-  return s.rule == AcquisitionRule::kExpectedImprovement
-             ? expected_improvement(mean, sd, incumbent, s.xi)
-             : upper_confidence_bound(mean, sd, s.kappa);
+                   double incumbent, double noise_sd) {
+  switch (s.rule) {
+    case AcquisitionRule::kExpectedImprovement:
+      return expected_improvement(mean, sd, incumbent, s.xi);
+    case AcquisitionRule::kAugmentedExpectedImprovement:
+      return augmented_expected_improvement(mean, sd, incumbent, s.xi,
+                                            noise_sd);
+    default:
+      return upper_confidence_bound(mean, sd, s.kappa);
+  }
 }
 
-// The largest posterior mean at the inputs observed so far.
-double incumbent_of(const GaussianProcess& gp) {
-  return gp.predict_all(gp.data().inputs).mean.maxCoeff();
+// EI's incumbent: the largest posterior mean at the inputs pushed so far;
+// AEI's: the mean at the pushed input with the largest mean - sd (Huang et
+// al.'s "effective best solution").
+double incumbent_of(const GaussianProcess& gp, AcquisitionRule rule) {
+  const GaussianProcess::Predictions p = gp.predict_all(gp.data().inputs);
+  if (rule != AcquisitionRule::kAugmentedExpectedImprovement)
+    return p.mean.maxCoeff();
+  Eigen::Index best = 0;
+  (p.mean - p.variance.cwiseSqrt()).maxCoeff(&best);
+  return p.mean[best];
 }
 
 // Draws of the GP over every cell: where their maximum falls.
@@ -109,6 +124,20 @@ void add_best_interval(BelievedBest& best, const GaussianProcess& gp,
 }
 
 }  // namespace
+
+const char* acquisition_key(AcquisitionRule rule) {
+  static const char* keys[] = {"ei", "aei", "ucb"};
+  return keys[static_cast<int>(rule)];
+}
+
+std::optional<AcquisitionRule> acquisition_rule(const std::string& key) {
+  for (AcquisitionRule r : {AcquisitionRule::kExpectedImprovement,
+                            AcquisitionRule::kAugmentedExpectedImprovement,
+                            AcquisitionRule::kUpperConfidenceBound}) {
+    if (key == acquisition_key(r)) return r;
+  }
+  return std::nullopt;
+}
 
 Eigen::VectorXd search_input(const Eigen::Vector3d& command,
                              bool use_distance) {
@@ -171,14 +200,15 @@ DirectionSearch search_directions(const SearchObservations& obs,
   std::vector<bool> chosen(lattice.size(), false);
   for (int b = 0; b < s.batch && b < static_cast<int>(lattice.size()); ++b) {
     const GaussianProcess::Predictions p = gp.predict_all(cells);
-    const double incumbent = incumbent_of(gp);
+    const double incumbent = incumbent_of(gp, s.rule);
+    const double noise_sd = gp.hyperparameters().noise_sd;
     if (b == 0) search.incumbent = incumbent;
     std::optional<size_t> pick;
     double best_value = -INFINITY;
     for (size_t c = 0; c < lattice.size(); ++c) {
       const auto i = static_cast<Eigen::Index>(c);
       const double sd = std::sqrt(p.variance[i]);
-      const double a = acquisition(s, p.mean[i], sd, incumbent);
+      const double a = acquisition(s, p.mean[i], sd, incumbent, noise_sd);
       if (b == 0) search.cells[c] = {p.mean[i], sd, a, search.cells[c].pushes};
       // Ties go to the first cell in the lattice's order.
       if (!chosen[c] && a > best_value) {

@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "pushlab/io/push_table_reader.h"
@@ -18,10 +19,19 @@
 
 namespace pushlab {
 
-enum class AcquisitionRule { kExpectedImprovement, kUpperConfidenceBound };
+enum class AcquisitionRule {
+  kExpectedImprovement,           // EI over the best posterior mean pushed
+  kAugmentedExpectedImprovement,  // AEI: EI for noisy pushes (the default)
+  kUpperConfidenceBound
+};
+
+// "aei", "ei", "ucb" (suggest.json, provenance).
+const char* acquisition_key(AcquisitionRule rule);
+// The rule of a key; none for another text.
+std::optional<AcquisitionRule> acquisition_rule(const std::string& key);
 
 struct SearchSettings {
-  AcquisitionRule rule = AcquisitionRule::kExpectedImprovement;
+  AcquisitionRule rule = AcquisitionRule::kAugmentedExpectedImprovement;
   double xi = 0;     // EI's margin over the incumbent (reward units)
   double kappa = 2;  // UCB's sd multiplier
   int batch = 1;     // suggestions, after the first by the kriging believer
@@ -70,7 +80,9 @@ struct BelievedBest {
 struct DirectionSearch {
   GaussianProcess gp;
   bool uses_distance = false;
-  double incumbent = 0;  // the best posterior mean over the pushed cells
+  // EI's: the largest posterior mean over the inputs pushed; AEI's: the
+  // posterior mean at the input pushed with the largest mean - sd.
+  double incumbent = 0;
   std::vector<CellEstimate> cells;  // by lattice cell
   std::vector<DirectionSuggestion> suggestions;
   BelievedBest best;

@@ -20,6 +20,13 @@ double expected_improvement(double mean, double sd, double incumbent,
   return gain * normal_cdf(z) + sd * normal_pdf(z);
 }
 
+double augmented_expected_improvement(double mean, double sd, double incumbent,
+                                      double xi, double noise_sd) {
+  const double ei = expected_improvement(mean, sd, incumbent, xi);
+  if (!(noise_sd > 0)) return ei;
+  return ei * (1 - noise_sd / std::sqrt(sd * sd + noise_sd * noise_sd));
+}
+
 double upper_confidence_bound(double mean, double sd, double kappa) {
   return mean + kappa * sd;
 }
