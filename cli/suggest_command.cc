@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <chrono>
 #include <memory>
 
 #include "command.h"
@@ -117,8 +118,15 @@ int run_suggest(const SuggestArgs& a) {
   require_lattice_size(lattice, kMaxSuggestCells);
   spdlog::debug("{} pushes with the reward, {} lattice cells", context.used,
                 lattice.size());
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed_ms = [&] {
+    return std::chrono::duration<double, std::milli>(
+               std::chrono::steady_clock::now() - start)
+        .count();
+  };
   const DirectionSearch search =
       search_directions(context.observations, lattice, context.search);
+  spdlog::debug("GP fit, suggestions and best: {:.1f} ms", elapsed_ms());
 
   provenance.add_input(a.pushes);
   provenance.set_option("reward", a.reward);
@@ -140,6 +148,7 @@ int run_suggest(const SuggestArgs& a) {
   out.write_text("surrogate.csv", surrogate_csv(search, lattice, context));
   out.write_text("suggest.json", suggest_json(search, lattice, context));
   plot_suggest(out.path("suggest.png").string(), search, lattice, context);
+  spdlog::debug("outputs and suggest.png: {:.1f} ms in all", elapsed_ms());
   out.write_text("provenance.json", provenance.dump());
   out.commit();
   if (!a.common.quiet) print_search(search, lattice, context, a.out);

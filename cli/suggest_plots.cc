@@ -5,7 +5,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <set>
+#include <utility>
 
 #include "pushlab/report/plot.h"
 #include "suggest.h"
@@ -18,7 +21,7 @@ const Color kHalo{255, 255, 255};
 const Color kSuggestion{214, 39, 40};
 const Color kBest{255, 165, 0};
 const Color kOutline{0, 0, 0};
-constexpr int kRasterPerStep = 8;
+constexpr int kRasterPerStep = 6;
 
 // The plotted extent of one lattice axis: half a step beyond its ends (as
 // reward-map's heat maps), one unit either side of a single value.
@@ -53,10 +56,11 @@ Series marks(std::vector<double> x, std::vector<double> y, std::string label,
   return s;
 }
 
-// The GP's mean (or sd) over the raster at P_l = distance.
-Raster surface(const GaussianProcess& gp, bool uses_distance,
-               const AxisExtent& t, const AxisExtent& a, double distance,
-               bool sd) {
+// The GP's mean and sd over the raster at P_l = distance: one prediction
+// for both panels.
+std::array<Raster, 2> surfaces(const GaussianProcess& gp, bool uses_distance,
+                               const AxisExtent& t, const AxisExtent& a,
+                               double distance) {
   Raster r;
   r.nx = t.n;
   r.ny = a.n;
@@ -76,23 +80,29 @@ Raster surface(const GaussianProcess& gp, bool uses_distance,
     }
   }
   const GaussianProcess::Predictions p = gp.predict_all(inputs);
-  r.z.resize(static_cast<size_t>(inputs.rows()));
-  for (Eigen::Index i = 0; i < inputs.rows(); ++i)
-    r.z[static_cast<size_t>(i)] = sd ? std::sqrt(p.variance[i]) : p.mean[i];
-  const auto [lo, hi] = std::minmax_element(r.z.begin(), r.z.end());
-  r.z_min = *lo;
-  r.z_max = *hi > *lo ? *hi : *lo + 1e-12;
-  return r;
+  std::array<Raster, 2> out{r, r};
+  for (int k = 0; k < 2; ++k) {
+    Raster& o = out[static_cast<size_t>(k)];
+    o.z.resize(static_cast<size_t>(inputs.rows()));
+    for (Eigen::Index i = 0; i < inputs.rows(); ++i)
+      o.z[static_cast<size_t>(i)] =
+          k == 0 ? p.mean[i] : std::sqrt(p.variance[i]);
+    const auto [lo, hi] = std::minmax_element(o.z.begin(), o.z.end());
+    o.z_min = *lo;
+    o.z_max = *hi > *lo ? *hi : *lo + 1e-12;
+  }
+  return out;
 }
 
 Panel panel_of(const DirectionSearch& search, const DirectionLattice& lattice,
-               const SuggestContext& context, double distance, bool sd) {
+               const SuggestContext& context, double distance, Raster raster,
+               bool sd) {
   const AxisExtent t = extent_of(lattice.thetas), a = extent_of(lattice.alphas);
   const char* symbol = reward_names(context.reward).symbol;
   Panel p;
   p.title = sd ? fmt::format("posterior sd of {}", symbol)
                : fmt::format("posterior mean of {}", symbol);
-  p.raster = surface(search.gp, search.uses_distance, t, a, distance, sd);
+  p.raster = std::move(raster);
   p.color_bar = ColorBar{
       fmt::format("{} of {} [reward units]", sd ? "sd" : "mean", symbol),
       p.raster->map, p.raster->z_min, p.raster->z_max};
@@ -103,14 +113,22 @@ Panel panel_of(const DirectionSearch& search, const DirectionLattice& lattice,
   p.x_tick = t.step;
   p.y_tick = a.step;
   p.grid = false;
+  // One dot per direction pushed at this P_l, however often.
   Series pushes;
   const SearchObservations& obs = context.observations;
+  std::set<std::pair<double, double>> pushed;
+  long here = 0;
   for (Eigen::Index i = 0; i < obs.commands.rows(); ++i) {
     if (std::fabs(obs.commands(i, 2) - distance) > 1e-9) continue;
-    pushes.x.push_back(obs.commands(i, 0));
-    pushes.y.push_back(obs.commands(i, 1));
+    ++here;
+    pushed.insert({obs.commands(i, 0), obs.commands(i, 1)});
   }
-  pushes.label = fmt::format("push done ({})", pushes.x.size());
+  for (const auto& [theta, alpha] : pushed) {
+    pushes.x.push_back(theta);
+    pushes.y.push_back(alpha);
+  }
+  pushes.label =
+      fmt::format("pushed ({} pushes in {} directions)", here, pushed.size());
   pushes.color = kPush;
   pushes.line = false;
   pushes.markers = true;
@@ -175,8 +193,13 @@ void plot_suggest(const std::string& png_path, const DirectionSearch& search,
           search.best.probability
               ? fmt::format(", P(best) = {:.2f}", *search.best.probability)
               : ""));
-  fig.draw(0, panel_of(search, lattice, context, b[2], false));
-  fig.draw(1, panel_of(search, lattice, context, b[2], true));
+  const AxisExtent t = extent_of(lattice.thetas), a = extent_of(lattice.alphas);
+  std::array<Raster, 2> rasters =
+      surfaces(search.gp, search.uses_distance, t, a, b[2]);
+  fig.draw(0, panel_of(search, lattice, context, b[2], std::move(rasters[0]),
+                       false));
+  fig.draw(
+      1, panel_of(search, lattice, context, b[2], std::move(rasters[1]), true));
   fig.finish();
 }
 

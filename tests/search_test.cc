@@ -196,6 +196,17 @@ TEST(Acquisition, MaximisedWhereTheHandComputationSays) {
   EXPECT_EQ(xs[arg], 1);
 }
 
+TEST(Acquisition, AugmentedExpectedImprovementByHand) {
+  // EI 0.8413447460685429 + 0.24197072451914337 (gain 1, sd 1) times
+  // 1 - 0.75 / sqrt(1 + 0.5625) = 1 - 0.75 / 1.25 = 0.4.
+  EXPECT_NEAR(augmented_expected_improvement(3, 1, 2, 0, 0.75),
+              0.4 * (0.8413447460685429 + 0.24197072451914337), 1e-14);
+  // No noise: plain EI; a sure cell (sd 0) is worth nothing more.
+  EXPECT_DOUBLE_EQ(augmented_expected_improvement(3, 1, 2, 0, 0),
+                   expected_improvement(3, 1, 2, 0));
+  EXPECT_DOUBLE_EQ(augmented_expected_improvement(3, 0, 2, 0, 0.5), 0);
+}
+
 TEST(Acquisition, SearchPicksTheLargestAcquisition) {
   // Pushes at theta = -15 (reward 0) and 15 (reward 1): the search's first
   // pick is the cell of the largest EI of its own posterior, and that is
@@ -207,6 +218,7 @@ TEST(Acquisition, SearchPicksTheLargestAcquisition) {
   obs.rewards.resize(2);
   obs.rewards << 0, 1;
   SearchSettings s;
+  s.rule = AcquisitionRule::kExpectedImprovement;
   s.best_draws = 0;
   const DirectionSearch search = search_directions(obs, lattice, s);
   double best = -1;
@@ -278,6 +290,29 @@ TEST(DirectionSearch, BatchByKrigingBelieverIsDistinctCells) {
   std::set<size_t> cells;
   for (const auto& g : search.suggestions) cells.insert(g.cell);
   EXPECT_EQ(cells.size(), 4u);
+  // The second pick is the one a refit with the first answered by its mean
+  // would make: the same acquisition, from the GP with that observation.
+  const Eigen::Vector3d first = lattice.command(search.suggestions[0].cell);
+  const GaussianProcess believer = search.gp.with_observation(
+      search_input(first, false), search.suggestions[0].mean);
+  Eigen::MatrixXd pushed(4, 2);
+  pushed << 0, 0, -30, 15, 30, -30, first[0], first[1];
+  const auto at_pushed = believer.predict_all(pushed);
+  Eigen::Index inc = 0;
+  (at_pushed.mean - at_pushed.variance.cwiseSqrt()).maxCoeff(&inc);
+  double best_value = -INFINITY;
+  size_t second = 0;
+  for (size_t c = 0; c < lattice.size(); ++c) {
+    if (c == search.suggestions[0].cell) continue;
+    const GpPrediction p =
+        believer.predict(search_input(lattice.command(c), false));
+    const double a = augmented_expected_improvement(
+        p.mean, std::sqrt(p.variance), at_pushed.mean[inc], 0,
+        believer.hyperparameters().noise_sd);
+    if (a > best_value) best_value = a, second = c;
+  }
+  EXPECT_EQ(search.suggestions[1].cell, second);
+  EXPECT_NEAR(search.suggestions[1].acquisition, best_value, 1e-9);
   // The believed best is the best push's cell.
   EXPECT_EQ(lattice.command(search.best.cell)[0], -30);
   EXPECT_EQ(lattice.command(search.best.cell)[1], 15);

@@ -75,37 +75,86 @@ double acquisition(const SearchSettings& s, double mean, double sd,
 // EI's incumbent: the largest posterior mean at the inputs pushed so far;
 // AEI's: the mean at the pushed input with the largest mean - sd (Huang et
 // al.'s "effective best solution").
-double incumbent_of(const GaussianProcess& gp, AcquisitionRule rule) {
-  const GaussianProcess::Predictions p = gp.predict_all(gp.data().inputs);
-  if (rule != AcquisitionRule::kAugmentedExpectedImprovement)
-    return p.mean.maxCoeff();
-  Eigen::Index best = 0;
-  (p.mean - p.variance.cwiseSqrt()).maxCoeff(&best);
-  return p.mean[best];
+double incumbent_of(const Eigen::VectorXd& mean,
+                    const Eigen::VectorXd& variance,
+                    const std::vector<size_t>& pushed, AcquisitionRule rule) {
+  double best = -INFINITY, incumbent = 0;
+  for (size_t i : pushed) {
+    const auto k = static_cast<Eigen::Index>(i);
+    const double score = rule == AcquisitionRule::kAugmentedExpectedImprovement
+                             ? mean[k] - std::sqrt(variance[k])
+                             : mean[k];
+    if (score > best) best = score, incumbent = mean[k];
+  }
+  return incumbent;
+}
+
+// The posterior at the lattice's cells followed by the pushed inputs that
+// are not cells, and which of those columns were pushed.
+struct EvaluationSet {
+  Eigen::MatrixXd inputs;
+  std::vector<size_t> pushed;
+};
+
+EvaluationSet evaluation_set(const GaussianProcess& gp,
+                             const DirectionLattice& lattice,
+                             bool use_distance) {
+  const Eigen::MatrixXd cells = lattice_inputs(lattice, use_distance);
+  const Eigen::MatrixXd& data = gp.data().inputs;
+  EvaluationSet e;
+  std::vector<Eigen::Index> off;
+  for (Eigen::Index i = 0; i < data.rows(); ++i) {
+    const Eigen::Vector3d c = use_distance
+                                  ? Eigen::Vector3d(data.row(i).transpose())
+                                  : Eigen::Vector3d(data(i, 0), data(i, 1),
+                                                    lattice.distances.front());
+    const auto cell = lattice.find(c[0], c[1], c[2]);
+    if (cell) {
+      e.pushed.push_back(*cell);
+    } else {
+      e.pushed.push_back(static_cast<size_t>(cells.rows()) + off.size());
+      off.push_back(i);
+    }
+  }
+  e.inputs.resize(cells.rows() + static_cast<Eigen::Index>(off.size()),
+                  cells.cols());
+  e.inputs.topRows(cells.rows()) = cells;
+  for (size_t k = 0; k < off.size(); ++k)
+    e.inputs.row(cells.rows() + static_cast<Eigen::Index>(k)) =
+        data.row(off[k]);
+  return e;
 }
 
 // Draws of the GP over every cell: where their maximum falls.
 void add_best_interval(BelievedBest& best, const GaussianProcess& gp,
-                       const Eigen::MatrixXd& inputs,
-                       const Eigen::VectorXd& mean,
+                       const GaussianProcess::Posterior& post,
+                       const Eigen::MatrixXd& cells,
                        const DirectionLattice& lattice,
                        const SearchSettings& s) {
-  Eigen::MatrixXd cov = gp.posterior_covariance(inputs);
+  const Eigen::Index t = cells.rows();
+  const Eigen::MatrixXd v = post.whitened.leftCols(t);
+  Eigen::MatrixXd cov = -(v.transpose() * v);
+  for (Eigen::Index j = 0; j < t; ++j)
+    for (Eigen::Index i = 0; i <= j; ++i) {
+      cov(i, j) += gp.prior_covariance(cells.row(i).transpose(),
+                                       cells.row(j).transpose());
+      cov(j, i) = cov(i, j);
+    }
   const double scale =
       gp.hyperparameters().signal_sd * gp.hyperparameters().signal_sd;
   Eigen::LLT<Eigen::MatrixXd> llt;
   // The posterior of nearby cells is nearly singular: a growing jitter.
   for (double jitter = 1e-10; jitter < 1; jitter *= 10) {
-    llt.compute(cov + jitter * scale *
-                          Eigen::MatrixXd::Identity(cov.rows(), cov.cols()));
+    llt.compute(cov + jitter * scale * Eigen::MatrixXd::Identity(t, t));
     if (llt.info() == Eigen::Success) break;
   }
   if (llt.info() != Eigen::Success) return;
   Rng rng(s.seed);
-  Eigen::MatrixXd z(cov.rows(), s.best_draws);
+  Eigen::MatrixXd z(t, s.best_draws);
   for (Eigen::Index j = 0; j < z.cols(); ++j)
     for (Eigen::Index i = 0; i < z.rows(); ++i) z(i, j) = rng.normal();
-  const Eigen::MatrixXd draws = (llt.matrixL() * z).colwise() + mean;
+  const Eigen::MatrixXd draws =
+      (llt.matrixL() * z).colwise() + post.mean.head(t);
   std::array<std::vector<double>, 3> where;
   long same = 0;
   for (Eigen::Index j = 0; j < draws.cols(); ++j) {
@@ -121,6 +170,53 @@ void add_best_interval(BelievedBest& best, const GaussianProcess& gp,
   for (int k = 0; k < 3; ++k)
     interval[k] = {percentile(where[k], 0.025), percentile(where[k], 0.975)};
   best.interval = interval;
+}
+
+// The kriging believer's batch: each pick is answered by its posterior
+// mean, which leaves every mean as it is and lowers the variances by the
+// rank-one update of one more push (noise sigma_n^2) there; the picked cell
+// joins the incumbent's pushed inputs.
+void pick_batch(DirectionSearch& search, const GaussianProcess::Posterior& post,
+                const EvaluationSet& e, const DirectionLattice& lattice,
+                const SearchSettings& s) {
+  const GaussianProcess& gp = search.gp;
+  const double noise_sd = gp.hyperparameters().noise_sd;
+  const auto t = static_cast<Eigen::Index>(lattice.size());
+  Eigen::VectorXd variance = post.variance;
+  std::vector<size_t> pushed = e.pushed;
+  std::vector<Eigen::VectorXd> updates;  // s_k / sqrt(d_k), over all columns
+  std::vector<bool> chosen(lattice.size(), false);
+  for (int b = 0; b < s.batch && b < static_cast<int>(t); ++b) {
+    const double incumbent = incumbent_of(post.mean, variance, pushed, s.rule);
+    if (b == 0) search.incumbent = incumbent;
+    std::optional<size_t> pick;
+    double best_value = -INFINITY;
+    for (size_t c = 0; c < lattice.size(); ++c) {
+      const auto i = static_cast<Eigen::Index>(c);
+      const double sd = std::sqrt(variance[i]);
+      const double a = acquisition(s, post.mean[i], sd, incumbent, noise_sd);
+      if (b == 0)
+        search.cells[c] = {post.mean[i], sd, a, search.cells[c].pushes};
+      // Ties go to the first cell in the lattice's order.
+      if (!chosen[c] && a > best_value) best_value = a, pick = c;
+    }
+    const auto p = static_cast<Eigen::Index>(*pick);
+    chosen[*pick] = true;
+    search.suggestions.push_back(
+        {*pick, post.mean[p], std::sqrt(variance[p]), best_value});
+    if (b + 1 >= s.batch) break;
+    // Column p of the current posterior covariance.
+    Eigen::VectorXd column =
+        -(post.whitened.transpose() * post.whitened.col(p));
+    for (Eigen::Index j = 0; j < column.size(); ++j)
+      column[j] += gp.prior_covariance(e.inputs.row(j).transpose(),
+                                       e.inputs.row(p).transpose());
+    for (const Eigen::VectorXd& u : updates) column -= u * u[p];
+    const double d = variance[p] + noise_sd * noise_sd;
+    updates.push_back(column / std::sqrt(d));
+    variance = (variance - updates.back().cwiseAbs2()).cwiseMax(0.0);
+    pushed.push_back(*pick);
+  }
 }
 
 }  // namespace
@@ -189,51 +285,26 @@ DirectionSearch search_directions(const SearchObservations& obs,
       {},
       {},
       {}};
-  const Eigen::MatrixXd cells = lattice_inputs(lattice, use_distance);
   search.cells.resize(lattice.size());
   for (Eigen::Index i = 0; i < obs.commands.rows(); ++i) {
     const auto c = lattice.find(obs.commands(i, 0), obs.commands(i, 1),
                                 obs.commands(i, 2));
     if (c) ++search.cells[*c].pushes;
   }
-  GaussianProcess gp = search.gp;
-  std::vector<bool> chosen(lattice.size(), false);
-  for (int b = 0; b < s.batch && b < static_cast<int>(lattice.size()); ++b) {
-    const GaussianProcess::Predictions p = gp.predict_all(cells);
-    const double incumbent = incumbent_of(gp, s.rule);
-    const double noise_sd = gp.hyperparameters().noise_sd;
-    if (b == 0) search.incumbent = incumbent;
-    std::optional<size_t> pick;
-    double best_value = -INFINITY;
-    for (size_t c = 0; c < lattice.size(); ++c) {
-      const auto i = static_cast<Eigen::Index>(c);
-      const double sd = std::sqrt(p.variance[i]);
-      const double a = acquisition(s, p.mean[i], sd, incumbent, noise_sd);
-      if (b == 0) search.cells[c] = {p.mean[i], sd, a, search.cells[c].pushes};
-      // Ties go to the first cell in the lattice's order.
-      if (!chosen[c] && a > best_value) {
-        best_value = a;
-        pick = c;
-      }
-    }
-    const auto i = static_cast<Eigen::Index>(*pick);
-    chosen[*pick] = true;
-    search.suggestions.push_back(
-        {*pick, p.mean[i], std::sqrt(p.variance[i]), best_value});
-    // Kriging believer: the next pick sees this one answered by its mean.
-    if (b + 1 < s.batch)
-      gp = gp.with_observation(cells.row(i).transpose(), p.mean[i]);
-  }
-  Eigen::VectorXd mean(static_cast<Eigen::Index>(lattice.size()));
-  for (size_t c = 0; c < lattice.size(); ++c)
-    mean[static_cast<Eigen::Index>(c)] = search.cells[c].mean;
+  const EvaluationSet e = evaluation_set(search.gp, lattice, use_distance);
+  const GaussianProcess::Posterior post = search.gp.posterior_at(e.inputs);
+  pick_batch(search, post, e, lattice, s);
   Eigen::Index best = 0;
-  mean.maxCoeff(&best);
+  post.mean.head(static_cast<Eigen::Index>(lattice.size())).maxCoeff(&best);
   search.best.cell = static_cast<size_t>(best);
   search.best.mean = search.cells[search.best.cell].mean;
   search.best.sd = search.cells[search.best.cell].sd;
-  if (s.best_draws > 0)
-    add_best_interval(search.best, search.gp, cells, mean, lattice, s);
+  if (s.best_draws > 0) {
+    add_best_interval(
+        search.best, search.gp, post,
+        e.inputs.topRows(static_cast<Eigen::Index>(lattice.size())), lattice,
+        s);
+  }
   return search;
 }
 

@@ -202,14 +202,27 @@ Eigen::MatrixXd GaussianProcess::cross_covariance(
 
 GaussianProcess::Predictions GaussianProcess::predict_all(
     const Eigen::MatrixXd& inputs) const {
+  Posterior p = posterior_at(inputs);
+  return {std::move(p.mean), std::move(p.variance)};
+}
+
+GaussianProcess::Posterior GaussianProcess::posterior_at(
+    const Eigen::MatrixXd& inputs) const {
   const double signal_variance = hyper_.signal_sd * hyper_.signal_sd;
   const Eigen::MatrixXd k = cross_covariance(inputs);
-  const Eigen::MatrixXd v = chol_.matrixL().solve(k);
-  Predictions p;
+  Posterior p;
+  p.whitened = chol_.matrixL().solve(k);
   p.mean = (k.transpose() * weights_).array() + prior_mean_;
-  p.variance = (signal_variance - v.colwise().squaredNorm().transpose().array())
-                   .cwiseMax(0.0);
+  p.variance =
+      (signal_variance - p.whitened.colwise().squaredNorm().transpose().array())
+          .cwiseMax(0.0);
   return p;
+}
+
+double GaussianProcess::prior_covariance(const Eigen::VectorXd& a,
+                                         const Eigen::VectorXd& b) const {
+  return hyper_.signal_sd * hyper_.signal_sd *
+         matern52_correlation(a, b, hyper_.length_scales);
 }
 
 Eigen::MatrixXd GaussianProcess::posterior_covariance(

@@ -62,6 +62,17 @@ class GaussianProcess {
     Eigen::VectorXd mean, variance;
   };
   Predictions predict_all(const Eigen::MatrixXd& inputs) const;
+  // The same with V = L^-1 K(data, inputs) (m x t, L the Cholesky factor of
+  // K + N): the posterior covariance of inputs i and j is
+  // prior_covariance(i, j) - V_i' V_j, for batch updates and draws.
+  struct Posterior {
+    Eigen::VectorXd mean, variance;
+    Eigen::MatrixXd whitened;
+  };
+  Posterior posterior_at(const Eigen::MatrixXd& inputs) const;
+  // sigma_f^2 c(a, b).
+  double prior_covariance(const Eigen::VectorXd& a,
+                          const Eigen::VectorXd& b) const;
   // Joint posterior covariance of the latent function at `inputs` (rows).
   Eigen::MatrixXd posterior_covariance(const Eigen::MatrixXd& inputs) const;
   // The same hyperparameters with one more observation of `value` at
