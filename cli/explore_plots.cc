@@ -26,9 +26,9 @@ std::string subtitle(const ExploreContext& c) {
   const Eigen::Vector3d best = s.lattice.command(c.truth.best);
   const Eigen::Vector3d haptic = s.lattice.command(c.truth.haptic_best);
   return fmt::format(
-      "{}\ntrue best ({:g}, {:g}) at P_l = {:g} mm (R_H alone: ({:g}, {:g})); "
-      "{} cells, {} runs of {} pushes, noise x{:g}; found = believed best "
-      "within one cell of the true best to the end",
+      "{}\ntrue best ({:g}, {:g}), P_l {:g} mm (R_H alone: ({:g}, {:g})); {} "
+      "cells, {} runs × {} pushes, noise ×{:g}; found: within one cell, to the "
+      "end",
       c.settings_text, best[0], best[1], best[2], haptic[0], haptic[1],
       s.lattice.size(), s.runs, c.budget, s.noise);
 }
@@ -145,7 +145,7 @@ void plot_regret(const std::string& png_path,
         line_series(x, fraction, strategy_title(r.strategy), color, 2));
   }
   regret.legend = LegendPlace::kTopRight;
-  found.legend = LegendPlace::kBottomRight;
+  found.legend = LegendPlace::kNone;  // the colours of the panel above
   const double budget = context.budget;
   regret.x_range = found.x_range = std::make_pair(0.0, budget + 1);
   Figure fig(png_path, 1200, 1000, 2, 1);
