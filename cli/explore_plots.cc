@@ -40,7 +40,7 @@ void plot_pushes_to_find(const std::string& png_path,
                          const ExploreContext& context) {
   Panel p;
   p.title = "pushes until the believed best direction is found";
-  p.x_label = "strategy (1 grid, 2 random, 3 suggest, 4 suggest-haptic)";
+  p.x_label = "strategy (numbered as in the legend)";
   p.y_label = "pushes to find the best direction";
   const double not_found = context.budget + 4;
   p.x_range = std::make_pair(0.4, results.size() + 0.6);
@@ -70,15 +70,17 @@ void plot_pushes_to_find(const std::string& png_path,
     }
     const FoundSummary& f = r.found;
     if (f.median) {
-      p.series.push_back(line_series(
-          {x - 0.25, x + 0.25}, {*f.median, *f.median},
-          fmt::format("{}: {}", strategy_title(r.strategy), found_text(f)),
-          color, 4));
+      p.series.push_back(
+          line_series({x - 0.25, x + 0.25}, {*f.median, *f.median},
+                      fmt::format("{} {}: {}", i + 1,
+                                  strategy_title(r.strategy), found_text(f)),
+                      color, 4));
     } else {
-      p.series.push_back(line_series(
-          {}, {},
-          fmt::format("{}: {}", strategy_title(r.strategy), found_text(f)),
-          color, 4));
+      p.series.push_back(
+          line_series({}, {},
+                      fmt::format("{} {}: {}", i + 1,
+                                  strategy_title(r.strategy), found_text(f)),
+                      color, 4));
     }
     if (f.ci_low) {
       p.series.push_back(line_series(

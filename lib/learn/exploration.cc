@@ -124,9 +124,9 @@ const char* strategy_key(ExploreStrategy strategy) {
 }
 
 const char* strategy_title(ExploreStrategy strategy) {
-  static const char* titles[] = {"exhaustive grid (thesis order)",
-                                 "random order", "suggest (GP on R_total)",
-                                 "suggest-haptic (GP on R_H alone)"};
+  static const char* titles[] = {"grid (thesis order)", "random order",
+                                 "suggest (GP on R_total)",
+                                 "suggest-haptic (GP on R_H)"};
   return titles[static_cast<int>(strategy)];
 }
 

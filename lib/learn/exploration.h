@@ -29,7 +29,7 @@ constexpr std::array<ExploreStrategy, 4> kExploreStrategies{
     ExploreStrategy::kSuggestHaptic};
 // "grid", "random", "suggest", "suggest-haptic".
 const char* strategy_key(ExploreStrategy strategy);
-// For figures: "exhaustive grid (thesis order)", ...
+// For figures: "grid (thesis order)", ...
 const char* strategy_title(ExploreStrategy strategy);
 
 struct ExploreSettings {
