@@ -25,8 +25,8 @@
 #include "pushlab/io/progress.h"
 #include "pushlab/io/provenance.h"
 #include "pushlab/learn/enac.h"
-#include "pushlab/stats/rng.h"
 #include "pushlab/learn/simulator_json.h"
+#include "pushlab/stats/rng.h"
 #include "pushlab/stats/student_t.h"
 #include "usage_error.h"
 
