@@ -249,8 +249,8 @@ std::function<int()> setup_explore_command(CLI::App& sub) {
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));
   sub.add_option("--noise", a->noise,
-                 "Scale of the push noise: each network's residual sd on its "
-                 "training pushes (0: noise-free)")
+                 "Scale of the push noise of each network (from --pushes, or "
+                 "the residual of training.mse; 0: noise-free)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   sub.add_option("--acquisition", a->acquisition,
