@@ -17,6 +17,8 @@ std::function<int()> setup_robustness_command(CLI::App& sub);
 std::function<int()> setup_synth_command(CLI::App& sub);
 std::function<int()> setup_simulate_command(CLI::App& sub);
 std::function<int()> setup_learn_command(CLI::App& sub);
+std::function<int()> setup_suggest_command(CLI::App& sub);
+std::function<int()> setup_explore_command(CLI::App& sub);
 
 const std::vector<CommandSpec>& command_table() {
   static const std::vector<CommandSpec> table{
@@ -32,6 +34,8 @@ const std::vector<CommandSpec>& command_table() {
        setup_check_command},
       {"reward-map", "Haptic, visual and combined rewards over push directions",
        setup_reward_map_command},
+      {"suggest", "The next push direction(s) and the believed best (6.3)",
+       setup_suggest_command},
       {"covariance",
        "The covariance diagram of a push table, per sequence as well",
        setup_covariance_command},
@@ -52,6 +56,8 @@ const std::vector<CommandSpec>& command_table() {
        setup_simulate_command},
       {"learn", "Learn push paths in the simulator (REINFORCE, eNAC)",
        setup_learn_command},
+      {"explore", "How many pushes each search needs to find the best (6.2)",
+       setup_explore_command},
   };
   return table;
 }
