@@ -9,6 +9,7 @@ add_executable(pushlab
   batch_summary.cc
   check_command.cc
   covariance_command.cc
+  command_inputs.cc
   command_table.cc
   explore_command.cc
   explore_outputs.cc

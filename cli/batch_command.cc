@@ -16,6 +16,7 @@
 #include "batch.h"
 #include "command.h"
 #include "pushlab/io/child_process.h"
+#include "pushlab/io/dir_lock.h"
 #include "pushlab/io/input_error.h"
 #include "pushlab/io/output_dir.h"
 #include "pushlab/io/progress.h"
@@ -62,6 +63,8 @@ int run_batch(const BatchArgs& a) {
     throw UsageError(fmt::format("{}: exists and is not a directory", a.out));
   }
   fs::create_directories(report);
+  // Two batches into one report would interleave their sessions.
+  const DirLock lock(report, "pushlab batch");
   if (!a.common.quiet) {
     spdlog::info("batch: {} of {} sessions{} -> {} ({} at a time, -j {} each)",
                  sessions.size(), all.size(),

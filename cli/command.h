@@ -24,12 +24,19 @@ const std::vector<std::string>& command_line();
 void set_command_line(int argc, char** argv);
 
 // One subcommand: `setup` adds its options to `sub` and returns what runs
-// when it is chosen (the exit code).
+// when it is chosen (the exit code). `inputs` names the options that give
+// what it reads (a positional by its name, an option by its long flag), so
+// that main refuses an -o among them before anything runs.
 struct CommandSpec {
   const char* name;
   const char* summary;
   std::function<std::function<int()>(CLI::App& sub)> setup;
+  std::vector<std::string> inputs = {};
 };
+
+// Exit 2 (OutputError) when the chosen command's -o is, lies inside or
+// contains one of its `inputs` (lib/io/output_apart.h).
+void refuse_output_among_inputs(CLI::App& sub, const CommandSpec& spec);
 
 // Every subcommand, in --help order. Only working commands are registered.
 const std::vector<CommandSpec>& command_table();

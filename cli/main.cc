@@ -55,13 +55,19 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::function<int()> run;
   std::vector<std::function<int()>> runners(command_table().size());
+  std::vector<CLI::App*> subs(command_table().size());
+  size_t chosen = 0;
   for (size_t i = 0; i < command_table().size(); ++i) {
     const CommandSpec& spec = command_table()[i];
     CLI::App* sub = app.add_subcommand(spec.name, spec.summary);
     runners[i] = spec.setup(*sub);
+    subs[i] = sub;
     // parse_complete: final_callback is where add_common_options sets the log
     // level.
-    sub->parse_complete_callback([&run, &runners, i] { run = runners[i]; });
+    sub->parse_complete_callback([&run, &runners, &chosen, i] {
+      run = runners[i];
+      chosen = i;
+    });
   }
   try {
     app.parse(argc, argv);
@@ -73,7 +79,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    return run ? run() : 2;
+    if (!run) return 2;
+    refuse_output_among_inputs(*subs[chosen], command_table()[chosen]);
+    return run();
   } catch (const InputError& e) {
     std::fprintf(stderr, "pushlab: error: %s\n", e.what());
     return 2;

@@ -12,6 +12,7 @@
 #include "batch.h"
 #include "command.h"
 #include "pushlab/io/child_process.h"
+#include "pushlab/io/dir_lock.h"
 #include "pushlab/io/input_error.h"
 #include "pushlab/io/output_dir.h"
 #include "pushlab/io/provenance.h"
@@ -61,6 +62,7 @@ int run_merge(const MergeArgs& a) {
     throw UsageError(fmt::format("{}: exists and is not a directory", a.out));
   }
   fs::create_directories(out);
+  const DirLock lock(out, "pushlab merge");
   std::vector<SessionOutcome> outcomes;
   long failed = 0;
   for (auto& [id, entry] : found) {

@@ -5,11 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
+#include <thread>
 
 #include "pushlab/io/csv_reader.h"
 #include "test_support.h"
@@ -589,6 +592,79 @@ TEST(Batch, IndexHtmlLoadsInHeadlessChromium) {
   EXPECT_EQ(b.console.size(), 1u);
 }
 
+// A batch holds its report: a second run into it is exit 2 naming the first
+// one's pid. Killed (with its steps) once the first session is done, it
+// resumes: the run after it reuses that session, computes the other, and
+// ends with the bytes of an uninterrupted run.
+TEST(Batch, SecondRunIntoTheReportIsRefusedAndAKilledRunResumes) {
+  const fs::path dir = test::fresh_dir("batch-resume");
+  fs::create_directories(dir / "arch");
+  for (const char* seed : {"1", "2"}) {
+    const fs::path s = test::generated_session(
+        std::string("batch-resume-") + seed,
+        std::string("multi-direction --pushes 2 --resolution 320x240 "
+                    "--duration-scale 0.5 --seed ") +
+            seed);
+    fs::copy(s, dir / "arch" / (std::string("s") + seed),
+             fs::copy_options::recursive);
+  }
+  const fs::path report = dir / "report";
+  const std::string batch = test::pushlab() + " batch " +
+                            test::q(dir / "arch") + " -j 1 -o " +
+                            test::q(report);
+  // The uninterrupted run, moved aside: the resumed one writes the same
+  // paths (which batch.json and the logs hold).
+  ASSERT_EQ(test::run(batch + " -q").exit_code, 0);
+  fs::rename(report, dir / "reference");
+
+  const pid_t first = test::spawn(batch + " -q >/dev/null 2>&1");
+  const auto wait_until = [first](const std::function<bool()>& ready) {
+    for (int k = 0; k < 120000 && !ready(); ++k) {
+      if (!test::running(first)) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    return ready();
+  };
+  ASSERT_TRUE(wait_until([&report] {
+    return !test::read_text(report / ".pushlab.lock").empty();
+  }));
+  const test::RunResult second = test::run(batch);
+  EXPECT_EQ(second.exit_code, 2) << second.output;
+  EXPECT_NE(second.output.find(
+                report.string() + ": another pushlab batch (pid " +
+                std::to_string(first) + ") is writing into this directory"),
+            std::string::npos)
+      << second.output;
+  ASSERT_TRUE(
+      wait_until([&report] { return fs::exists(report / "s1/batch.json"); }));
+  EXPECT_TRUE(test::kill_group(first)) << "the batch ran to its end";
+  EXPECT_FALSE(fs::exists(report / "s2/batch.json"));
+  EXPECT_FALSE(fs::exists(report / "summary.csv"));
+
+  const test::RunResult resumed = test::run(batch);
+  EXPECT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("2 sessions, 2 ok (1 unchanged), 0 failed"),
+            std::string::npos)
+      << resumed.output;
+  auto expected = test::snapshot(dir / "reference");
+  auto got = test::snapshot(report);
+  for (auto* files : {&expected, &got}) {
+    files->erase("provenance.json");  // the command line and wall times
+    files->erase(".pushlab.lock");
+    // Every step's provenance.json holds its wall time: all else is equal.
+    for (auto& [name, bytes] : *files) {
+      if (fs::path(name).filename() != "provenance.json") continue;
+      bytes =
+          std::regex_replace(bytes, std::regex("\"wall_time_s\": [^\n]*"), "");
+    }
+  }
+  EXPECT_GT(expected.size(), 10u);
+  for (const auto& [name, bytes] : expected) {
+    EXPECT_TRUE(got.count(name) && got.at(name) == bytes) << name;
+  }
+  EXPECT_EQ(got.size(), expected.size());
+}
+
 TEST(Batch, UsageErrorsExitTwoAndShardsSplitTheSortedSessions) {
   const fs::path dir = test::fresh_dir("batch-usage");
   test::RunResult r =
@@ -604,8 +680,8 @@ TEST(Batch, UsageErrorsExitTwoAndShardsSplitTheSortedSessions) {
             std::string::npos)
       << r.output;
   for (const char* shard : {"0/3", "4/3", "1/0", "x", "1/3/4", "2"}) {
-    r = test::run(test::pushlab() + " batch " + test::q(dir) + " -o " +
-                  test::q(dir / "r") + " --shard " + shard);
+    r = test::run(test::pushlab() + " batch " + test::q(dir / "empty") +
+                  " -o " + test::q(dir / "r") + " --shard " + shard);
     EXPECT_EQ(r.exit_code, 2) << shard;
     EXPECT_NE(r.output.find("--shard: expected i/n"), std::string::npos)
         << shard << r.output;

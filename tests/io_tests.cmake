@@ -7,3 +7,5 @@ pushlab_test(extract_series_test extract_series_test.cc)
 pushlab_test(bag_reader_test bag_reader_test.cc)
 pushlab_test(io_biotac_columns_test io_biotac_columns_test.cc)
 pushlab_test(bag_sessions_test bag_sessions_test.cc LABEL sessions SLOW "BagSessionsSweep.*")
+pushlab_test(output_safety_test output_safety_test.cc
+  SESSIONS "OutputApart.ExtractIntoItsSessionOrBelowItIsRefused:OutputDir.KilledExtractLeavesThePreviousResultByteForByte:OutputDir.FullDiskIsExitTwoWithThePreviousResultIntact")

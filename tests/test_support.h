@@ -1,6 +1,7 @@
 #pragma once
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -10,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -37,6 +39,35 @@ inline RunResult run(const std::string& command) {
     r.exit_code = 128 + WTERMSIG(status);
   }
   return r;
+}
+
+// Starts a shell command in the background in a process group of its own
+// (so that kill_group() ends it with its children); returns its pid.
+inline pid_t spawn(const std::string& command) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::setpgid(0, 0);
+    ::execl("/bin/sh", "sh", "-c", ("exec " + command).c_str(),
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  if (pid > 0) ::setpgid(pid, pid);
+  return pid;
+}
+
+// SIGKILL to the group spawn() started, then its exit collected; true when
+// it was still running (ended by the signal, not finished before it).
+inline bool kill_group(pid_t pid) {
+  ::kill(-pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
+}
+
+// Whether the process spawn() started is still running (not reaped).
+inline bool running(pid_t pid) {
+  int status = 0;
+  return ::waitpid(pid, &status, WNOHANG) == 0;
 }
 
 // The build tree this test binary belongs to (BUILD/tests/NAME): found at
@@ -139,6 +170,20 @@ inline std::string read_text(const std::filesystem::path& p) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+// Every file below `dir` (hidden ones too), by its path below `dir` -> its
+// bytes: a directory compared byte for byte.
+inline std::map<std::string, std::string> snapshot(
+    const std::filesystem::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+    if (e.is_regular_file()) {
+      files[std::filesystem::relative(e.path(), dir).string()] =
+          read_text(e.path());
+    }
+  }
+  return files;
 }
 
 inline void write_text(const std::filesystem::path& p, const std::string& t) {

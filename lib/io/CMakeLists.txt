@@ -15,8 +15,10 @@ pushlab_library(io
   csv_writer.cc
   extract_series_reader.cc
   finger_table_reader.cc
+  dir_lock.cc
   input_error.cc
   luma_decoder.cc
+  output_apart.cc
   output_dir.cc
   progress.cc
   provenance.cc

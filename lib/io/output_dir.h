@@ -15,9 +15,12 @@ class OutputError : public std::runtime_error {
       : std::runtime_error(message) {}
 };
 
-// An output directory written transactionally: files go to a staging folder
-// inside it and replace the existing ones only on commit(), so a failed
-// command leaves nothing half-written. Destroyed uncommitted, it cleans up.
+// An output directory written transactionally: files go to a new sibling
+// directory (.NAME.pushlab-new-PID) and commit() puts it in place of NAME
+// with one rename, so a failure, a full disk or a kill -9 leaves the previous
+// result whole and no partial file under NAME. Files of the previous NAME
+// that this run does not write are kept (linked into the new one). Destroyed
+// uncommitted, it removes the sibling.
 class OutputDir {
  public:
   explicit OutputDir(const std::filesystem::path& dir);
@@ -27,20 +30,24 @@ class OutputDir {
 
   // Where to write `relative` (sub-folders are created).
   std::filesystem::path path(const std::string& relative);
+  // Throws OutputError when the text cannot be written whole (disk full).
   void write_text(const std::string& relative, const std::string& text);
-  // Moves every staged file into place.
+  // Puts the staged directory in place of dir().
   void commit();
 
+  // As given (for messages).
   const std::filesystem::path& dir() const { return dir_; }
   const std::filesystem::path& staging() const { return staging_; }
 
  private:
   std::filesystem::path dir_;
+  std::filesystem::path final_;  // dir_ resolved, symlinks followed
   std::filesystem::path staging_;
   bool committed_ = false;
 };
 
-// Writes a whole file through a temporary sibling and a rename.
+// Writes a whole file through a temporary sibling and a rename; throws
+// OutputError, leaving `path` as it was, when the file cannot be written.
 void write_file_atomic(const std::filesystem::path& path,
                        const std::string& text);
 
