@@ -4,9 +4,12 @@
 // (docs/cli.md).
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <map>
 #include <memory>
 
 #include "command.h"
@@ -102,6 +105,38 @@ nlohmann::json video_coding_json(const Track& track) {
   return j;
 }
 
+// One warning counting why pushes lack features (pushes.csv's reason), so
+// that a run with every feature empty says why.
+void warn_missing_features(const SessionFeatures& features) {
+  std::map<std::string, long> counts;
+  long lacking = 0;
+  for (const PushFeatures& p : features.pushes) {
+    if (p.reason.empty()) continue;
+    ++lacking;
+    size_t from = 0;
+    while (from <= p.reason.size()) {
+      const size_t to = std::min(p.reason.find("; ", from), p.reason.size());
+      std::string part = p.reason.substr(from, to - from);
+      // The fraction differs push by push: counted as one reason.
+      const size_t tracked = part.find("tag tracked in ");
+      if (tracked != std::string::npos) {
+        part = part.substr(0, tracked) + "tag tracked in too few frames";
+      }
+      ++counts[part];
+      from = to + 2;
+    }
+  }
+  if (lacking == 0) return;
+  std::vector<std::string> parts;
+  for (const auto& [reason, n] : counts) {
+    parts.push_back(fmt::format("{} x {}", n, reason));
+  }
+  spdlog::warn(
+      "{} of {} pushes lack features ({}): the reason column of "
+      "pushes.csv says which and why",
+      lacking, features.pushes.size(), fmt::join(parts, ", "));
+}
+
 int run_extract(const ExtractArgs& a) {
   Provenance provenance("extract", command_line());
   FeatureOptions options;
@@ -112,6 +147,7 @@ int run_extract(const ExtractArgs& a) {
   const Session& session = e.session;
   const Track& track = e.track;
   const SessionFeatures& features = e.features;
+  warn_missing_features(features);
 
   for (const std::string& f : session_inputs(session)) provenance.add_input(f);
   provenance.set_option("session",

@@ -19,7 +19,19 @@ std::vector<std::string> g_command_line;
 void add_common_options(CLI::App& sub, CommonOptions& options) {
   sub.add_option("-j,--jobs", options.jobs,
                  "Worker threads (default: all cores)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            size_t used = 0;
+            long n = -1;
+            try {
+              n = std::stol(text, &used);
+            } catch (const std::exception&) {
+            }
+            if (used == text.size() && n >= 0 && n <= 100000) return "";
+            return "expected a whole number >= 0 (0: all cores), got '" + text +
+                   "'";
+          },
+          "N>=0"));
   sub.add_flag("-q,--quiet", options.quiet, "Only errors on stderr");
   sub.add_flag("-v,--verbose", options.verbose, "More detail on stderr");
   sub.callback([&options] {

@@ -53,10 +53,26 @@ std::string distance_dir(double mm) {
 
 // Stops with exit 2 when a reward has no usable push (issue 4: never a map
 // of nothing).
-void require_every_reward(const RewardMap& map, const std::string& file,
-                          bool several) {
+// The push-table columns a reward is computed from.
+std::vector<std::string> needed_columns(RewardKind kind) {
+  std::vector<std::string> haptic{"pk1", "pk2", "pk4"},
+      visual{"vr_x", "vr_y", "vr_z"};
+  if (kind == RewardKind::kHaptic) return haptic;
+  if (kind == RewardKind::kVisual) return visual;
+  haptic.insert(haptic.end(), visual.begin(), visual.end());
+  return haptic;
+}
+
+void require_every_reward(const RewardMap& map, const PushTable& table,
+                          const std::string& file, bool several) {
   for (RewardKind kind : kRewardKinds) {
     if (map.used[index_of(kind)] > 0) continue;
+    const std::string absent = absent_columns_text(table, needed_columns(kind));
+    if (!absent.empty()) {
+      throw_in_file(file,
+                    fmt::format("{} needs {}: {}", reward_names(kind).symbol,
+                                fmt::join(needed_columns(kind), ", "), absent));
+    }
     throw_in_file(
         file,
         fmt::format(
@@ -250,7 +266,7 @@ int run_reward_map(const RewardMapArgs& args) {
     require_grid(rows, args.pushes, d);
     selected.insert(selected.end(), rows.begin(), rows.end());
     maps.push_back(compute_reward_map(std::move(rows), settings, d));
-    require_every_reward(maps.back(), args.pushes, several);
+    require_every_reward(maps.back(), table, args.pushes, several);
     if (args.resamples > 0)
       add_subgrid_bootstrap(maps.back(), args.resamples, args.seed);
   }

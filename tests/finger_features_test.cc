@@ -230,12 +230,15 @@ TEST(FingerTables, FingersCsvAndSpringPdcAfterSlip) {
       << fingers;
   const std::string pushes = push_table_csv(s);
   const std::string header = pushes.substr(0, pushes.find('\n'));
-  EXPECT_NE(header.find(",trans_sd_mm,spring_pdc,repeat,label"),
+  EXPECT_NE(header.find(",trans_sd_mm,spring_pdc,reason,repeat,label"),
             std::string::npos)
       << header;
   // haptic_ok 1, visual_ok 0 (no track), slip and the six sd empty,
-  // spring_pdc = rf's peak.
-  EXPECT_NE(pushes.find(",1,0,,,,,,,,40,,\n"), std::string::npos) << pushes;
+  // spring_pdc = rf's peak, the reason that there is no video.
+  EXPECT_NE(pushes.find(",1,0,,,,,,,,40,visual: window past the recording (no "
+                        "video frame in it),,\n"),
+            std::string::npos)
+      << pushes;
 }
 
 Eigen::Matrix3d rot_z(double angle) {

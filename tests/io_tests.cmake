@@ -9,3 +9,5 @@ pushlab_test(io_biotac_columns_test io_biotac_columns_test.cc)
 pushlab_test(bag_sessions_test bag_sessions_test.cc LABEL sessions SLOW "BagSessionsSweep.*")
 pushlab_test(output_safety_test output_safety_test.cc
   SESSIONS "OutputApart.ExtractIntoItsSessionOrBelowItIsRefused:OutputDir.KilledExtractLeavesThePreviousResultByteForByte:OutputDir.FullDiskIsExitTwoWithThePreviousResultIntact")
+pushlab_test(usage_messages_test usage_messages_test.cc
+  SESSIONS "ExtractReasons.*")

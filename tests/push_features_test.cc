@@ -418,14 +418,20 @@ TEST(SessionFeatures, PushPartlyOutsideTheRecordingIsFlaggedOthersAreNot) {
   EXPECT_EQ(csv.rows[row][csv.require_column("haptic_ok")], "0");
   EXPECT_EQ(csv.rows[row][csv.require_column("visual_ok")], "0");
   EXPECT_EQ(csv.rows[0][csv.require_column("visual_ok")], "1");
+  // Its reason names both: the window runs past the log and the video.
+  EXPECT_EQ(csv.rows[row][csv.require_column("reason")],
+            "haptic: window past the BioTac log; visual: window past the "
+            "recording");
+  EXPECT_EQ(csv.rows[0][csv.require_column("reason")], "");
   // The spring finger's peak is missing too.
   EXPECT_EQ(csv.rows[row][csv.require_column("spring_pdc")], "");
   EXPECT_NE(csv.rows[0][csv.require_column("spring_pdc")], "");
   // spring_pdc (the session has a spring finger) follows the standard
-  // columns, then the carried ones in push-log order.
+  // columns, then reason, then the carried ones in push-log order.
   EXPECT_EQ(csv.header.back(), "spring_disp_mm");
   EXPECT_EQ(csv.header[push_table_columns().size()], "spring_pdc");
-  EXPECT_EQ(csv.header[push_table_columns().size() + 1], "repeat");
+  EXPECT_EQ(csv.header[push_table_columns().size() + 1], "reason");
+  EXPECT_EQ(csv.header[push_table_columns().size() + 2], "repeat");
 }
 
 }  // namespace

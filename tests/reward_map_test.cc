@@ -240,7 +240,9 @@ TEST(RewardMap, BadInputExitsTwoNamingFileLineAndColumn) {
                kHandOptions, {"no-haptic.csv", "R_H", "2 pushes", "pk4"});
   expect_error("no-visual",
                "theta_deg,alpha_deg,distance_mm,pk1,pk2,pk4\n0,0,4,1,2,3\n",
-               kHandOptions, {"no-visual.csv", "R_V", "V_r missing"});
+               kHandOptions,
+               {"no-visual.csv", "R_V needs vr_x, vr_y, vr_z",
+                "the table has no columns vr_x, vr_y, vr_z"});
   expect_error("header-only", "theta_deg,alpha_deg,distance_mm\n", kHandOptions,
                {"header-only.csv", "no pushes"});
   expect_error("no-settings", good, "--pk-ref 1,2,3",

@@ -5,6 +5,7 @@ pushlab_library(features
   disturbances.cc
   finger_features.cc
   finger_tables.cc
+  missing_reason.cc
   pose_uncertainty.cc
   push_features.cc
   push_series.cc

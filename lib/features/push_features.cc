@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "pushlab/features/missing_reason.h"
 #include "pushlab/features/pose_uncertainty.h"
 #include "pushlab/features/rotation.h"
 #include "pushlab/io/csv_writer.h"
@@ -250,6 +251,7 @@ SessionFeatures compute_session_features(const SessionManifest& manifest,
         next != starts.end() ? std::optional<double>(*next) : std::nullopt;
     f.visual = compute_visual_features(track, p.t_start, manifest.timing, axis,
                                        options, limit);
+    f.reason = missing_reason(f, signal, track, manifest.timing, options);
     if (f.haptic.pk4) abs_pk4.push_back(std::fabs(*f.haptic.pk4));
     out.pushes.push_back(std::move(f));
   }
@@ -293,6 +295,7 @@ std::string push_table_csv(const SessionFeatures& features) {
   }
   std::vector<std::string> header = push_table_columns();
   if (features.spring_finger) header.push_back("spring_pdc");
+  header.push_back("reason");
   header.insert(header.end(), {"repeat", "label"});
   if (has_spring) header.push_back("spring_disp_mm");
   header.insert(header.end(), features.carried_columns.begin(),
@@ -343,6 +346,7 @@ std::string push_table_csv(const SessionFeatures& features) {
       const FingerFeatures* spring = find_finger(f, *features.spring_finger);
       csv.cell(spring ? spring->pdc_peak : std::nullopt);
     }
+    csv.cell(f.reason);
     if (p.repeat) {
       csv.cell(*p.repeat);
     } else {

@@ -87,6 +87,8 @@ struct PushFeatures {
   std::optional<bool> slip;
   // Every finger of the log, th ff mf rf lf (fingers.csv).
   std::vector<FingerFeatures> fingers;
+  // Why features are missing (missing_reason.h); empty when none is.
+  std::string reason;
 };
 
 struct SessionFeatures {

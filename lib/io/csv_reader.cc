@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -183,6 +184,12 @@ CsvTable parse_csv(const std::string& text, const std::string& file,
 }
 
 CsvTable read_csv(const std::string& path, const CsvReadOptions& options) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw_in_file(path,
+                  "a directory, not a file: expected a CSV table (e.g. the "
+                  "pushes.csv in pushlab extract's output directory)");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw_in_file(path, "cannot open file");
   std::ostringstream buffer;

@@ -1,7 +1,9 @@
 #include "pushlab/io/push_table_reader.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <set>
 
@@ -43,6 +45,10 @@ PushTable read_push_table(const CsvTable& t) {
 
   PushTable out;
   out.file = t.file;
+  for (const char* name : {"pk1", "pk2", "pk3", "pk4", "vr_x", "vr_y", "vr_z",
+                           "delta_deg", "trans_mm"}) {
+    if (t.column(name) < 0) out.absent.push_back(name);
+  }
   out.rows.reserve(t.rows.size());
   for (size_t r = 0; r < t.rows.size(); ++r) {
     PushRow p;
@@ -73,6 +79,19 @@ PushTable read_push_table(const CsvTable& t) {
     out.rows.push_back(std::move(p));
   }
   return out;
+}
+
+std::string absent_columns_text(const PushTable& table,
+                                const std::vector<std::string>& needed) {
+  std::vector<std::string> lacking;
+  for (const std::string& c : needed) {
+    if (std::find(table.absent.begin(), table.absent.end(), c) !=
+        table.absent.end())
+      lacking.push_back(c);
+  }
+  if (lacking.empty()) return "";
+  return fmt::format("the table has no column{} {}",
+                     lacking.size() == 1 ? "" : "s", fmt::join(lacking, ", "));
 }
 
 PushTable read_push_table(const std::string& path) {

@@ -24,7 +24,16 @@ struct PushRow {
 struct PushTable {
   std::string file;
   std::vector<PushRow> rows;
+  // The feature columns (pk1..pk4, vr_x.., delta_deg, trans_mm, haptic_ok,
+  // visual_ok) the table has no column for: a missing column, not cells.
+  std::vector<std::string> absent;
 };
+
+// "the table has no column pk2" (or "no columns pk2, pk4") for those of
+// `needed` that `table` lacks, else empty: what a command that needs them
+// says, so that a missing column is not reported as empty cells.
+std::string absent_columns_text(const PushTable& table,
+                                const std::vector<std::string>& needed);
 
 // Columns are found by name: theta_deg, alpha_deg and distance_mm are
 // required; every feature column is optional (absent = missing in every

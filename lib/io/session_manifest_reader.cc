@@ -622,10 +622,18 @@ SessionManifest read_session_manifest(const std::string& session_dir) {
                     "(`bag: FILE`, docs/session-format.md) or write a session "
                     "from it with `pushlab import BAG -o DIR`");
     }
+    if (fs::is_regular_file(dir, ec) && dir.filename() == "session.yaml") {
+      throw_in_file(
+          session_dir,
+          fmt::format("a file, not a directory: expected a session "
+                      "directory, the one holding session.yaml ({})",
+                      dir.parent_path().empty() ? std::string(".")
+                                                : dir.parent_path().string()));
+    }
     throw_in_file(session_dir,
                   fs::exists(dir, ec)
-                      ? "not a directory: expected a session directory "
-                        "holding session.yaml"
+                      ? "a file, not a directory: expected a session "
+                        "directory holding session.yaml"
                       : "session directory not found");
   }
   const std::string file = (dir / "session.yaml").string();

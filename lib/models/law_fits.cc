@@ -349,6 +349,13 @@ FitResult force_balance_law(const CsvTable& csv,
 }
 
 FitResult haptic_map(const PushTable& table) {
+  const std::string absent = absent_columns_text(table, {"pk1", "pk2", "pk4"});
+  if (!absent.empty()) {
+    throw LawUnsupported(fmt::format(
+        "delta_deg against [pk1, pk2, pk4, 1]: {} (the haptic map needs "
+        "pk1, pk2 and pk4)",
+        absent));
+  }
   std::vector<std::vector<double>> columns(3);
   std::vector<double> y;
   for (const PushRow& p : table.rows) {
