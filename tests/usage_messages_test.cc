@@ -101,6 +101,23 @@ TEST(UsageMessages, AMissingColumnIsNamedNotTakenForEmptyCells) {
             std::string::npos)
       << r.output;
   EXPECT_FALSE(fs::exists(dir / "fit"));
+  r = test::run(test::pushlab() + " fit " +
+                test::q(table_without(dir, "delta_deg")) +
+                " --law direction -o " + test::q(dir / "fit"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("law direction: delta_deg against alpha_deg: the "
+                          "table has no column delta_deg"),
+            std::string::npos)
+      << r.output;
+  r = test::run(test::pushlab() + " simulate train " +
+                test::q(table_without(dir, "pk2")) + " --manipulation yaw -o " +
+                test::q(dir / "sim"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("no_pk2.csv: the pk2 network needs pk2: the table "
+                          "has no column pk2"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir / "sim"));
   // With every column the same table fits: 6 pushes for 4 parameters.
   r = test::run(test::pushlab() + " fit " + test::q(table_without(dir, "x")) +
                 " --law haptic_map -q -o " + test::q(dir / "fit"));

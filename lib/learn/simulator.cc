@@ -116,6 +116,18 @@ SimulatorTraining train_simulator(const PushTable& table,
       samples.push_back({p->theta_deg, p->alpha_deg, p->distance_mm, *y});
       lines.push_back(p->line);
     }
+    const std::string absent = absent_columns_text(
+        table, net == kVisualNet
+                   ? std::vector<std::string>{"vr_x", "vr_y", "vr_z"}
+                   : std::vector<std::string>{network_name(net)});
+    if (!absent.empty()) {
+      throw_in_file(
+          table.file,
+          fmt::format(
+              "the {} network needs {}: {}", network_name(net),
+              net == kVisualNet ? "vr_x, vr_y, vr_z" : network_name(net),
+              absent));
+    }
     if (samples.size() < 2) {
       throw_in_file(
           table.file,

@@ -203,6 +203,11 @@ std::vector<FitResult> distance_laws(const CsvTable& csv,
 FitResult direction_law(const PushTable& table, FitLoss loss, bool offset,
                         std::optional<double> theta,
                         std::optional<double> distance) {
+  const std::string absent = absent_columns_text(table, {"delta_deg"});
+  if (!absent.empty()) {
+    throw LawUnsupported("delta_deg against alpha_deg: " + absent +
+                         " (the direction law's y)");
+  }
   // The law holds at fixed theta and P_l: fit one group (theta and
   // distance narrow the choice) and name the others.
   Groups groups;
@@ -349,11 +354,12 @@ FitResult force_balance_law(const CsvTable& csv,
 }
 
 FitResult haptic_map(const PushTable& table) {
-  const std::string absent = absent_columns_text(table, {"pk1", "pk2", "pk4"});
+  const std::string absent =
+      absent_columns_text(table, {"pk1", "pk2", "pk4", "delta_deg"});
   if (!absent.empty()) {
     throw LawUnsupported(fmt::format(
         "delta_deg against [pk1, pk2, pk4, 1]: {} (the haptic map needs "
-        "pk1, pk2 and pk4)",
+        "pk1, pk2, pk4 and delta_deg)",
         absent));
   }
   std::vector<std::vector<double>> columns(3);
