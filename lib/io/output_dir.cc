@@ -34,7 +34,9 @@ bool other_process_alive(long pid) {
 // `final` is missing (killed between the fallback's two renames), else
 // removed. Siblings of runs still alive are left alone.
 void recover(const fs::path& final) {
-  const std::string prefix = "." + final.filename().string() + ".pushlab-";
+  // fmt, not "." + string: GCC 12 warns on that (PR 105329).
+  const std::string prefix =
+      fmt::format(".{}.pushlab-", final.filename().string());
   std::vector<std::pair<fs::path, bool>> leftovers;  // path, is "old"
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(final.parent_path(), ec)) {
