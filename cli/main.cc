@@ -27,7 +27,10 @@ void add_common_options(CLI::App& sub, CommonOptions& options) {
               n = std::stol(text, &used);
             } catch (const std::exception&) {
             }
-            if (used == text.size() && n >= 0 && n <= 100000) return "";
+            if (used == text.size() && n > 100000) {
+              return "expected at most 100000 jobs, got '" + text + "'";
+            }
+            if (used == text.size() && n >= 0) return "";
             return "expected a whole number >= 0 (0: all cores), got '" + text +
                    "'";
           },
