@@ -38,6 +38,7 @@ struct ExploreArgs {
   int runs = 50, budget = 0, initial = 5;
   double noise = 1;
   std::string acquisition = "aei";
+  std::string surrogate = "features";
   double xi = 0, kappa = 2;
   uint64_t seed = 1;
   CommonOptions common;
@@ -164,6 +165,7 @@ ExploreContext make_context(const ExploreArgs& a, const Simulator& sim) {
     }
   }
   s.search.rule = *acquisition_rule(a.acquisition);  // checked by CLI
+  s.search.surrogate = *surrogate_kind(a.surrogate);
   s.search.xi = a.xi;
   s.search.kappa = a.kappa;
   c.truth = simulated_truth(sim, s);
@@ -187,6 +189,7 @@ int run_explore(const ExploreArgs& a) {
   provenance.set_option("budget", context.budget);
   provenance.set_option("initial", a.initial);
   provenance.set_option("noise", a.noise);
+  provenance.set_option("surrogate", a.surrogate);
   provenance.set_option("acquisition", a.acquisition);
   provenance.set_option("xi", a.xi);
   provenance.set_option("kappa", a.kappa);
@@ -253,6 +256,11 @@ std::function<int()> setup_explore_command(CLI::App& sub) {
                  "the residual of training.mse; 0: noise-free)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  sub.add_option("--surrogate", a->surrogate,
+                 "The suggest strategies' surrogate: features (a GP per "
+                 "feature of the reward) or reward (a GP of the reward)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"features", "reward"}));
   sub.add_option("--acquisition", a->acquisition,
                  "aei (augmented expected improvement, for noisy pushes), ei "
                  "(expected improvement) or ucb (upper confidence bound)")

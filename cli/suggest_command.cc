@@ -28,6 +28,7 @@ struct SuggestArgs {
   std::string reward = "combined";
   std::string theta, alpha, distance;
   std::string acquisition = "aei";
+  std::string surrogate = "features";
   double xi = 0, kappa = 2;
   int batch = 1;
   int draws = 1000;
@@ -74,6 +75,7 @@ SearchSettings search_settings(const SuggestArgs& a) {
   SearchSettings s;
   // CLI has checked the key.
   s.rule = *acquisition_rule(a.acquisition);
+  s.surrogate = *surrogate_kind(a.surrogate);
   s.xi = a.xi;
   s.kappa = a.kappa;
   s.batch = a.batch;
@@ -137,6 +139,7 @@ int run_suggest(const SuggestArgs& a) {
         std::vector<double>{context.axes[k].lo, context.axes[k].hi,
                             context.axes[k].step});
   }
+  provenance.set_option("surrogate", a.surrogate);
   provenance.set_option("acquisition", a.acquisition);
   provenance.set_option("xi", a.xi);
   provenance.set_option("kappa", a.kappa);
@@ -183,6 +186,12 @@ std::function<int()> setup_suggest_command(CLI::App& sub) {
                  "believer)")
       ->capture_default_str()
       ->check(CLI::Range(1, 100));
+  sub.add_option("--surrogate", a->surrogate,
+                 "features (a GP per feature the reward is computed from, "
+                 "the reward by Monte Carlo over them) or reward (a GP of "
+                 "the reward itself)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"features", "reward"}));
   sub.add_option("--acquisition", a->acquisition,
                  "aei (augmented expected improvement, for noisy pushes), ei "
                  "(expected improvement) or ucb (upper confidence bound)")

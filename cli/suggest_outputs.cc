@@ -40,20 +40,36 @@ nlohmann::json axis_json(const LatticeAxis& axis, const std::string& source) {
           {"source", source}};
 }
 
-nlohmann::json gp_json(const DirectionSearch& search) {
-  const GpHyperparameters& h = search.gp.hyperparameters();
+// One GP of the surrogate: what it models and its fit.
+nlohmann::json gp_json(const DirectionSearch& search, size_t g) {
+  const GaussianProcess& gp = search.gps[g];
+  const GpHyperparameters& h = gp.hyperparameters();
   nlohmann::json inputs = {"theta_deg", "alpha_deg"};
   if (search.uses_distance) inputs.push_back("distance_mm");
   std::vector<double> lengths(h.length_scales.data(),
                               h.length_scales.data() + h.length_scales.size());
-  return {{"kernel", "matern52"},
+  return {{"models", search.modelled[g]},
+          {"kernel", "matern52"},
           {"inputs", inputs},
           {"length_scales", lengths},
           {"signal_sd", h.signal_sd},
           {"noise_sd", h.noise_sd},
-          {"prior_mean", search.gp.prior_mean()},
-          {"log_marginal_likelihood", search.gp.log_marginal_likelihood()},
-          {"directions", search.gp.data().inputs.rows()}};
+          {"prior_mean", gp.prior_mean()},
+          {"log_marginal_likelihood", gp.log_marginal_likelihood()},
+          {"directions", gp.data().inputs.rows()}};
+}
+
+nlohmann::json surrogate_json(const DirectionSearch& search,
+                              const SearchSettings& s) {
+  nlohmann::json gps = nlohmann::json::array();
+  for (size_t g = 0; g < search.gps.size(); ++g)
+    gps.push_back(gp_json(search, g));
+  nlohmann::json j = {{"kind", surrogate_key(search.surrogate)}, {"gps", gps}};
+  if (search.surrogate == SurrogateKind::kFeatures) {
+    j["latent_draws"] = s.latent_draws;
+    j["noise_draws"] = s.noise_draws;
+  }
+  return j;
 }
 
 nlohmann::json best_json(const DirectionSearch& search,
@@ -126,14 +142,14 @@ std::string suggest_json(const DirectionSearch& search,
   j["pushes"] = {{"total", context.pushes},
                  {"used", context.used},
                  {"left_out", context.pushes - context.used},
-                 {"directions", search.gp.data().inputs.rows()}};
+                 {"directions", search.gps.front().data().inputs.rows()}};
   j["lattice"] = {
       {"theta_deg", axis_json(context.axes[0], context.sources[0])},
       {"alpha_deg", axis_json(context.axes[1], context.sources[1])},
       {"distance_mm", axis_json(context.axes[2], context.sources[2])},
       {"cells", lattice.size()}};
-  j["gp"] = gp_json(search);
   const SearchSettings& s = context.search;
+  j["surrogate"] = surrogate_json(search, s);
   nlohmann::json acquisition = {{"rule", acquisition_key(s.rule)},
                                 {"incumbent", search.incumbent},
                                 {"batch", s.batch}};

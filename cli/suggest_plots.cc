@@ -56,11 +56,12 @@ Series marks(std::vector<double> x, std::vector<double> y, std::string label,
   return s;
 }
 
-// The GP's mean and sd over the raster at P_l = distance: one prediction
-// for both panels.
-std::array<Raster, 2> surfaces(const GaussianProcess& gp, bool uses_distance,
+// The surrogate's mean and sd over the raster at P_l = distance: one
+// prediction for both panels.
+std::array<Raster, 2> surfaces(const DirectionSearch& search,
                                const AxisExtent& t, const AxisExtent& a,
                                double distance) {
+  const bool uses_distance = search.uses_distance;
   Raster r;
   r.nx = t.n;
   r.ny = a.n;
@@ -79,14 +80,13 @@ std::array<Raster, 2> surfaces(const GaussianProcess& gp, bool uses_distance,
           search_input(c, uses_distance).transpose();
     }
   }
-  const GaussianProcess::Predictions p = gp.predict_all(inputs);
+  const RewardSurface p = predict_reward(search, inputs);
   std::array<Raster, 2> out{r, r};
   for (int k = 0; k < 2; ++k) {
     Raster& o = out[static_cast<size_t>(k)];
     o.z.resize(static_cast<size_t>(inputs.rows()));
     for (Eigen::Index i = 0; i < inputs.rows(); ++i)
-      o.z[static_cast<size_t>(i)] =
-          k == 0 ? p.mean[i] : std::sqrt(p.variance[i]);
+      o.z[static_cast<size_t>(i)] = k == 0 ? p.mean[i] : p.sd[i];
     const auto [lo, hi] = std::minmax_element(o.z.begin(), o.z.end());
     o.z_min = *lo;
     o.z_max = *hi > *lo ? *hi : *lo + 1e-12;
@@ -168,17 +168,37 @@ Panel panel_of(const DirectionSearch& search, const DirectionLattice& lattice,
   return p;
 }
 
+// The subtitle's account of the surrogate: the reward GP's fit, or which
+// features have GPs and how their reward is integrated.
+std::string surrogate_text(const DirectionSearch& search,
+                           const SearchSettings& s) {
+  if (search.surrogate == SurrogateKind::kFeatures) {
+    std::string names;
+    for (const std::string& m : search.modelled) {
+      names += names.empty() ? "" : ", ";
+      names += m == "r_v" ? "R_V" : m;
+    }
+    return fmt::format(
+        "GPs (Matérn 5/2) of {}; E[reward of one push] by Monte Carlo "
+        "({} × {} draws)",
+        names, s.latent_draws, s.noise_draws);
+  }
+  const GpHyperparameters& h = search.gps.front().hyperparameters();
+  std::string lengths = fmt::format("ℓ_θ = {:.3g}°, ℓ_α = {:.3g}°",
+                                    h.length_scales[0], h.length_scales[1]);
+  if (search.uses_distance)
+    lengths += fmt::format(", ℓ_P = {:.3g} mm", h.length_scales[2]);
+  return fmt::format("GP (Matérn 5/2): {}, σ_f = {:.3g}, σ_n = {:.3g}", lengths,
+                     h.signal_sd, h.noise_sd);
+}
+
 }  // namespace
 
 void plot_suggest(const std::string& png_path, const DirectionSearch& search,
                   const DirectionLattice& lattice,
                   const SuggestContext& context) {
   const Eigen::Vector3d b = lattice.command(search.best.cell);
-  const GpHyperparameters& h = search.gp.hyperparameters();
-  std::string lengths = fmt::format("ℓ_θ = {:.3g}°, ℓ_α = {:.3g}°",
-                                    h.length_scales[0], h.length_scales[1]);
-  if (search.uses_distance)
-    lengths += fmt::format(", ℓ_P = {:.3g} mm", h.length_scales[2]);
+  const std::string model = surrogate_text(search, context.search);
   Figure fig(png_path, 1500, 760, 1, 2);
   fig.set_title(
       fmt::format("{} — next push for {} at P_l = {:g} mm ({} of {} pushes "
@@ -186,16 +206,14 @@ void plot_suggest(const std::string& png_path, const DirectionSearch& search,
                   context.session, reward_names(context.reward).title, b[2],
                   context.used, context.pushes),
       fmt::format(
-          "{}\nGP (Matérn 5/2): {}, σ_f = {:.3g}, σ_n = {:.3g}; "
-          "believed best ({:g}, {:g}) = {:.3g} ± {:.2g}{}",
-          context.settings_text, lengths, h.signal_sd, h.noise_sd, b[0], b[1],
-          search.best.mean, search.best.sd,
+          "{}\n{}; believed best ({:g}, {:g}) = {:.3g} ± {:.2g}{}",
+          context.settings_text, model, b[0], b[1], search.best.mean,
+          search.best.sd,
           search.best.probability
               ? fmt::format(", P(best) = {:.2f}", *search.best.probability)
               : ""));
   const AxisExtent t = extent_of(lattice.thetas), a = extent_of(lattice.alphas);
-  std::array<Raster, 2> rasters =
-      surfaces(search.gp, search.uses_distance, t, a, b[2]);
+  std::array<Raster, 2> rasters = surfaces(search, t, a, b[2]);
   fig.draw(0, panel_of(search, lattice, context, b[2], std::move(rasters[0]),
                        false));
   fig.draw(

@@ -7,3 +7,6 @@ pushlab_test(covariance_command_test covariance_command_test.cc)
 # (issue 20).
 pushlab_test(search_test search_test.cc)
 target_link_libraries(search_test PRIVATE pushlab_rewards pushlab_stats)
+# The features surrogate: lib/stats/reward_draws, lib/rewards/feature_reward.
+pushlab_test(feature_search_test feature_search_test.cc)
+target_link_libraries(feature_search_test PRIVATE pushlab_rewards pushlab_stats)

@@ -218,6 +218,7 @@ TEST(Acquisition, SearchPicksTheLargestAcquisition) {
   obs.rewards.resize(2);
   obs.rewards << 0, 1;
   SearchSettings s;
+  s.surrogate = SurrogateKind::kReward;  // a GP of the reward itself
   s.rule = AcquisitionRule::kExpectedImprovement;
   s.best_draws = 0;
   const DirectionSearch search = search_directions(obs, lattice, s);
@@ -252,6 +253,7 @@ TEST(DirectionSearch, SuggestionsConvergeToTheMaximumOfAKnownFunction) {
   SearchObservations obs;
   std::vector<Eigen::Vector3d> pushed{{0, 0, 8}, {-60, -60, 8}, {60, 30, 8}};
   SearchSettings s;
+  s.surrogate = SurrogateKind::kReward;  // a GP of the reward itself
   s.best_draws = 0;
   for (int step = 0; step < 20; ++step) {
     obs.commands.resize(static_cast<Eigen::Index>(pushed.size()), 3);
@@ -283,6 +285,7 @@ TEST(DirectionSearch, BatchByKrigingBelieverIsDistinctCells) {
   obs.rewards.resize(3);
   obs.rewards << -0.05, 0, -0.3;
   SearchSettings s;
+  s.surrogate = SurrogateKind::kReward;  // a GP of the reward itself
   s.batch = 4;
   s.best_draws = 200;
   const DirectionSearch search = search_directions(obs, lattice, s);
@@ -293,7 +296,7 @@ TEST(DirectionSearch, BatchByKrigingBelieverIsDistinctCells) {
   // The second pick is the one a refit with the first answered by its mean
   // would make: the same acquisition, from the GP with that observation.
   const Eigen::Vector3d first = lattice.command(search.suggestions[0].cell);
-  const GaussianProcess believer = search.gp.with_observation(
+  const GaussianProcess believer = search.gps.front().with_observation(
       search_input(first, false), search.suggestions[0].mean);
   Eigen::MatrixXd pushed(4, 2);
   pushed << 0, 0, -30, 15, 30, -30, first[0], first[1];
@@ -334,6 +337,7 @@ TEST(DirectionSearch, BelievedBestIntervalOnAWholeGrid) {
     obs.rewards[i] = known_reward(c[0], c[1]) + 0.005 * ((i % 3) - 1);
   }
   SearchSettings s;
+  s.surrogate = SurrogateKind::kReward;  // a GP of the reward itself
   const DirectionSearch search = search_directions(obs, lattice, s);
   EXPECT_EQ(lattice.command(search.best.cell), Eigen::Vector3d(-30, 15, 8));
   ASSERT_TRUE(search.best.probability);
@@ -346,7 +350,7 @@ TEST(DirectionSearch, BelievedBestIntervalOnAWholeGrid) {
   EXPECT_EQ(ci[2][0], 8);
   // The noise: the repeats' sample sd is 0.005; the fit also takes up what
   // the Matérn mean does not follow of the paraboloid.
-  EXPECT_NEAR(search.gp.hyperparameters().noise_sd, 0.005, 0.002);
+  EXPECT_NEAR(search.gps.front().hyperparameters().noise_sd, 0.005, 0.002);
 }
 
 TEST(DirectionLattice, OrderNeighboursAndAxesOfATable) {

@@ -9,6 +9,7 @@
 #include <numeric>
 
 #include "pushlab/io/input_error.h"
+#include "pushlab/rewards/feature_reward.h"
 #include "pushlab/rewards/push_rewards.h"
 #include "pushlab/stats/rng.h"
 #include "pushlab/stats/summary.h"
@@ -26,6 +27,11 @@ constexpr int kTruthDraws = 4000;
 struct PushRewardPair {
   double combined = 0, haptic = 0;
 };
+
+// A push's features in reward_features' order (R_V, pk1, pk2, pk4).
+Eigen::Vector4d features_of(const SimulatorOutputs& o) {
+  return {o.r_v, o.pk1, o.pk2, o.pk4};
+}
 
 // reward-map's rewards (docs/methods.md 2) of simulated features: V_r is
 // put along V_r' with length R_V, so that R_V = V_r . V_r' is the visual
@@ -222,9 +228,16 @@ Campaign run_campaign(const Simulator& simulator, const ExploreSettings& s,
                   strategy == ExploreStrategy::kSuggestHaptic;
   std::vector<double> sum(s.lattice.size(), 0);
   std::vector<long> count(s.lattice.size(), 0);
+  const RewardKind kind = strategy == ExploreStrategy::kSuggestHaptic
+                              ? RewardKind::kHaptic
+                              : RewardKind::kCombined;
   SearchObservations obs;
   obs.commands.resize(budget, 3);
   obs.rewards.resize(budget);
+  obs.feature_names = reward_features(kind);
+  obs.reward_of_features = reward_of_features(kind, s.rewards);
+  obs.features.resize(budget,
+                      static_cast<Eigen::Index>(obs.feature_names.size()));
   SearchSettings search = s.search;
   search.best_draws = 0;
   std::vector<GpHyperparameters> warm;
@@ -238,8 +251,10 @@ Campaign run_campaign(const Simulator& simulator, const ExploreSettings& s,
     const Eigen::Vector3d x = s.lattice.command(cell);
     std::array<double, 4> z{};
     for (double& v : z) v = noise_rng.normal();
-    const PushRewardPair r = rewards_of(
-        noisy(simulator.evaluate(x[0], x[1], x[2]), s, z), s.rewards);
+    const SimulatorOutputs pushed =
+        noisy(simulator.evaluate(x[0], x[1], x[2]), s, z);
+    const PushRewardPair r = rewards_of(pushed, s.rewards);
+    const Eigen::Vector4d f = features_of(pushed);
     const double reward =
         strategy == ExploreStrategy::kSuggestHaptic ? r.haptic : r.combined;
     c.pushed.push_back(cell);
@@ -247,13 +262,20 @@ Campaign run_campaign(const Simulator& simulator, const ExploreSettings& s,
     ++count[cell];
     obs.commands.row(n) = x.transpose();
     obs.rewards[n] = reward;
+    obs.features.row(n) = kind == RewardKind::kHaptic
+                              ? Eigen::VectorXd(f.tail<3>()).transpose()
+                              : Eigen::VectorXd(f).transpose();
     size_t believed = best_observed(sum, count);
     if (gp) {
       SearchObservations done{obs.commands.topRows(n + 1),
-                              obs.rewards.head(n + 1)};
+                              obs.rewards.head(n + 1),
+                              obs.features.topRows(n + 1), obs.feature_names,
+                              obs.reward_of_features};
       const DirectionSearch d =
           search_directions(done, s.lattice, search, warm);
-      warm = {d.gp.hyperparameters()};
+      warm.clear();
+      for (const GaussianProcess& g : d.gps)
+        warm.push_back(g.hyperparameters());
       believed = d.best.cell;
       next = d.suggestions.front().cell;
     }

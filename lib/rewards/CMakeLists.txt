@@ -4,6 +4,7 @@
 pushlab_library(rewards
   direction_lattice.cc
   direction_search.cc
+  feature_reward.cc
   grid_maxima.cc
   push_rewards.cc
   reward_map.cc

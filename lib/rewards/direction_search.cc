@@ -5,6 +5,8 @@
 #include <cmath>
 #include <set>
 
+#include "pushlab/rewards/feature_reward.h"
+#include "pushlab/rewards/push_rewards.h"
 #include "pushlab/stats/acquisition.h"
 #include "pushlab/stats/resampling.h"
 #include "pushlab/stats/rng.h"
@@ -59,30 +61,76 @@ Eigen::MatrixXd lattice_inputs(const DirectionLattice& lattice,
   return x;
 }
 
-double acquisition(const SearchSettings& s, double mean, double sd,
-                   double incumbent, double noise_sd) {
-  switch (s.rule) {
-    case AcquisitionRule::kExpectedImprovement:
-      return expected_improvement(mean, sd, incumbent, s.xi);
-    case AcquisitionRule::kAugmentedExpectedImprovement:
-      return augmented_expected_improvement(mean, sd, incumbent, s.xi,
-                                            noise_sd);
-    default:
-      return upper_confidence_bound(mean, sd, s.kappa);
+// The reward's posterior at every column of the evaluation set, from each
+// GP's posterior mean and (current) variance there.
+struct ColumnScores {
+  Eigen::VectorXd mean, sd, push_sd;
+  std::vector<RewardPosterior> draws;  // features surrogate
+};
+
+ColumnScores score_columns(const DirectionSearch& search,
+                           const std::vector<GaussianProcess::Posterior>& post,
+                           const std::vector<Eigen::VectorXd>& variance) {
+  const Eigen::Index t = post.front().mean.size();
+  ColumnScores c;
+  if (search.surrogate == SurrogateKind::kReward) {
+    c.mean = post.front().mean;
+    c.sd = variance.front().cwiseSqrt();
+    c.push_sd = Eigen::VectorXd::Constant(
+        t, search.gps.front().hyperparameters().noise_sd);
+    return c;
   }
+  const auto f = static_cast<Eigen::Index>(search.gps.size());
+  Eigen::VectorXd noise_sd(f), mean(f), sd(f);
+  for (Eigen::Index i = 0; i < f; ++i)
+    noise_sd[i] = search.gps[static_cast<size_t>(i)].hyperparameters().noise_sd;
+  c.mean.resize(t);
+  c.sd.resize(t);
+  c.push_sd.resize(t);
+  for (Eigen::Index j = 0; j < t; ++j) {
+    for (Eigen::Index i = 0; i < f; ++i) {
+      mean[i] = post[static_cast<size_t>(i)].mean[j];
+      sd[i] = std::sqrt(variance[static_cast<size_t>(i)][j]);
+    }
+    c.draws.push_back(reward_posterior(mean, sd, noise_sd, search.draws,
+                                       search.reward_of_features));
+    c.mean[j] = c.draws.back().mean;
+    c.sd[j] = c.draws.back().sd;
+    c.push_sd[j] = c.draws.back().push_sd;
+  }
+  return c;
+}
+
+// The acquisition at column j: in closed form for the reward surrogate's
+// normal posterior, EI by Monte Carlo over the latent draws for the
+// features one (AEI's noise: one push's scatter of the reward there).
+double acquisition(const SearchSettings& s, const ColumnScores& c,
+                   Eigen::Index j, double incumbent) {
+  if (s.rule == AcquisitionRule::kUpperConfidenceBound)
+    return upper_confidence_bound(c.mean[j], c.sd[j], s.kappa);
+  const bool aei = s.rule == AcquisitionRule::kAugmentedExpectedImprovement;
+  if (c.draws.empty()) {
+    return aei ? augmented_expected_improvement(c.mean[j], c.sd[j], incumbent,
+                                                s.xi, c.push_sd[j])
+               : expected_improvement(c.mean[j], c.sd[j], incumbent, s.xi);
+  }
+  const double ei = monte_carlo_improvement(c.draws[static_cast<size_t>(j)],
+                                            incumbent + s.xi);
+  if (!aei || !(c.push_sd[j] > 0)) return ei;
+  const double sd = c.sd[j], noise = c.push_sd[j];
+  return ei * (1 - noise / std::sqrt(sd * sd + noise * noise));
 }
 
 // EI's incumbent: the largest posterior mean at the inputs pushed so far;
 // AEI's: the mean at the pushed input with the largest mean - sd (Huang et
 // al.'s "effective best solution").
-double incumbent_of(const Eigen::VectorXd& mean,
-                    const Eigen::VectorXd& variance,
+double incumbent_of(const Eigen::VectorXd& mean, const Eigen::VectorXd& sd,
                     const std::vector<size_t>& pushed, AcquisitionRule rule) {
   double best = -INFINITY, incumbent = 0;
   for (size_t i : pushed) {
     const auto k = static_cast<Eigen::Index>(i);
     const double score = rule == AcquisitionRule::kAugmentedExpectedImprovement
-                             ? mean[k] - std::sqrt(variance[k])
+                             ? mean[k] - sd[k]
                              : mean[k];
     if (score > best) best = score, incumbent = mean[k];
   }
@@ -125,12 +173,10 @@ EvaluationSet evaluation_set(const GaussianProcess& gp,
   return e;
 }
 
-// Draws of the GP over every cell: where their maximum falls.
-void add_best_interval(BelievedBest& best, const GaussianProcess& gp,
-                       const GaussianProcess::Posterior& post,
-                       const Eigen::MatrixXd& cells,
-                       const DirectionLattice& lattice,
-                       const SearchSettings& s) {
+// Draws of one GP's latent function over every cell (t x draws).
+std::optional<Eigen::MatrixXd> joint_draws(
+    const GaussianProcess& gp, const GaussianProcess::Posterior& post,
+    const Eigen::MatrixXd& cells, int draws, uint64_t seed) {
   const Eigen::Index t = cells.rows();
   const Eigen::MatrixXd v = post.whitened.leftCols(t);
   Eigen::MatrixXd cov = -(v.transpose() * v);
@@ -148,13 +194,48 @@ void add_best_interval(BelievedBest& best, const GaussianProcess& gp,
     llt.compute(cov + jitter * scale * Eigen::MatrixXd::Identity(t, t));
     if (llt.info() == Eigen::Success) break;
   }
-  if (llt.info() != Eigen::Success) return;
-  Rng rng(s.seed);
-  Eigen::MatrixXd z(t, s.best_draws);
+  if (llt.info() != Eigen::Success) return std::nullopt;
+  Rng rng(seed);
+  Eigen::MatrixXd z(t, draws);
   for (Eigen::Index j = 0; j < z.cols(); ++j)
     for (Eigen::Index i = 0; i < z.rows(); ++i) z(i, j) = rng.normal();
-  const Eigen::MatrixXd draws =
-      (llt.matrixL() * z).colwise() + post.mean.head(t);
+  return Eigen::MatrixXd((llt.matrixL() * z).colwise() + post.mean.head(t));
+}
+
+// The reward of every cell in each joint draw (t x draws): the reward GP's
+// draws, or the expected reward of one push given the features' draws.
+std::optional<Eigen::MatrixXd> reward_draws(
+    const DirectionSearch& search,
+    const std::vector<GaussianProcess::Posterior>& post,
+    const Eigen::MatrixXd& cells, const SearchSettings& s) {
+  std::vector<Eigen::MatrixXd> per_gp;
+  for (size_t g = 0; g < search.gps.size(); ++g) {
+    // The first GP's stream is the seed's own (the reward surrogate's
+    // draws as they were before the features surrogate).
+    const uint64_t seed = g == 0 ? s.seed : run_seed(s.seed, g);
+    auto d = joint_draws(search.gps[g], post[g], cells, s.best_draws, seed);
+    if (!d) return std::nullopt;
+    per_gp.push_back(std::move(*d));
+  }
+  if (search.surrogate == SurrogateKind::kReward) return per_gp.front();
+  const auto f = static_cast<Eigen::Index>(per_gp.size());
+  Eigen::VectorXd noise_sd(f), latent(f);
+  for (Eigen::Index i = 0; i < f; ++i)
+    noise_sd[i] = search.gps[static_cast<size_t>(i)].hyperparameters().noise_sd;
+  Eigen::MatrixXd r(cells.rows(), s.best_draws);
+  for (Eigen::Index j = 0; j < r.cols(); ++j)
+    for (Eigen::Index c = 0; c < r.rows(); ++c) {
+      for (Eigen::Index i = 0; i < f; ++i)
+        latent[i] = per_gp[static_cast<size_t>(i)](c, j);
+      r(c, j) = expected_push_reward(latent, noise_sd, search.draws.noise,
+                                     search.reward_of_features);
+    }
+  return r;
+}
+
+// Where the maximum of each draw falls.
+void add_best_interval(BelievedBest& best, const Eigen::MatrixXd& draws,
+                       const DirectionLattice& lattice) {
   std::array<std::vector<double>, 3> where;
   long same = 0;
   for (Eigen::Index j = 0; j < draws.cols(); ++j) {
@@ -165,61 +246,87 @@ void add_best_interval(BelievedBest& best, const GaussianProcess& gp,
     for (int k = 0; k < 3; ++k) where[k].push_back(c[k]);
   }
   best.probability =
-      static_cast<double>(same) / static_cast<double>(s.best_draws);
+      static_cast<double>(same) / static_cast<double>(draws.cols());
   std::array<std::array<double, 2>, 3> interval{};
   for (int k = 0; k < 3; ++k)
     interval[k] = {percentile(where[k], 0.025), percentile(where[k], 0.975)};
   best.interval = interval;
 }
 
-// The kriging believer's batch: each pick is answered by its posterior
-// mean, which leaves every mean as it is and lowers the variances by the
-// rank-one update of one more push (noise sigma_n^2) there; the picked cell
-// joins the incumbent's pushed inputs.
-void pick_batch(DirectionSearch& search, const GaussianProcess::Posterior& post,
-                const EvaluationSet& e, const DirectionLattice& lattice,
-                const SearchSettings& s) {
-  const GaussianProcess& gp = search.gp;
+// Column p of a GP's current posterior covariance over the evaluation set,
+// less the believer's earlier updates, as the rank-one update of one more
+// push there: s / sqrt(variance_p + sigma_n^2).
+Eigen::VectorXd believer_update(const GaussianProcess& gp,
+                                const GaussianProcess::Posterior& post,
+                                const EvaluationSet& e,
+                                const std::vector<Eigen::VectorXd>& updates,
+                                double variance_p, Eigen::Index p) {
+  Eigen::VectorXd column = -(post.whitened.transpose() * post.whitened.col(p));
+  for (Eigen::Index j = 0; j < column.size(); ++j)
+    column[j] += gp.prior_covariance(e.inputs.row(j).transpose(),
+                                     e.inputs.row(p).transpose());
+  for (const Eigen::VectorXd& u : updates) column -= u * u[p];
   const double noise_sd = gp.hyperparameters().noise_sd;
+  return column / std::sqrt(variance_p + noise_sd * noise_sd);
+}
+
+// The kriging believer's batch: each pick is answered by its posterior
+// mean, which leaves every GP's means as they are and lowers its variances
+// by the rank-one update of one more push (noise sigma_n^2) there; the
+// picked cell joins the incumbent's pushed inputs. Returns the first
+// pick's scores.
+ColumnScores pick_batch(DirectionSearch& search,
+                        const std::vector<GaussianProcess::Posterior>& post,
+                        const EvaluationSet& e, const DirectionLattice& lattice,
+                        const SearchSettings& s) {
   const auto t = static_cast<Eigen::Index>(lattice.size());
-  Eigen::VectorXd variance = post.variance;
+  std::vector<Eigen::VectorXd> variance;
+  for (const auto& p : post) variance.push_back(p.variance);
   std::vector<size_t> pushed = e.pushed;
-  std::vector<Eigen::VectorXd> updates;  // s_k / sqrt(d_k), over all columns
+  // Per GP, s_k / sqrt(d_k) over all columns.
+  std::vector<std::vector<Eigen::VectorXd>> updates(search.gps.size());
   std::vector<bool> chosen(lattice.size(), false);
+  ColumnScores first;
   for (int b = 0; b < s.batch && b < static_cast<int>(t); ++b) {
-    const double incumbent = incumbent_of(post.mean, variance, pushed, s.rule);
-    if (b == 0) search.incumbent = incumbent;
+    const ColumnScores c = score_columns(search, post, variance);
+    const double incumbent = incumbent_of(c.mean, c.sd, pushed, s.rule);
+    if (b == 0) search.incumbent = incumbent, first = c;
     std::optional<size_t> pick;
     double best_value = -INFINITY;
-    for (size_t c = 0; c < lattice.size(); ++c) {
-      const auto i = static_cast<Eigen::Index>(c);
-      const double sd = std::sqrt(variance[i]);
-      const double a = acquisition(s, post.mean[i], sd, incumbent, noise_sd);
+    for (size_t cell = 0; cell < lattice.size(); ++cell) {
+      const auto i = static_cast<Eigen::Index>(cell);
+      const double a = acquisition(s, c, i, incumbent);
       if (b == 0)
-        search.cells[c] = {post.mean[i], sd, a, search.cells[c].pushes};
+        search.cells[cell] = {c.mean[i], c.sd[i], a, search.cells[cell].pushes};
       // Ties go to the first cell in the lattice's order.
-      if (!chosen[c] && a > best_value) best_value = a, pick = c;
+      if (!chosen[cell] && a > best_value) best_value = a, pick = cell;
     }
     const auto p = static_cast<Eigen::Index>(*pick);
     chosen[*pick] = true;
-    search.suggestions.push_back(
-        {*pick, post.mean[p], std::sqrt(variance[p]), best_value});
+    search.suggestions.push_back({*pick, c.mean[p], c.sd[p], best_value});
     if (b + 1 >= s.batch) break;
-    // Column p of the current posterior covariance.
-    Eigen::VectorXd column =
-        -(post.whitened.transpose() * post.whitened.col(p));
-    for (Eigen::Index j = 0; j < column.size(); ++j)
-      column[j] += gp.prior_covariance(e.inputs.row(j).transpose(),
-                                       e.inputs.row(p).transpose());
-    for (const Eigen::VectorXd& u : updates) column -= u * u[p];
-    const double d = variance[p] + noise_sd * noise_sd;
-    updates.push_back(column / std::sqrt(d));
-    variance = (variance - updates.back().cwiseAbs2()).cwiseMax(0.0);
+    for (size_t g = 0; g < search.gps.size(); ++g) {
+      updates[g].push_back(believer_update(search.gps[g], post[g], e,
+                                           updates[g], variance[g][p], p));
+      variance[g] = (variance[g] - updates[g].back().cwiseAbs2()).cwiseMax(0.0);
+    }
     pushed.push_back(*pick);
   }
+  return first;
 }
 
 }  // namespace
+
+const char* surrogate_key(SurrogateKind kind) {
+  return kind == SurrogateKind::kFeatures ? "features" : "reward";
+}
+
+std::optional<SurrogateKind> surrogate_kind(const std::string& key) {
+  for (SurrogateKind k : {SurrogateKind::kFeatures, SurrogateKind::kReward}) {
+    if (key == surrogate_key(k)) return k;
+  }
+  return std::nullopt;
+}
 
 const char* acquisition_key(AcquisitionRule rule) {
   static const char* keys[] = {"ei", "aei", "ucb"};
@@ -244,21 +351,43 @@ Eigen::VectorXd search_input(const Eigen::Vector3d& command,
 SearchObservations reward_observations(const std::vector<PushRow>& rows,
                                        const RewardSettings& settings,
                                        RewardKind kind, long* left_out) {
-  std::vector<std::pair<Eigen::Vector3d, double>> kept;
+  std::vector<const PushRow*> kept;
+  std::vector<Eigen::VectorXd> features;
   for (const PushRow& r : rows) {
-    const auto value = reward_value(push_rewards(r, settings), kind);
-    if (value)
-      kept.push_back({{r.theta_deg, r.alpha_deg, r.distance_mm}, *value});
+    auto f = push_features(r, settings, kind);
+    if (!f) continue;
+    kept.push_back(&r);
+    features.push_back(std::move(*f));
   }
   if (left_out) *left_out = static_cast<long>(rows.size() - kept.size());
   SearchObservations o;
-  o.commands.resize(static_cast<Eigen::Index>(kept.size()), 3);
-  o.rewards.resize(static_cast<Eigen::Index>(kept.size()));
-  for (size_t i = 0; i < kept.size(); ++i) {
-    o.commands.row(static_cast<Eigen::Index>(i)) = kept[i].first.transpose();
-    o.rewards[static_cast<Eigen::Index>(i)] = kept[i].second;
+  o.feature_names = reward_features(kind);
+  o.reward_of_features = reward_of_features(kind, settings);
+  const auto n = static_cast<Eigen::Index>(kept.size());
+  o.commands.resize(n, 3);
+  o.rewards.resize(n);
+  o.features.resize(n, static_cast<Eigen::Index>(o.feature_names.size()));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const PushRow& r = *kept[static_cast<size_t>(i)];
+    o.commands.row(i) << r.theta_deg, r.alpha_deg, r.distance_mm;
+    o.features.row(i) = features[static_cast<size_t>(i)].transpose();
+    // The same code and value as reward-map's.
+    o.rewards[i] = *reward_value(push_rewards(r, settings), kind);
   }
   return o;
+}
+
+RewardSurface predict_reward(const DirectionSearch& search,
+                             const Eigen::MatrixXd& inputs) {
+  std::vector<GaussianProcess::Posterior> post;
+  std::vector<Eigen::VectorXd> variance;
+  for (const GaussianProcess& gp : search.gps) {
+    GaussianProcess::Predictions p = gp.predict_all(inputs);
+    post.push_back({std::move(p.mean), {}, {}});
+    variance.push_back(std::move(p.variance));
+  }
+  ColumnScores c = score_columns(search, post, variance);
+  return {std::move(c.mean), std::move(c.sd)};
 }
 
 DirectionSearch search_directions(const SearchObservations& obs,
@@ -276,34 +405,48 @@ DirectionSearch search_directions(const SearchObservations& obs,
         search_input(obs.commands.row(i).transpose(), use_distance).transpose();
   GpFitOptions options =
       fit_options(obs, lattice, use_distance, s.fit_evaluations);
-  options.warm_starts = warm;
-  DirectionSearch search{
-      fit_gaussian_process(aggregate_observations(inputs, obs.rewards),
-                           options),
-      use_distance,
-      0,
-      {},
-      {},
-      {}};
+  DirectionSearch search;
+  search.surrogate = s.surrogate;
+  search.uses_distance = use_distance;
+  const bool features = s.surrogate == SurrogateKind::kFeatures;
+  search.modelled =
+      features ? obs.feature_names : std::vector<std::string>{"reward"};
+  for (size_t g = 0; g < search.modelled.size(); ++g) {
+    options.warm_starts.clear();
+    if (g < warm.size()) options.warm_starts.push_back(warm[g]);
+    const Eigen::VectorXd y =
+        features
+            ? Eigen::VectorXd(obs.features.col(static_cast<Eigen::Index>(g)))
+            : obs.rewards;
+    search.gps.push_back(
+        fit_gaussian_process(aggregate_observations(inputs, y), options));
+  }
+  if (features) {
+    search.reward_of_features = obs.reward_of_features;
+    search.draws = common_draws(static_cast<int>(search.gps.size()),
+                                s.latent_draws, s.noise_draws, s.seed);
+  }
   search.cells.resize(lattice.size());
   for (Eigen::Index i = 0; i < obs.commands.rows(); ++i) {
     const auto c = lattice.find(obs.commands(i, 0), obs.commands(i, 1),
                                 obs.commands(i, 2));
     if (c) ++search.cells[*c].pushes;
   }
-  const EvaluationSet e = evaluation_set(search.gp, lattice, use_distance);
-  const GaussianProcess::Posterior post = search.gp.posterior_at(e.inputs);
-  pick_batch(search, post, e, lattice, s);
+  const EvaluationSet e =
+      evaluation_set(search.gps.front(), lattice, use_distance);
+  std::vector<GaussianProcess::Posterior> post;
+  for (const GaussianProcess& gp : search.gps)
+    post.push_back(gp.posterior_at(e.inputs));
+  const auto t = static_cast<Eigen::Index>(lattice.size());
+  const ColumnScores first = pick_batch(search, post, e, lattice, s);
   Eigen::Index best = 0;
-  post.mean.head(static_cast<Eigen::Index>(lattice.size())).maxCoeff(&best);
+  first.mean.head(t).maxCoeff(&best);
   search.best.cell = static_cast<size_t>(best);
   search.best.mean = search.cells[search.best.cell].mean;
   search.best.sd = search.cells[search.best.cell].sd;
   if (s.best_draws > 0) {
-    add_best_interval(
-        search.best, search.gp, post,
-        e.inputs.topRows(static_cast<Eigen::Index>(lattice.size())), lattice,
-        s);
+    const auto draws = reward_draws(search, post, e.inputs.topRows(t), s);
+    if (draws) add_best_interval(search.best, *draws, lattice);
   }
   return search;
 }

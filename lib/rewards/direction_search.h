@@ -16,6 +16,7 @@
 #include "pushlab/rewards/direction_lattice.h"
 #include "pushlab/rewards/reward_map.h"
 #include "pushlab/stats/gaussian_process.h"
+#include "pushlab/stats/reward_draws.h"
 
 namespace pushlab {
 
@@ -25,12 +26,25 @@ enum class AcquisitionRule {
   kUpperConfidenceBound
 };
 
+// What the GPs model (docs/methods.md 10): the features the reward is
+// computed from, one GP each, the reward by Monte Carlo over their
+// posterior (the default); or the reward of each push itself.
+enum class SurrogateKind { kFeatures, kReward };
+// "features", "reward".
+const char* surrogate_key(SurrogateKind kind);
+std::optional<SurrogateKind> surrogate_kind(const std::string& key);
+
 // "aei", "ei", "ucb" (suggest.json, provenance).
 const char* acquisition_key(AcquisitionRule rule);
 // The rule of a key; none for another text.
 std::optional<AcquisitionRule> acquisition_rule(const std::string& key);
 
 struct SearchSettings {
+  SurrogateKind surrogate = SurrogateKind::kFeatures;
+  // The features surrogate's common random numbers: draws of the latent
+  // features and of one push's noise (their seed is `seed`).
+  int latent_draws = 64;
+  int noise_draws = 32;
   AcquisitionRule rule = AcquisitionRule::kAugmentedExpectedImprovement;
   double xi = 0;     // EI's margin over the incumbent (reward units)
   double kappa = 2;  // UCB's sd multiplier
@@ -45,22 +59,29 @@ struct SearchSettings {
 };
 
 // The rewards of the pushes done so far: one row (theta_deg, alpha_deg,
-// P_l mm) per push.
+// P_l mm) per push, with the features the reward was computed from (for
+// the features surrogate; may be empty for the reward one).
 struct SearchObservations {
   Eigen::MatrixXd commands;  // n x 3
   Eigen::VectorXd rewards;
+  Eigen::MatrixXd features;  // n x features
+  std::vector<std::string> feature_names;
+  FeatureReward reward_of_features;  // rewards[i] of features.row(i)
 };
 
 // The pushes of `rows` with reward `kind` (reward-map's, docs/methods.md
-// 2); `left_out` counts those without it.
+// 2) and its features (feature_reward.h); `left_out` counts those
+// without it.
 SearchObservations reward_observations(const std::vector<PushRow>& rows,
                                        const RewardSettings& settings,
                                        RewardKind kind, long* left_out);
 
 struct CellEstimate {
-  double mean = 0, sd = 0;  // posterior of the latent reward
-  double acquisition = 0;   // of the first suggestion's choice
-  long pushes = 0;          // pushes done at the cell
+  // Posterior of the reward: of the latent reward (reward surrogate), of
+  // the expected reward of one push (features surrogate).
+  double mean = 0, sd = 0;
+  double acquisition = 0;  // of the first suggestion's choice
+  long pushes = 0;         // pushes done at the cell
 };
 
 struct DirectionSuggestion {
@@ -78,7 +99,12 @@ struct BelievedBest {
 };
 
 struct DirectionSearch {
-  GaussianProcess gp;
+  SurrogateKind surrogate = SurrogateKind::kReward;
+  // What each GP models: "reward", or the features' names.
+  std::vector<std::string> modelled;
+  std::vector<GaussianProcess> gps;
+  FeatureReward reward_of_features;  // features surrogate
+  CommonDraws draws;                 // features surrogate
   bool uses_distance = false;
   // EI's: the largest posterior mean over the inputs pushed; AEI's: the
   // posterior mean at the input pushed with the largest mean - sd.
@@ -91,8 +117,17 @@ struct DirectionSearch {
 // The GP's inputs of a command: (theta, alpha) or (theta, alpha, P_l).
 Eigen::VectorXd search_input(const Eigen::Vector3d& command, bool use_distance);
 
-// Fits the GP (warm_starts: e.g. the previous search's hyperparameters) and
-// picks `settings.batch` cells. Needs at least one observation.
+// The surrogate's reward mean and sd at each row of `inputs` (the GPs'
+// inputs), as `cells` has them at the lattice.
+struct RewardSurface {
+  Eigen::VectorXd mean, sd;
+};
+RewardSurface predict_reward(const DirectionSearch& search,
+                             const Eigen::MatrixXd& inputs);
+
+// Fits the GPs (warm_starts: e.g. the previous search's hyperparameters,
+// one per modelled quantity) and picks `settings.batch` cells. Needs at
+// least one observation.
 DirectionSearch search_directions(
     const SearchObservations& observations, const DirectionLattice& lattice,
     const SearchSettings& settings,

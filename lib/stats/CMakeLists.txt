@@ -10,6 +10,7 @@ pushlab_library(stats
   pointwise.cc
   repeatability.cc
   resampling.cc
+  reward_draws.cc
   robust.cc
   student_t.cc
   summary.cc
