@@ -28,9 +28,12 @@ std::string subtitle(const ExploreContext& c) {
   return fmt::format(
       "{}\ntrue best ({:g}, {:g}), P_l {:g} mm (R_H alone: ({:g}, {:g})); {} "
       "cells, {} runs × {} pushes, noise ×{:g}; found: within one cell, to the "
-      "end",
+      "end; search: {}",
       c.settings_text, best[0], best[1], best[2], haptic[0], haptic[1],
-      s.lattice.size(), s.runs, c.budget, s.noise);
+      s.lattice.size(), s.runs, c.budget, s.noise,
+      s.search.surrogate == SurrogateKind::kFeatures
+          ? "GPs of the features, E[reward of a push] by Monte Carlo"
+          : "a GP of the reward");
 }
 
 }  // namespace

@@ -22,6 +22,10 @@ const Color kSuggestion{214, 39, 40};
 const Color kBest{255, 165, 0};
 const Color kOutline{0, 0, 0};
 constexpr int kRasterPerStep = 6;
+// A features surrogate of several GPs over more than this many distinct
+// commands is drawn at half the raster: each GP's posterior sd costs
+// (commands)^2 per raster point.
+constexpr Eigen::Index kFineRasterCommands = 200;
 
 // The plotted extent of one lattice axis: half a step beyond its ends (as
 // reward-map's heat maps), one unit either side of a single value.
@@ -30,7 +34,8 @@ struct AxisExtent {
   int n = 2;
 };
 
-AxisExtent extent_of(const std::vector<double>& values) {
+AxisExtent extent_of(const std::vector<double>& values,
+                     int per_step = kRasterPerStep) {
   AxisExtent e;
   if (values.size() < 2) {
     e.lo = values.front() - 1;
@@ -41,7 +46,7 @@ AxisExtent extent_of(const std::vector<double>& values) {
   e.step = values[1] - values[0];
   e.lo = values.front() - e.step / 2;
   e.hi = values.back() + e.step / 2;
-  e.n = static_cast<int>(values.size()) * kRasterPerStep;
+  e.n = static_cast<int>(values.size()) * per_step;
   return e;
 }
 
@@ -212,7 +217,12 @@ void plot_suggest(const std::string& png_path, const DirectionSearch& search,
           search.best.probability
               ? fmt::format(", P(best) = {:.2f}", *search.best.probability)
               : ""));
-  const AxisExtent t = extent_of(lattice.thetas), a = extent_of(lattice.alphas);
+  const bool coarse =
+      search.gps.size() > 1 &&
+      search.gps.front().data().inputs.rows() > kFineRasterCommands;
+  const int per_step = coarse ? kRasterPerStep / 2 : kRasterPerStep;
+  const AxisExtent t = extent_of(lattice.thetas, per_step),
+                   a = extent_of(lattice.alphas, per_step);
   std::array<Raster, 2> rasters = surfaces(search, t, a, b[2]);
   fig.draw(0, panel_of(search, lattice, context, b[2], std::move(rasters[0]),
                        false));

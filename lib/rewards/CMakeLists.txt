@@ -14,4 +14,5 @@ pushlab_library(rewards
   subgrid_fit.cc
 )
 target_link_libraries(pushlab_rewards
-  PUBLIC pushlab_io pushlab_stats Eigen3::Eigen)
+  PUBLIC pushlab_io pushlab_stats Eigen3::Eigen
+  PRIVATE TBB::tbb)

@@ -1,5 +1,7 @@
 #include "pushlab/rewards/direction_search.h"
 
+#include <tbb/parallel_for.h>
+
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
@@ -81,23 +83,27 @@ ColumnScores score_columns(const DirectionSearch& search,
     return c;
   }
   const auto f = static_cast<Eigen::Index>(search.gps.size());
-  Eigen::VectorXd noise_sd(f), mean(f), sd(f);
+  Eigen::VectorXd noise_sd(f);
   for (Eigen::Index i = 0; i < f; ++i)
     noise_sd[i] = search.gps[static_cast<size_t>(i)].hyperparameters().noise_sd;
   c.mean.resize(t);
   c.sd.resize(t);
   c.push_sd.resize(t);
-  for (Eigen::Index j = 0; j < t; ++j) {
+  c.draws.resize(static_cast<size_t>(t));
+  // Columns are independent: in parallel, each in its slot.
+  tbb::parallel_for(Eigen::Index{0}, t, [&](Eigen::Index j) {
+    Eigen::VectorXd mean(f), sd(f);
     for (Eigen::Index i = 0; i < f; ++i) {
       mean[i] = post[static_cast<size_t>(i)].mean[j];
       sd[i] = std::sqrt(variance[static_cast<size_t>(i)][j]);
     }
-    c.draws.push_back(reward_posterior(mean, sd, noise_sd, search.draws,
-                                       search.reward_of_features));
-    c.mean[j] = c.draws.back().mean;
-    c.sd[j] = c.draws.back().sd;
-    c.push_sd[j] = c.draws.back().push_sd;
-  }
+    RewardPosterior& d = c.draws[static_cast<size_t>(j)];
+    d = reward_posterior(mean, sd, noise_sd, search.draws,
+                         search.reward_of_features);
+    c.mean[j] = d.mean;
+    c.sd[j] = d.sd;
+    c.push_sd[j] = d.push_sd;
+  });
   return c;
 }
 
@@ -173,19 +179,25 @@ EvaluationSet evaluation_set(const GaussianProcess& gp,
   return e;
 }
 
+// The believed best's interval integrates one push's noise over 4
+// antithetic pairs of the noise draws: its thousand joint draws over every
+// cell would otherwise cost more than the rest of the search.
+constexpr int kIntervalNoisePairs = 4;
+
 // Draws of one GP's latent function over every cell (t x draws).
 std::optional<Eigen::MatrixXd> joint_draws(
     const GaussianProcess& gp, const GaussianProcess::Posterior& post,
     const Eigen::MatrixXd& cells, int draws, uint64_t seed) {
   const Eigen::Index t = cells.rows();
   const Eigen::MatrixXd v = post.whitened.leftCols(t);
-  Eigen::MatrixXd cov = -(v.transpose() * v);
+  // The lower triangle only (what the Cholesky factor reads): half the
+  // product's work.
+  Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(t, t);
+  cov.selfadjointView<Eigen::Lower>().rankUpdate(v.transpose(), -1.0);
   for (Eigen::Index j = 0; j < t; ++j)
-    for (Eigen::Index i = 0; i <= j; ++i) {
+    for (Eigen::Index i = j; i < t; ++i)
       cov(i, j) += gp.prior_covariance(cells.row(i).transpose(),
                                        cells.row(j).transpose());
-      cov(j, i) = cov(i, j);
-    }
   const double scale =
       gp.hyperparameters().signal_sd * gp.hyperparameters().signal_sd;
   Eigen::LLT<Eigen::MatrixXd> llt;
@@ -208,28 +220,36 @@ std::optional<Eigen::MatrixXd> reward_draws(
     const DirectionSearch& search,
     const std::vector<GaussianProcess::Posterior>& post,
     const Eigen::MatrixXd& cells, const SearchSettings& s) {
-  std::vector<Eigen::MatrixXd> per_gp;
-  for (size_t g = 0; g < search.gps.size(); ++g) {
+  std::vector<std::optional<Eigen::MatrixXd>> drawn(search.gps.size());
+  // The GPs are independent: their draws in parallel, each in its slot.
+  tbb::parallel_for(size_t{0}, search.gps.size(), [&](size_t g) {
     // The first GP's stream is the seed's own (the reward surrogate's
     // draws as they were before the features surrogate).
     const uint64_t seed = g == 0 ? s.seed : run_seed(s.seed, g);
-    auto d = joint_draws(search.gps[g], post[g], cells, s.best_draws, seed);
+    drawn[g] = joint_draws(search.gps[g], post[g], cells, s.best_draws, seed);
+  });
+  std::vector<Eigen::MatrixXd> per_gp;
+  for (auto& d : drawn) {
     if (!d) return std::nullopt;
     per_gp.push_back(std::move(*d));
   }
   if (search.surrogate == SurrogateKind::kReward) return per_gp.front();
   const auto f = static_cast<Eigen::Index>(per_gp.size());
-  Eigen::VectorXd noise_sd(f), latent(f);
+  Eigen::VectorXd noise_sd(f);
   for (Eigen::Index i = 0; i < f; ++i)
     noise_sd[i] = search.gps[static_cast<size_t>(i)].hyperparameters().noise_sd;
+  const Eigen::MatrixXd noise =
+      antithetic_subset(search.draws.noise, kIntervalNoisePairs);
   Eigen::MatrixXd r(cells.rows(), s.best_draws);
-  for (Eigen::Index j = 0; j < r.cols(); ++j)
+  tbb::parallel_for(Eigen::Index{0}, r.cols(), [&](Eigen::Index j) {
+    Eigen::VectorXd latent(f);
     for (Eigen::Index c = 0; c < r.rows(); ++c) {
       for (Eigen::Index i = 0; i < f; ++i)
         latent[i] = per_gp[static_cast<size_t>(i)](c, j);
-      r(c, j) = expected_push_reward(latent, noise_sd, search.draws.noise,
+      r(c, j) = expected_push_reward(latent, noise_sd, noise,
                                      search.reward_of_features);
     }
+  });
   return r;
 }
 
@@ -379,13 +399,13 @@ SearchObservations reward_observations(const std::vector<PushRow>& rows,
 
 RewardSurface predict_reward(const DirectionSearch& search,
                              const Eigen::MatrixXd& inputs) {
-  std::vector<GaussianProcess::Posterior> post;
-  std::vector<Eigen::VectorXd> variance;
-  for (const GaussianProcess& gp : search.gps) {
-    GaussianProcess::Predictions p = gp.predict_all(inputs);
-    post.push_back({std::move(p.mean), {}, {}});
-    variance.push_back(std::move(p.variance));
-  }
+  std::vector<GaussianProcess::Posterior> post(search.gps.size());
+  std::vector<Eigen::VectorXd> variance(search.gps.size());
+  tbb::parallel_for(size_t{0}, search.gps.size(), [&](size_t g) {
+    GaussianProcess::Predictions p = search.gps[g].predict_all(inputs);
+    post[g].mean = std::move(p.mean);
+    variance[g] = std::move(p.variance);
+  });
   ColumnScores c = score_columns(search, post, variance);
   return {std::move(c.mean), std::move(c.sd)};
 }
@@ -411,16 +431,18 @@ DirectionSearch search_directions(const SearchObservations& obs,
   const bool features = s.surrogate == SurrogateKind::kFeatures;
   search.modelled =
       features ? obs.feature_names : std::vector<std::string>{"reward"};
-  for (size_t g = 0; g < search.modelled.size(); ++g) {
-    options.warm_starts.clear();
-    if (g < warm.size()) options.warm_starts.push_back(warm[g]);
+  // One fit per modelled quantity, in parallel, each in its slot.
+  std::vector<std::optional<GaussianProcess>> fitted(search.modelled.size());
+  tbb::parallel_for(size_t{0}, fitted.size(), [&](size_t g) {
+    GpFitOptions o = options;
+    if (g < warm.size()) o.warm_starts.push_back(warm[g]);
     const Eigen::VectorXd y =
         features
             ? Eigen::VectorXd(obs.features.col(static_cast<Eigen::Index>(g)))
             : obs.rewards;
-    search.gps.push_back(
-        fit_gaussian_process(aggregate_observations(inputs, y), options));
-  }
+    fitted[g] = fit_gaussian_process(aggregate_observations(inputs, y), o);
+  });
+  for (auto& gp : fitted) search.gps.push_back(std::move(*gp));
   if (features) {
     search.reward_of_features = obs.reward_of_features;
     search.draws = common_draws(static_cast<int>(search.gps.size()),
@@ -434,9 +456,10 @@ DirectionSearch search_directions(const SearchObservations& obs,
   }
   const EvaluationSet e =
       evaluation_set(search.gps.front(), lattice, use_distance);
-  std::vector<GaussianProcess::Posterior> post;
-  for (const GaussianProcess& gp : search.gps)
-    post.push_back(gp.posterior_at(e.inputs));
+  std::vector<GaussianProcess::Posterior> post(search.gps.size());
+  tbb::parallel_for(size_t{0}, post.size(), [&](size_t g) {
+    post[g] = search.gps[g].posterior_at(e.inputs);
+  });
   const auto t = static_cast<Eigen::Index>(lattice.size());
   const ColumnScores first = pick_batch(search, post, e, lattice, s);
   Eigen::Index best = 0;

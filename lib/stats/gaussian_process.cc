@@ -114,7 +114,7 @@ GpData subset(const GpData& data, int max_inputs) {
 
 }  // namespace
 
-double matern52_correlation(const Eigen::VectorXd& a, const Eigen::VectorXd& b,
+double matern52_correlation(const GpPoint& a, const GpPoint& b,
                             const Eigen::VectorXd& length_scales) {
   const double r = (a - b).cwiseQuotient(length_scales).norm();
   return (1 + kSqrt5 * r + 5 * r * r / 3) * std::exp(-kSqrt5 * r);
@@ -219,8 +219,8 @@ GaussianProcess::Posterior GaussianProcess::posterior_at(
   return p;
 }
 
-double GaussianProcess::prior_covariance(const Eigen::VectorXd& a,
-                                         const Eigen::VectorXd& b) const {
+double GaussianProcess::prior_covariance(const GpPoint& a,
+                                         const GpPoint& b) const {
   return hyper_.signal_sd * hyper_.signal_sd *
          matern52_correlation(a, b, hyper_.length_scales);
 }

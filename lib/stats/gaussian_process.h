@@ -33,9 +33,13 @@ struct GpHyperparameters {
   double noise_sd = 0.1;          // sigma_n of one observation
 };
 
+// One input of a GP: a vector or a row of an input matrix, without a copy
+// (the kernel is evaluated millions of times).
+using GpPoint = Eigen::Ref<const Eigen::VectorXd, 0, Eigen::InnerStride<>>;
+
 // Matérn 5/2: k(r) = sigma_f^2 (1 + sqrt5 r + 5 r^2 / 3) exp(-sqrt5 r), r the
 // distance scaled by the length scales; correlation = k / sigma_f^2.
-double matern52_correlation(const Eigen::VectorXd& a, const Eigen::VectorXd& b,
+double matern52_correlation(const GpPoint& a, const GpPoint& b,
                             const Eigen::VectorXd& length_scales);
 
 // The posterior of the latent function at one input (variance without the
@@ -71,8 +75,7 @@ class GaussianProcess {
   };
   Posterior posterior_at(const Eigen::MatrixXd& inputs) const;
   // sigma_f^2 c(a, b).
-  double prior_covariance(const Eigen::VectorXd& a,
-                          const Eigen::VectorXd& b) const;
+  double prior_covariance(const GpPoint& a, const GpPoint& b) const;
   // Joint posterior covariance of the latent function at `inputs` (rows).
   Eigen::MatrixXd posterior_covariance(const Eigen::MatrixXd& inputs) const;
   // The same hyperparameters with one more observation of `value` at

@@ -38,13 +38,19 @@ double expected_push_reward(const Eigen::VectorXd& latent,
                             const Eigen::VectorXd& noise_sd,
                             const Eigen::MatrixXd& noise_draws,
                             const FeatureReward& reward) {
-  Eigen::VectorXd pushed(latent.size());
+  const Eigen::Index draws = noise_draws.rows();
+  // The features of one push in a plain buffer: this is the inner loop of
+  // every acquisition and interval.
+  const Eigen::Index f = latent.size();
+  std::vector<double> pushed(static_cast<size_t>(f));
   double sum = 0;
-  for (Eigen::Index k = 0; k < noise_draws.rows(); ++k) {
-    pushed = latent + noise_sd.cwiseProduct(noise_draws.row(k).transpose());
+  for (Eigen::Index k = 0; k < draws; ++k) {
+    for (Eigen::Index i = 0; i < f; ++i)
+      pushed[static_cast<size_t>(i)] =
+          latent[i] + noise_sd[i] * noise_draws(k, i);
     sum += reward(pushed.data());
   }
-  return sum / static_cast<double>(noise_draws.rows());
+  return sum / static_cast<double>(draws);
 }
 
 RewardPosterior reward_posterior(const Eigen::VectorXd& mean,
@@ -53,18 +59,26 @@ RewardPosterior reward_posterior(const Eigen::VectorXd& mean,
                                  const CommonDraws& draws,
                                  const FeatureReward& reward) {
   const Eigen::Index m = draws.latent.rows(), k = draws.noise.rows();
+  const Eigen::Index f = mean.size();
   RewardPosterior p;
   p.given_latent.resize(static_cast<size_t>(m));
-  Eigen::VectorXd latent(mean.size()), pushed(mean.size());
+  // noise_sd x noise draws, once for all latent draws.
+  const Eigen::MatrixXd noise = draws.noise * noise_sd.asDiagonal();  // k x f
+  std::vector<double> latent(static_cast<size_t>(f)),
+      pushed(static_cast<size_t>(f));
   double within = 0;
   for (Eigen::Index j = 0; j < m; ++j) {
-    latent = mean + latent_sd.cwiseProduct(draws.latent.row(j).transpose());
+    for (Eigen::Index i = 0; i < f; ++i)
+      latent[static_cast<size_t>(i)] =
+          mean[i] + latent_sd[i] * draws.latent(j, i);
     double sum = 0, sum2 = 0;
-    for (Eigen::Index i = 0; i < k; ++i) {
-      pushed = latent + noise_sd.cwiseProduct(draws.noise.row(i).transpose());
-      const double r = reward(pushed.data());
-      sum += r;
-      sum2 += r * r;
+    for (Eigen::Index r = 0; r < k; ++r) {
+      for (Eigen::Index i = 0; i < f; ++i)
+        pushed[static_cast<size_t>(i)] =
+            latent[static_cast<size_t>(i)] + noise(r, i);
+      const double v = reward(pushed.data());
+      sum += v;
+      sum2 += v * v;
     }
     const double g = sum / static_cast<double>(k);
     p.given_latent[static_cast<size_t>(j)] = g;
@@ -77,6 +91,18 @@ RewardPosterior reward_posterior(const Eigen::VectorXd& mean,
       std::sqrt(std::max(0.0, sum2 / static_cast<double>(m) - p.mean * p.mean));
   p.push_sd = std::sqrt(within / static_cast<double>(m));
   return p;
+}
+
+Eigen::MatrixXd antithetic_subset(const Eigen::MatrixXd& draws, int pairs) {
+  const Eigen::Index half = draws.rows() / 2;
+  const Eigen::Index p = std::min<Eigen::Index>(pairs, half);
+  if (p == half) return draws;
+  Eigen::MatrixXd z(2 * p, draws.cols());
+  z.topRows(p) = draws.topRows(p);
+  z.bottomRows(p) = -draws.topRows(p);
+  for (Eigen::Index j = 0; j < z.cols(); ++j)
+    z.col(j) /= std::sqrt(z.col(j).squaredNorm() / static_cast<double>(2 * p));
+  return z;
 }
 
 double monte_carlo_improvement(const RewardPosterior& posterior,

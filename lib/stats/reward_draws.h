@@ -49,6 +49,11 @@ double expected_push_reward(const Eigen::VectorXd& latent,
                             const Eigen::MatrixXd& noise_draws,
                             const FeatureReward& reward);
 
+// The first `pairs` antithetic pairs of draws made by common_draws (rows i
+// and half + i), each column rescaled to sd 1: fewer noise draws for the
+// thousands of joint draws of the believed best's interval.
+Eigen::MatrixXd antithetic_subset(const Eigen::MatrixXd& draws, int pairs);
+
 // E_f[max(0, g(f) - threshold)] over the latent draws.
 double monte_carlo_improvement(const RewardPosterior& posterior,
                                double threshold);
