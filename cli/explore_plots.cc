@@ -26,14 +26,15 @@ std::string subtitle(const ExploreContext& c) {
   const Eigen::Vector3d best = s.lattice.command(c.truth.best);
   const Eigen::Vector3d haptic = s.lattice.command(c.truth.haptic_best);
   return fmt::format(
-      "{}\ntrue best ({:g}, {:g}), P_l {:g} mm (R_H alone: ({:g}, {:g})); {} "
-      "cells, {} runs × {} pushes, noise ×{:g}; found: within one cell, to the "
-      "end; search: {}",
-      c.settings_text, best[0], best[1], best[2], haptic[0], haptic[1],
-      s.lattice.size(), s.runs, c.budget, s.noise,
+      "{}; suggest: {}\ntrue best ({:g}, {:g}), P_l {:g} mm (R_H alone: "
+      "({:g}, {:g})); {} cells, {} runs × {} pushes, noise ×{:g}; found: "
+      "within one cell, to the end",
+      c.settings_text,
       s.search.surrogate == SurrogateKind::kFeatures
-          ? "GPs of the features, E[reward of a push] by Monte Carlo"
-          : "a GP of the reward");
+          ? "GPs of the features, E[reward of a push]"
+          : "a GP of the reward",
+      best[0], best[1], best[2], haptic[0], haptic[1], s.lattice.size(), s.runs,
+      c.budget, s.noise);
 }
 
 }  // namespace
