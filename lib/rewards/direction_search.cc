@@ -183,13 +183,18 @@ EvaluationSet evaluation_set(const GaussianProcess& gp,
 // antithetic pairs of the noise draws: its thousand joint draws over every
 // cell would otherwise cost more than the rest of the search.
 constexpr int kIntervalNoisePairs = 4;
+// The features surrogate fits up to four GPs: each one's hyperparameters on
+// a strided 100 of the commands (the reward GP's 150), for the same time.
+constexpr int kFeatureFitInputs = 100;
 
-// Draws of one GP's latent function over every cell (t x draws).
-std::optional<Eigen::MatrixXd> joint_draws(
-    const GaussianProcess& gp, const GaussianProcess::Posterior& post,
-    const Eigen::MatrixXd& cells, int draws, uint64_t seed) {
+// Draws of one GP's latent function at the rows of `cells` (t x draws),
+// v = L^-1 K(data, cells) and mean their posterior.
+std::optional<Eigen::MatrixXd> joint_draws_of(const GaussianProcess& gp,
+                                              const Eigen::MatrixXd& v,
+                                              const Eigen::VectorXd& mean,
+                                              const Eigen::MatrixXd& cells,
+                                              int draws, uint64_t seed) {
   const Eigen::Index t = cells.rows();
-  const Eigen::MatrixXd v = post.whitened.leftCols(t);
   // The lower triangle only (what the Cholesky factor reads): half the
   // product's work.
   Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(t, t);
@@ -211,22 +216,58 @@ std::optional<Eigen::MatrixXd> joint_draws(
   Eigen::MatrixXd z(t, draws);
   for (Eigen::Index j = 0; j < z.cols(); ++j)
     for (Eigen::Index i = 0; i < z.rows(); ++i) z(i, j) = rng.normal();
-  return Eigen::MatrixXd((llt.matrixL() * z).colwise() + post.mean.head(t));
+  return Eigen::MatrixXd((llt.matrixL() * z).colwise() + mean);
 }
 
-// The reward of every cell in each joint draw (t x draws): the reward GP's
-// draws, or the expected reward of one push given the features' draws.
+// The cells that can be the best, for the interval's draws: every cell
+// with the reward surrogate; with the features one, those whose largest of
+// the 64 latent draws of their reward reaches the smallest of the believed
+// best's (the others' chance to be a draw's best is far below what a
+// thousand draws resolve, and leaving them out spares the joint draws of
+// four GPs over every cell).
+std::vector<Eigen::Index> interval_cells(const ColumnScores& c, Eigen::Index t,
+                                         Eigen::Index best) {
+  std::vector<Eigen::Index> cells;
+  if (c.draws.empty()) {
+    for (Eigen::Index j = 0; j < t; ++j) cells.push_back(j);
+    return cells;
+  }
+  const auto& top = c.draws[static_cast<size_t>(best)].given_latent;
+  const double floor = *std::min_element(top.begin(), top.end());
+  for (Eigen::Index j = 0; j < t; ++j) {
+    const auto& g = c.draws[static_cast<size_t>(j)].given_latent;
+    if (j == best || *std::max_element(g.begin(), g.end()) >= floor)
+      cells.push_back(j);
+  }
+  return cells;
+}
+
+// The reward at the cells `which` in each joint draw (|which| x draws): the
+// reward GP's draws, or the expected reward of one push given the features'
+// draws.
 std::optional<Eigen::MatrixXd> reward_draws(
     const DirectionSearch& search,
     const std::vector<GaussianProcess::Posterior>& post,
-    const Eigen::MatrixXd& cells, const SearchSettings& s) {
+    const Eigen::MatrixXd& all_cells, const std::vector<Eigen::Index>& which,
+    const SearchSettings& s) {
+  const auto n = static_cast<Eigen::Index>(which.size());
+  Eigen::MatrixXd cells(n, all_cells.cols());
+  for (Eigen::Index k = 0; k < n; ++k)
+    cells.row(k) = all_cells.row(which[static_cast<size_t>(k)]);
   std::vector<std::optional<Eigen::MatrixXd>> drawn(search.gps.size());
   // The GPs are independent: their draws in parallel, each in its slot.
   tbb::parallel_for(size_t{0}, search.gps.size(), [&](size_t g) {
     // The first GP's stream is the seed's own (the reward surrogate's
     // draws as they were before the features surrogate).
     const uint64_t seed = g == 0 ? s.seed : run_seed(s.seed, g);
-    drawn[g] = joint_draws(search.gps[g], post[g], cells, s.best_draws, seed);
+    Eigen::MatrixXd v(post[g].whitened.rows(), n);
+    Eigen::VectorXd mean(n);
+    for (Eigen::Index k = 0; k < n; ++k) {
+      v.col(k) = post[g].whitened.col(which[static_cast<size_t>(k)]);
+      mean[k] = post[g].mean[which[static_cast<size_t>(k)]];
+    }
+    drawn[g] =
+        joint_draws_of(search.gps[g], v, mean, cells, s.best_draws, seed);
   });
   std::vector<Eigen::MatrixXd> per_gp;
   for (auto& d : drawn) {
@@ -255,14 +296,16 @@ std::optional<Eigen::MatrixXd> reward_draws(
 
 // Where the maximum of each draw falls.
 void add_best_interval(BelievedBest& best, const Eigen::MatrixXd& draws,
+                       const std::vector<Eigen::Index>& cells,
                        const DirectionLattice& lattice) {
   std::array<std::vector<double>, 3> where;
   long same = 0;
   for (Eigen::Index j = 0; j < draws.cols(); ++j) {
     Eigen::Index arg = 0;
     draws.col(j).maxCoeff(&arg);
-    same += static_cast<size_t>(arg) == best.cell;
-    const Eigen::Vector3d c = lattice.command(static_cast<size_t>(arg));
+    const auto cell = static_cast<size_t>(cells[static_cast<size_t>(arg)]);
+    same += cell == best.cell;
+    const Eigen::Vector3d c = lattice.command(cell);
     for (int k = 0; k < 3; ++k) where[k].push_back(c[k]);
   }
   best.probability =
@@ -423,12 +466,13 @@ DirectionSearch search_directions(const SearchObservations& obs,
   for (Eigen::Index i = 0; i < inputs.rows(); ++i)
     inputs.row(i) =
         search_input(obs.commands.row(i).transpose(), use_distance).transpose();
+  const bool features = s.surrogate == SurrogateKind::kFeatures;
   GpFitOptions options =
       fit_options(obs, lattice, use_distance, s.fit_evaluations);
+  if (features) options.max_fit_inputs = kFeatureFitInputs;
   DirectionSearch search;
   search.surrogate = s.surrogate;
   search.uses_distance = use_distance;
-  const bool features = s.surrogate == SurrogateKind::kFeatures;
   search.modelled =
       features ? obs.feature_names : std::vector<std::string>{"reward"};
   // One fit per modelled quantity, in parallel, each in its slot.
@@ -468,8 +512,10 @@ DirectionSearch search_directions(const SearchObservations& obs,
   search.best.mean = search.cells[search.best.cell].mean;
   search.best.sd = search.cells[search.best.cell].sd;
   if (s.best_draws > 0) {
-    const auto draws = reward_draws(search, post, e.inputs.topRows(t), s);
-    if (draws) add_best_interval(search.best, *draws, lattice);
+    const std::vector<Eigen::Index> cells = interval_cells(first, t, best);
+    const auto draws =
+        reward_draws(search, post, e.inputs.topRows(t), cells, s);
+    if (draws) add_best_interval(search.best, *draws, cells, lattice);
   }
   return search;
 }
