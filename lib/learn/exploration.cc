@@ -131,8 +131,8 @@ const char* strategy_key(ExploreStrategy strategy) {
 
 const char* strategy_title(ExploreStrategy strategy) {
   static const char* titles[] = {"grid (thesis order)", "random order",
-                                 "suggest (search on R_total)",
-                                 "suggest-haptic (search on R_H)"};
+                                 "suggest (R_total)",
+                                 "suggest-haptic (R_H alone)"};
   return titles[static_cast<int>(strategy)];
 }
 
