@@ -4,6 +4,7 @@
 pushlab_library(rewards
   direction_lattice.cc
   direction_search.cc
+  feature_reward.cc
   grid_maxima.cc
   push_rewards.cc
   reward_map.cc
@@ -13,4 +14,5 @@ pushlab_library(rewards
   subgrid_fit.cc
 )
 target_link_libraries(pushlab_rewards
-  PUBLIC pushlab_io pushlab_stats Eigen3::Eigen)
+  PUBLIC pushlab_io pushlab_stats Eigen3::Eigen
+  PRIVATE TBB::tbb)
