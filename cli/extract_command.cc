@@ -182,6 +182,7 @@ int run_extract(const ExtractArgs& a) {
     }
   }
   provenance.set_extra("frames", track.frames_read);
+  provenance.set_extra("frames_lost", track.frames_lost);
   provenance.set_extra("video_coding", video_coding_json(track));
   out.write_text("provenance.json", provenance.dump());
   out.commit();

@@ -74,13 +74,14 @@ void print_overview(const Session& session) {
       "and BioTac both {:.3f} .. {:.3f} s)\n",
       t1 - t0, t0, t1, session.t_begin, session.t_end);
   fmt::print(
-      "video         {} ({}): {} frames{}, {}x{}, {:.3f} fps, {:.3f} "
+      "video         {} ({}): {} frames{}{}, {}x{}, {:.3f} fps, {:.3f} "
       ".. {:.3f} s\n",
       m.video.topic ? v.path : m.video.file,
       m.video.topic ? "bag topic"
       : v.image_dir ? "image directory"
                     : "video file",
       v.frames,
+      v.frames_lost > 0 ? fmt::format(" ({} lost)", v.frames_lost) : "",
       v.broke_off
           ? fmt::format(" of {} announced (broke off)", *v.frame_count_hint)
           : "",

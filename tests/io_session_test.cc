@@ -426,16 +426,8 @@ const Malformed kCases[] = {
      },
      {"session.yaml: key 'tag.size_m': expected a positive number, got "
       "'-0.03' (line"}},
-    {"image-undecodable",
-     [] {
-       testing::SessionOptions o;
-       o.image_dir = true;
-       return o;
-     }(),
-     [](const fs::path& d) {
-       write_text(d / "frames" / "frame_0007.png", "not a png");
-     },
-     {"frame_0007.png: cannot decode the image"}},
+    // An undecodable image is a lost frame, not an error:
+    // damaged_video_test.cc.
 };
 
 INSTANTIATE_TEST_SUITE_P(Io, IoMalformedSession, ::testing::ValuesIn(kCases),

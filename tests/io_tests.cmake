@@ -11,3 +11,6 @@ pushlab_test(output_safety_test output_safety_test.cc
   SESSIONS "OutputApart.ExtractIntoItsSessionOrBelowItIsRefused:OutputDir.KilledExtractLeavesThePreviousResultByteForByte:OutputDir.FullDiskIsExitTwoWithThePreviousResultIntact")
 pushlab_test(usage_messages_test usage_messages_test.cc
   SESSIONS "ExtractReasons.*")
+# The catalogue of damaged recordings (docs/session-format.md).
+pushlab_test(damaged_video_test damaged_video_test.cc
+  SESSIONS "DamagedVideo.*")

@@ -15,6 +15,7 @@ pushlab_library(io
   csv_writer.cc
   extract_series_reader.cc
   finger_table_reader.cc
+  frame_numbering.cc
   dir_lock.cc
   input_error.cc
   luma_decoder.cc

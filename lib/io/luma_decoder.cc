@@ -55,6 +55,51 @@ const std::array<uint8_t, 256>& limited_to_full() {
   return table;
 }
 
+// Frames per second as the container announces them (average, else the
+// base rate that represents every timestamp); 0 when it does not.
+double container_frame_rate(const AVStream& stream) {
+  for (const AVRational rate : {stream.avg_frame_rate, stream.r_frame_rate}) {
+    if (rate.num > 0 && rate.den > 0) return av_q2d(rate);
+  }
+  return 0;
+}
+
+// Seconds after the stream's start of a decoded frame, from its
+// presentation timestamp (libav's best guess when only dts is known).
+std::optional<double> frame_time_s(const AVStream& stream,
+                                   const AVFrame& frame) {
+  const int64_t pts = frame.best_effort_timestamp;
+  if (pts == AV_NOPTS_VALUE) return std::nullopt;
+  const int64_t start =
+      stream.start_time == AV_NOPTS_VALUE ? 0 : stream.start_time;
+  return static_cast<double>(pts - start) * av_q2d(stream.time_base);
+}
+
+// Where the container has an index (AVI's idx1, MP4's sample table), a
+// packet's decoding time comes from its index entry: AVI's demuxer counts
+// the packets it finds, so a damaged chunk it skips would shift every later
+// frame one frame earlier. cursor: the entry after the last match (packets
+// come in file order).
+void time_from_index(AVStream& stream, AVPacket& packet, int& cursor) {
+  // A packet's data follows its chunk header (8 bytes in AVI).
+  constexpr int64_t kMaxHeader = 16;
+  const int entries = avformat_index_get_entries_count(&stream);
+  if (packet.pos < 0 || packet.dts == AV_NOPTS_VALUE) return;
+  while (cursor < entries &&
+         avformat_index_get_entry(&stream, cursor)->pos + kMaxHeader <
+             packet.pos) {
+    ++cursor;
+  }
+  if (cursor >= entries) return;
+  const AVIndexEntry* e = avformat_index_get_entry(&stream, cursor);
+  if (e->pos > packet.pos) return;  // not indexed
+  ++cursor;
+  const int64_t shift = e->timestamp - packet.dts;
+  if (shift == 0) return;
+  packet.dts += shift;
+  if (packet.pts != AV_NOPTS_VALUE) packet.pts += shift;
+}
+
 }  // namespace
 
 struct LumaDecoder::State {
@@ -63,6 +108,7 @@ struct LumaDecoder::State {
   AVFrame* frame = nullptr;
   AVPacket* packet = nullptr;
   int stream = -1;
+  int index_cursor = 0;  // time_from_index
   bool flushing = false;
   bool ended = false;
 
@@ -103,6 +149,7 @@ std::unique_ptr<LumaDecoder> LumaDecoder::open(const std::string& path,
   s.frame = av_frame_alloc();
   s.packet = av_packet_alloc();
   if (s.frame == nullptr || s.packet == nullptr) return nullptr;
+  d->frame_rate_ = container_frame_rate(*stream);
   d->width_ = stream->codecpar->width;
   d->height_ = stream->codecpar->height;
   if (d->width_ <= 0 || d->height_ <= 0) return nullptr;
@@ -157,6 +204,7 @@ bool LumaDecoder::next(cv::Mat1b* luma, bool decode,
       return false;
     }
     if (s.packet->stream_index == s.stream) {
+      time_from_index(*s.format->streams[s.stream], *s.packet, s.index_cursor);
       if (avcodec_send_packet(s.codec, s.packet) < 0 &&
           ++errors > kMaxConsecutiveErrors) {
         av_packet_unref(s.packet);
@@ -174,6 +222,7 @@ bool LumaDecoder::next(cv::Mat1b* luma, bool decode,
     s.ended = true;
     return false;
   }
+  time_s_ = frame_time_s(*s.format->streams[s.stream], f);
   inter_coded_ =
       f.pict_type == AV_PICTURE_TYPE_P || f.pict_type == AV_PICTURE_TYPE_B ||
       f.pict_type == AV_PICTURE_TYPE_S || f.pict_type == AV_PICTURE_TYPE_SP ||

@@ -34,6 +34,12 @@ class LumaDecoder {
   // P or B frame of H.264, say) rather than coded on its own.
   bool inter_coded() const { return inter_coded_; }
 
+  // The container's presentation time of the frame next() returned, in
+  // seconds after the stream's start; nullopt when it has none.
+  std::optional<double> time_s() const { return time_s_; }
+  // The container's frame rate (frames per second); 0 when not announced.
+  double frame_rate() const { return frame_rate_; }
+
   int width() const { return width_; }
   int height() const { return height_; }
   // Frames the container announces (stream count, else duration x rate).
@@ -46,6 +52,8 @@ class LumaDecoder {
   int width_ = 0;
   int height_ = 0;
   bool inter_coded_ = false;
+  std::optional<double> time_s_;
+  double frame_rate_ = 0;
   std::optional<long> count_hint_;
 };
 

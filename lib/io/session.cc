@@ -121,16 +121,20 @@ Session open_session(const std::string& dir,
 
   if (options.scan_video) {
     Frame frame;
+    long first = -1, last = -1;  // frame numbers, lost frames between them
     while (video.read(frame)) {
-      if (frame.index == 0) v.t_first = frame.t;
+      if (first < 0) first = frame.index, v.t_first = frame.t;
+      last = frame.index;
       v.t_last = frame.t;
     }
     v.frames = video.frames_read();
+    v.frame_span = last - first + 1;
+    v.frames_lost = video.frames_lost();
     v.broke_off = video.broke_off();
+    for (std::string& w : video.loss_warnings()) {
+      s.warnings.push_back(std::move(w));
+    }
     if (v.broke_off) {
-      s.warnings.push_back(
-          fmt::format("{}: decoding stopped after {} of {} frames", v.path,
-                      v.frames, *v.frame_count_hint));
       if (!v.timestamps.empty() && video.timestamp_rows() > v.frames) {
         s.warnings.push_back(fmt::format(
             "{}: {} rows for {} decoded frames; the rest are unused",
@@ -146,7 +150,8 @@ Session open_session(const std::string& dir,
   }
   if (const auto c = video.bag_clock()) s.clocks.insert(s.clocks.begin(), *c);
   v.fps = v.frames > 1 && v.t_last > v.t_first
-              ? static_cast<double>(v.frames - 1) / (v.t_last - v.t_first)
+              ? static_cast<double>(std::max(v.frames, v.frame_span) - 1) /
+                    (v.t_last - v.t_first)
               : m.video.fps;
 
   // The span where both streams exist, on the session clock.

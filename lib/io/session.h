@@ -22,9 +22,11 @@ struct VideoSummary {
   long frames = 0;
   std::optional<long> frame_count_hint;  // what the container announced
   bool broke_off = false;  // decoding stopped before the announced end
+  long frames_lost = 0;    // before the last frame read (VideoSource::gaps)
+  long frame_span = 0;     // first to last frame read, lost ones included
   double t_first = 0;      // session clock
   double t_last = 0;
-  double fps = 0;  // estimate: (frames - 1) / (t_last - t_first)
+  double fps = 0;  // estimate: (frame_span - 1) / (t_last - t_first)
 };
 
 // How much of a push's window [t_start + baseline_s[0], t_start +

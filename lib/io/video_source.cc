@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <opencv2/core/utils/logger.hpp>
@@ -123,7 +124,8 @@ VideoSource::VideoSource(const std::string& session_dir,
     }
     count_hint_ = static_cast<long>(images_.size());
     if (!next_image(first)) {
-      throw_in_file(images_.front(), "cannot decode the image");
+      throw_in_file(
+          path_, fmt::format("none of the {} images decodes", images_.size()));
     }
   } else {
     quiet_ffmpeg_once();
@@ -150,12 +152,14 @@ VideoSource::VideoSource(const std::string& session_dir,
     }
     if (capture_->luma) {
       count_hint_ = capture_->luma->frame_count_hint();
+      numbering_ = FrameNumbering(capture_->luma->frame_rate());
       cv::Mat1b luma;
       ok = capture_->luma->next(&luma);
       first = luma;
     } else {
       const double count = capture_->cap.get(cv::CAP_PROP_FRAME_COUNT);
       if (count >= 1 && count < 1e9) count_hint_ = static_cast<long>(count);
+      numbering_ = FrameNumbering(capture_->cap.get(cv::CAP_PROP_FPS));
       try {
         ok = capture_->cap.read(first) && !first.empty();
       } catch (const cv::Exception&) {
@@ -165,6 +169,7 @@ VideoSource::VideoSource(const std::string& session_dir,
     if (!ok) {
       throw_in_file(path_, "the video decodes no frame");
     }
+    index_ = numbering_.next(capture_time_s());
   }
   width_ = first.cols;
   height_ = first.rows;
@@ -221,38 +226,97 @@ double VideoSource::time_of(long index) const {
   return start_time_ + static_cast<double>(index) / fps_;
 }
 
+// An image that does not decode, or has another size than the first, is a
+// lost frame (counted and warned about); its number stays its position.
 bool VideoSource::next_image(cv::Mat& image) {
-  if (next_image_ >= static_cast<long>(images_.size())) return false;
-  const std::string& file = images_[static_cast<size_t>(next_image_++)];
-  try {
-    image = cv::imread(file,
-                       options_.gray ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
-  } catch (const cv::Exception&) {
-    image.release();
+  while (next_image_ < static_cast<long>(images_.size())) {
+    const std::string& file = images_[static_cast<size_t>(next_image_++)];
+    try {
+      image = cv::imread(
+          file, options_.gray ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
+    } catch (const cv::Exception&) {
+      image.release();
+    }
+    const long n = next_image_ - 1;
+    std::string why;
+    if (image.empty()) {
+      why = "cannot decode the image";
+    } else if (width_ > 0 && (image.cols != width_ || image.rows != height_)) {
+      why = fmt::format("frame size {}x{} differs from the first frame's {}x{}",
+                        image.cols, image.rows, width_, height_);
+    } else {
+      index_ = numbering_.next_in_order();
+      return true;
+    }
+    numbering_.skip();
+    const bool timed = times_.empty() || n < static_cast<long>(times_.size());
+    image_warnings_.push_back(fmt::format(
+        "{}: {}: frame {}{} lost", file, why, n,
+        timed ? fmt::format(" (t {:.3f} s)", time_of(n)) : std::string()));
   }
-  if (image.empty()) throw_in_file(file, "cannot decode the image");
-  if (width_ > 0 && (image.cols != width_ || image.rows != height_)) {
-    throw_in_file(file, fmt::format("frame size {}x{} differs from the first "
-                                    "frame's {}x{}",
-                                    image.cols, image.rows, width_, height_));
+  return false;
+}
+
+// The OpenCV backend's time of the frame just read (0 when FFmpeg has no
+// timestamp for it, which FrameNumbering takes as not after the previous).
+std::optional<double> VideoSource::capture_time_s() const {
+  if (capture_->luma) return capture_->luma->time_s();
+  const double ms = capture_->cap.get(cv::CAP_PROP_POS_MSEC);
+  if (!std::isfinite(ms)) return std::nullopt;
+  return ms / 1000;
+}
+
+std::vector<std::string> VideoSource::loss_warnings() const {
+  std::vector<std::string> out = image_warnings_;
+  if (!image_dir_ && bag_times_.empty()) {
+    out = numbering_warnings(path_, numbering_,
+                             [this](long i) { return time_of(i); });
   }
-  return true;
+  if (broke_off_) {
+    out.push_back(fmt::format("{}: decoding stopped after {} of {} frames",
+                              path_, numbering_.last() + 1,
+                              count_hint_.value_or(0)));
+  }
+  return out;
 }
 
 void VideoSource::finish() {
   ended_ = true;
   if (capture_ && capture_->bag) bag_clock_ = capture_->bag->clock();
   capture_.reset();
-  if (!image_dir_ && count_hint_ && frames_read_ < *count_hint_) {
-    broke_off_ = true;
-  }
-  if (!times_.empty() && static_cast<long>(times_.size()) > frames_read_ &&
+  const long frames = numbering_.last() + 1;  // read and lost
+  if (!image_dir_ && count_hint_ && frames < *count_hint_) broke_off_ = true;
+  if (!times_.empty() && static_cast<long>(times_.size()) > frames &&
       !broke_off_) {
     throw_in_file(timestamps_path_,
                   fmt::format("has {} rows but {} has {} frames; expected one "
                               "row per frame",
-                              times_.size(), path_, frames_read_));
+                              times_.size(), path_, frames));
   }
+}
+
+bool VideoSource::read_video(cv::Mat& raw, std::shared_ptr<const void>& owner,
+                             Frame& frame) {
+  bool ok = false;
+  if (capture_->luma) {
+    cv::Mat1b luma;
+    ok = capture_->luma->next(&luma, options_.decode, &owner);
+    raw = luma;
+    frame.inter_coded = ok && capture_->luma->inter_coded();
+  } else {
+    QuietOpenCv quiet;
+    try {
+      ok = options_.decode ? capture_->cap.read(raw) && !raw.empty()
+                           : capture_->cap.grab();
+    } catch (const cv::Exception&) {
+      ok = false;
+    }
+  }
+  if (ok && options_.decode && (raw.cols != width_ || raw.rows != height_)) {
+    ok = false;  // a corrupt frame; treat as the end of what decodes
+  }
+  if (ok) index_ = numbering_.next(capture_time_s());
+  return ok;
 }
 
 bool VideoSource::read(Frame& frame) {
@@ -279,29 +343,13 @@ bool VideoSource::read(Frame& frame) {
                                        height_));
     }
   } else {
-    if (capture_->luma) {
-      cv::Mat1b luma;
-      ok = capture_->luma->next(&luma, options_.decode, &owner);
-      raw = luma;
-      frame.inter_coded = ok && capture_->luma->inter_coded();
-    } else {
-      QuietOpenCv quiet;
-      try {
-        ok = options_.decode ? capture_->cap.read(raw) && !raw.empty()
-                             : capture_->cap.grab();
-      } catch (const cv::Exception&) {
-        ok = false;
-      }
-    }
-    if (ok && options_.decode && (raw.cols != width_ || raw.rows != height_)) {
-      ok = false;  // a corrupt frame; treat as the end of what decodes
-    }
+    ok = read_video(raw, owner, frame);
   }
   if (!ok) {
     finish();
     return false;
   }
-  const long index = frames_read_;
+  const long index = capture_ && capture_->bag ? frames_read_ : index_;
   if (!times_.empty() && index >= static_cast<long>(times_.size())) {
     throw_in_file(timestamps_path_,
                   fmt::format("has {} rows but {} has more frames (frame {} "

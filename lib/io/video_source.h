@@ -7,12 +7,16 @@
 #include <vector>
 
 #include "pushlab/io/bag_streams.h"
+#include "pushlab/io/frame_numbering.h"
 #include "pushlab/io/session_manifest.h"
 
 namespace pushlab {
 
 // One decoded frame on the session clock.
 struct Frame {
+  // The frame's number in the recording: by the container's timestamps
+  // where it has them, so frames lost to damage leave a gap (a bag's and an
+  // untimed video's frames are numbered as read).
   long index = 0;
   double t = 0;
   cv::Mat image;  // CV_8UC1 when VideoSourceOptions::gray, else BGR
@@ -36,8 +40,10 @@ struct VideoSourceOptions {
 // Streams the session's frames from a video file (libav straight to luma,
 // else the OpenCV FFmpeg backend) or
 // a directory of PNG/JPEG images sorted by name, one at a time; never holds
-// more than the current frame. Times come from video.timestamps
-// (`frame,t`) or t_i = start_time + i / fps.
+// more than the current frame. Frame i (Frame::index) has the time
+// video.timestamps gives it (`frame,t`) or t_i = start_time + i / fps.
+// Frames that do not decode (corrupt data, an unreadable image) are counted
+// as lost, not renumbered.
 class VideoSource {
  public:
   // Opens and decodes the first frame (for its size); throws InputError
@@ -61,6 +67,13 @@ class VideoSource {
   // Decoding failed before the announced end: the caller warns
   // "video.mp4: decoding stopped after N of M frames".
   bool broke_off() const { return broke_off_; }
+  // Frames before the last one read that were lost (missing from the
+  // container, corrupt, unreadable images), and where.
+  long frames_lost() const { return numbering_.lost(); }
+  const std::vector<FrameGap>& gaps() const { return numbering_.gaps(); }
+  // After the end: one warning per gap (frames, times, count), for frames
+  // numbered without timestamps, and for decoding that broke off.
+  std::vector<std::string> loss_warnings() const;
 
   bool is_image_dir() const { return image_dir_; }
   // The video file or image directory, as a path.
@@ -79,6 +92,9 @@ class VideoSource {
 
  private:
   bool next_image(cv::Mat& image);
+  bool read_video(cv::Mat& raw, std::shared_ptr<const void>& owner,
+                  Frame& frame);
+  std::optional<double> capture_time_s() const;
   void finish();
   void open_bag(const std::string& session_dir,
                 const SessionManifest& manifest);
@@ -100,6 +116,9 @@ class VideoSource {
   int height_ = 0;
   std::optional<long> count_hint_;
   long frames_read_ = 0;
+  FrameNumbering numbering_;
+  long index_ = 0;  // of the frame last decoded
+  std::vector<std::string> image_warnings_;
   long next_image_ = 0;
   bool broke_off_ = false;
   bool ended_ = false;

@@ -42,8 +42,11 @@ struct TrackedFrame {
 struct Track {
   std::vector<TrackedFrame> frames;
   long frames_read = 0;
-  long frames_expected = 0;         // from the container, 0 if unknown
-  bool broke_off = false;           // decoding stopped before the announced end
+  long frames_expected = 0;  // from the container, 0 if unknown
+  bool broke_off = false;    // decoding stopped before the announced end
+  // Frames of the recording before the last one read that never decoded
+  // (VideoSource::gaps); frames holds only those read.
+  long frames_lost = 0;
   std::vector<int> other_ids_seen;  // tags seen that are not the object
   long rejected = 0;  // object-id detections rejected (margin or jump)
   // tag.bundle: tags left out of a frame's fused pose as outliers.

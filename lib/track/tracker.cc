@@ -520,10 +520,9 @@ void VideoTracker::finish_counts() {
                                             : detection_->other_ids();
   track_.rejected = bundle_detection_ ? bundle_detection_->rejected()
                                       : detection_->rejected();
-  if (track_.broke_off) {
-    track_.warnings.push_back(
-        fmt::format("{}: decoding stopped after {} of {} frames", video_,
-                    track_.frames_read, track_.frames_expected));
+  track_.frames_lost = source_.frames_lost();
+  for (std::string& w : source_.loss_warnings()) {
+    track_.warnings.push_back(std::move(w));
   }
 }
 
