@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <nlohmann/json.hpp>
 
 #include "pushlab/io/csv_reader.h"
@@ -204,6 +205,224 @@ TEST(DamagedVideo, TwentyKilobytesInTheMiddleOfAnAviLoseFramesNotTime) {
     compared += frame > kFirst;
   }
   EXPECT_GT(compared, frames / 3);
+}
+
+// --- The rest of the catalogue: `pushlab info` (one pass over the video)
+// on a generated session with one manipulation.
+
+const char kShortSession[] =
+    "multi-distance --pushes 2 --duration-scale 0.5 --fps 15 "
+    "--resolution 320x240 --seed 1";
+constexpr long kFrames = 210;  // 14 s at 15 fps
+
+// A copy of the generated session `video` (mp4, avi, frames) to damage.
+fs::path session_copy(const std::string& name, const std::string& video) {
+  const fs::path made = test::generated_session(
+      "damaged-" + video, std::string(kShortSession) + " --video " + video);
+  const fs::path dir = test::fresh_dir("damaged-" + name) / "session";
+  fs::copy(made, dir, fs::copy_options::recursive);
+  return dir;
+}
+
+test::RunResult info(const fs::path& dir) {
+  return test::run(test::pushlab() + " info " + test::q(dir));
+}
+
+// Runs ffmpeg (quiet, overwriting); true when it succeeded.
+bool ffmpeg(const std::string& args) {
+  return test::run("ffmpeg -nostdin -v error -y " + args).exit_code == 0;
+}
+
+void expect_has(const test::RunResult& r, const std::string& text) {
+  EXPECT_NE(r.output.find(text), std::string::npos)
+      << "output: " << r.output << "\nexpected: " << text;
+}
+
+TEST(DamagedVideo, CorruptJpegOfOneAviFrameIsThatFrameLost) {
+  const fs::path dir = session_copy("avi-one-frame", "avi");
+  std::string avi = test::read_text(dir / "video.avi");
+  const std::vector<size_t> chunks = avi_frame_chunks(avi);
+  ASSERT_EQ(static_cast<long>(chunks.size()), kFrames);
+  // Frame 50's JPEG payload overwritten, its chunk header kept.
+  const size_t at = chunks[50];
+  uint32_t length = 0;
+  std::memcpy(&length, avi.data() + at + 4, 4);
+  for (size_t j = at + 8; j < at + 8 + length; ++j) {
+    avi[j] = static_cast<char>((j * 37) % 251);
+  }
+  test::write_text(dir / "video.avi", avi);
+  const test::RunResult r = info(dir);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  expect_has(r, (dir / "video.avi").string() +
+                    ": frame 50 (t 3.333 s) lost: 1 frame missing or not "
+                    "decodable; later frames keep their times");
+  expect_has(r, "209 frames (1 lost), 320x240, 15.000 fps, 0.000 .. 13.933 s");
+}
+
+TEST(DamagedVideo, AviCutMidFrameWarnsWhereDecodingStopped) {
+  const fs::path dir = session_copy("avi-cut", "avi");
+  const std::string avi = test::read_text(dir / "video.avi");
+  const std::vector<size_t> chunks = avi_frame_chunks(avi);
+  // In the middle of frame 150's data: frames 0-149 are whole.
+  test::write_text(dir / "video.avi", avi.substr(0, chunks[150] + 1000));
+  const test::RunResult r = info(dir);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  // The header still announces 210 frames; the MJPEG decoder conceals the
+  // missing half of frame 150, so 151 frames decode.
+  expect_has(r, (dir / "video.avi").string() +
+                    ": decoding stopped after 151 of 210 frames");
+  expect_has(r,
+             "video.avi (video file): 151 frames of 210 announced (broke "
+             "off), 320x240");
+}
+
+TEST(DamagedVideo, Mp4CutMidFrameHasNoMoovAndIsExitTwo) {
+  const fs::path dir = session_copy("mp4-cut", "mp4");
+  const std::string mp4 = test::read_text(dir / "video.mp4");
+  ASSERT_GT(mp4.find("moov"), mp4.size() / 2);  // written last
+  test::write_text(dir / "video.mp4", mp4.substr(0, mp4.size() / 2));
+  const test::RunResult r = info(dir);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  expect_has(r, "error: " + (dir / "video.mp4").string() +
+                    ": no 'moov' box: the MP4's index, which a recorder "
+                    "writes when it stops, is missing (a recording cut off?)");
+}
+
+TEST(DamagedVideo, Mp4WithoutItsMoovBoxIsExitTwo) {
+  const fs::path dir = session_copy("mp4-no-moov", "mp4");
+  const std::string mp4 = test::read_text(dir / "video.mp4");
+  const size_t box = mp4.find("moov") - 4;
+  uint32_t size = 0;
+  for (int b = 0; b < 4; ++b) {
+    size = size << 8 | static_cast<unsigned char>(mp4[box + b]);
+  }
+  test::write_text(dir / "video.mp4",
+                   mp4.substr(0, box) + mp4.substr(box + size));
+  const test::RunResult r = info(dir);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  expect_has(r, ": no 'moov' box: the MP4's index");
+}
+
+TEST(DamagedVideo, FastStartMp4CutMidFrameDecodesUpToTheCut) {
+  const fs::path dir = session_copy("mp4-faststart-cut", "mp4");
+  const fs::path faststart = dir / "faststart.mp4";
+  ASSERT_TRUE(ffmpeg("-i " + test::q(dir / "video.mp4") +
+                     " -c copy -movflags +faststart " + test::q(faststart)));
+  const std::string mp4 = test::read_text(faststart);
+  ASSERT_LT(mp4.find("moov"), mp4.find("mdat"));  // the index first
+  fs::remove(faststart);
+  test::write_text(dir / "video.mp4", mp4.substr(0, mp4.size() * 6 / 10));
+  const test::RunResult r = info(dir);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  expect_has(r, (dir / "video.mp4").string() + ": decoding stopped after ");
+  expect_has(r, " of 210 frames");
+  expect_has(r, "announced (broke off)");
+}
+
+TEST(DamagedVideo, NoVideoStreamIsExitTwo) {
+  const fs::path dir = session_copy("mp4-zero-frames", "mp4");
+  ASSERT_TRUE(ffmpeg("-i " + test::q(dir / "video.mp4") +
+                     " -frames:v 0 -c copy " + test::q(dir / "empty.mp4")));
+  fs::rename(dir / "empty.mp4", dir / "video.mp4");
+  const test::RunResult r = info(dir);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  expect_has(r, "error: " + (dir / "video.mp4").string() +
+                    ": the file holds no video stream; expected a recording "
+                    "with at least one frame");
+}
+
+// The generated mp4 re-encoded losslessly to pix_fmt and extracted beside
+// its source: every frame tracked as in the source, its pose within
+// max_deg and max_mm, and nothing lost or numbered without timestamps.
+void expect_reencoding_tracks_as_source(const std::string& pix_fmt,
+                                        double max_deg, double max_mm) {
+  const fs::path dir = session_copy("mp4-" + pix_fmt, "mp4");
+  const fs::path source = dir.parent_path() / "source";
+  fs::copy(dir, source, fs::copy_options::recursive);
+  ASSERT_TRUE(ffmpeg("-i " + test::q(source / "video.mp4") +
+                     " -c:v libx264 -qp 0 -pix_fmt " + pix_fmt + " " +
+                     test::q(dir / "video.mp4")));
+  const fs::path a = dir.parent_path() / "a", b = dir.parent_path() / "b";
+  const auto ra = test::run(test::pushlab() + " extract -q " + test::q(source) +
+                            " -o " + test::q(a));
+  const auto rb = test::run(test::pushlab() + " extract " + test::q(dir) +
+                            " -o " + test::q(b));
+  ASSERT_EQ(ra.exit_code, 0) << ra.output;
+  ASSERT_EQ(rb.exit_code, 0) << rb.output;
+  EXPECT_EQ(rb.output.find("lost"), std::string::npos) << rb.output;
+  EXPECT_EQ(rb.output.find("timestamp"), std::string::npos) << rb.output;
+  const auto want = rows_by_frame(a / "track.csv");
+  const auto got = rows_by_frame(b / "track.csv");
+  ASSERT_EQ(got.size(), static_cast<size_t>(kFrames));
+  for (const auto& [frame, row] : got) {
+    ASSERT_EQ(row[2], want.at(frame)[2]) << frame;
+    if (row[2] != "1") continue;
+    EXPECT_LT(angle_between_deg(row, want.at(frame)), max_deg) << frame;
+    EXPECT_LT(distance_mm(row, want.at(frame)), max_mm) << frame;
+  }
+}
+
+// Lossless 10-bit: luma y becomes 4y, which the decoder scales back (it
+// went to OpenCV's BGR path before, which numbered the two frames flushed
+// from the decoder without timestamps); the track is the 8-bit one's.
+TEST(DamagedVideo, TenBitVideoTracksAsItsEightBitSource) {
+  expect_reencoding_tracks_as_source("yuv420p10le", 1e-4, 1e-6);
+}
+
+// 4:4:4 chroma: the luma plane is read as for 4:2:0; ffmpeg's conversion
+// rounds luma by a level here and there, so the poses agree to a fraction
+// of their noise.
+TEST(DamagedVideo, FourFourFourVideoTracksAsItsSource) {
+  expect_reencoding_tracks_as_source("yuv444p", 0.1, 0.05);
+}
+
+TEST(DamagedVideo, RotationMetadataIsIgnoredWithAWarning) {
+  const fs::path dir = session_copy("mp4-rotated", "mp4");
+  ASSERT_TRUE(ffmpeg("-i " + test::q(dir / "video.mp4") +
+                     " -c copy -metadata:s:v:0 rotate=90 " +
+                     test::q(dir / "rotated.mp4")));
+  fs::rename(dir / "rotated.mp4", dir / "video.mp4");
+  const test::RunResult r = info(dir);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  expect_has(r, (dir / "video.mp4").string() +
+                    ": rotation metadata (90 deg) ignored: frames are used "
+                    "as stored (320x240)");
+  expect_has(r, "210 frames, 320x240");
+}
+
+TEST(DamagedVideo, UnreadableImageIsALostFrame) {
+  const fs::path dir = session_copy("image-unreadable", "frames");
+  test::write_text(dir / "frames" / "frame_000007.png", "not a png");
+  const test::RunResult r = info(dir);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  expect_has(r, (dir / "frames" / "frame_000007.png").string() +
+                    ": cannot decode the image: frame 7 (t 0.467 s) lost");
+  expect_has(r, "209 frames (1 lost), 320x240");
+}
+
+TEST(DamagedVideo, ImageOfAnotherSizeIsALostFrame) {
+  const fs::path dir = session_copy("image-size", "frames");
+  const fs::path png = dir / "frames" / "frame_000120.png";
+  ASSERT_TRUE(ffmpeg("-i " + test::q(png) + " -vf scale=160:120 " +
+                     test::q(dir / "small.png")));
+  fs::rename(dir / "small.png", png);
+  const test::RunResult r = info(dir);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  expect_has(r, png.string() +
+                    ": frame size 160x120 differs from the first frame's "
+                    "320x240: frame 120 (t 8.000 s) lost");
+  expect_has(r, "209 frames (1 lost), 320x240");
+}
+
+TEST(DamagedVideo, NoImageDecodesIsExitTwo) {
+  const fs::path dir = session_copy("image-none", "frames");
+  for (const auto& e : fs::directory_iterator(dir / "frames")) {
+    test::write_text(e.path(), "x");
+  }
+  const test::RunResult r = info(dir);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  expect_has(r, "error: " + (dir / "frames").string() +
+                    ": none of the 210 images decodes");
 }
 
 }  // namespace

@@ -3,29 +3,39 @@
 extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
+#include <libavutil/display.h>
 #include <libavutil/pixdesc.h>
 }
 
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <vector>
 
 namespace pushlab {
 namespace {
 
-// Plane 0 holds 8-bit luma, one byte per pixel (planar or semi-planar YUV,
-// grey); packed, RGB, palette and high-bit-depth formats do not.
+// Plane 0 holds luma, one sample per pixel: 8 bits in a byte, or 9-16 bits
+// in a little-endian 16-bit word (10-bit H.264/HEVC); packed, RGB, palette
+// and big-endian formats do not.
 bool has_luma_plane(int format) {
   const AVPixFmtDescriptor* d =
       av_pix_fmt_desc_get(static_cast<AVPixelFormat>(format));
   if (d == nullptr || d->nb_components < 1) return false;
-  if (d->flags & (AV_PIX_FMT_FLAG_RGB | AV_PIX_FMT_FLAG_PAL |
-                  AV_PIX_FMT_FLAG_BITSTREAM | AV_PIX_FMT_FLAG_HWACCEL)) {
+  if (d->flags &
+      (AV_PIX_FMT_FLAG_RGB | AV_PIX_FMT_FLAG_PAL | AV_PIX_FMT_FLAG_BITSTREAM |
+       AV_PIX_FMT_FLAG_HWACCEL | AV_PIX_FMT_FLAG_BE | AV_PIX_FMT_FLAG_FLOAT)) {
     return false;
   }
-  return d->comp[0].plane == 0 && d->comp[0].depth == 8 &&
-         d->comp[0].step == 1 && d->comp[0].offset == 0 &&
+  const int depth = d->comp[0].depth;
+  const int step = depth == 8 ? 1 : 2;
+  return d->comp[0].plane == 0 && depth >= 8 && depth <= 16 &&
+         d->comp[0].step == step && d->comp[0].offset == 0 &&
          d->comp[0].shift == 0;
+}
+
+int luma_depth(int format) {
+  return av_pix_fmt_desc_get(static_cast<AVPixelFormat>(format))->comp[0].depth;
 }
 
 bool is_full_range(const AVFrame& f) {
@@ -42,17 +52,41 @@ bool is_full_range(const AVFrame& f) {
   }
 }
 
-// Limited-range luma 16..235 to 0..255, rounded, as swscale does it.
-const std::array<uint8_t, 256>& limited_to_full() {
-  static const std::array<uint8_t, 256> table = [] {
-    std::array<uint8_t, 256> t{};
-    for (int y = 0; y < 256; ++y) {
-      const double v = std::round((y - 16) * 255.0 / 219.0);
-      t[y] = static_cast<uint8_t>(std::clamp(v, 0.0, 255.0));
+// Luma of `depth` bits to 0..255, rounded as swscale does it: limited range
+// (16..235 scaled by 2^(depth - 8)) is expanded, full range rescaled.
+std::vector<uint8_t> luma_table(int depth, bool full) {
+  const int levels = 1 << depth;
+  const double scale = static_cast<double>(1 << (depth - 8));
+  std::vector<uint8_t> t(static_cast<size_t>(levels));
+  for (int y = 0; y < levels; ++y) {
+    const double v = full
+                         ? std::round(y * 255.0 / (levels - 1))
+                         : std::round((y - 16 * scale) * 255.0 / (219 * scale));
+    t[static_cast<size_t>(y)] = static_cast<uint8_t>(std::clamp(v, 0.0, 255.0));
+  }
+  return t;
+}
+
+// Plane 0 of f to 8-bit full-range luma through table (luma_table).
+void copy_luma(const AVFrame& f, const std::vector<uint8_t>& table,
+               bool identity, cv::Mat1b* luma) {
+  luma->create(f.height, f.width);
+  const bool wide = luma_depth(f.format) > 8;
+  for (int y = 0; y < f.height; ++y) {
+    const uint8_t* in = f.data[0] + static_cast<ptrdiff_t>(y) * f.linesize[0];
+    uint8_t* out = luma->ptr(y);
+    if (wide) {
+      const auto* in16 = reinterpret_cast<const uint16_t*>(in);
+      const size_t top = table.size() - 1;
+      for (int x = 0; x < f.width; ++x) {
+        out[x] = table[std::min<size_t>(in16[x], top)];
+      }
+    } else if (identity) {
+      std::memcpy(out, in, static_cast<size_t>(f.width));
+    } else {
+      for (int x = 0; x < f.width; ++x) out[x] = table[in[x]];
     }
-    return t;
-  }();
-  return table;
+  }
 }
 
 // Frames per second as the container announces them (average, else the
@@ -108,7 +142,10 @@ struct LumaDecoder::State {
   AVFrame* frame = nullptr;
   AVPacket* packet = nullptr;
   int stream = -1;
-  int index_cursor = 0;  // time_from_index
+  int index_cursor = 0;        // time_from_index
+  std::vector<uint8_t> table;  // luma_table of table_depth, table_full
+  int table_depth = 0;
+  bool table_full = false;
   bool flushing = false;
   bool ended = false;
 
@@ -150,6 +187,13 @@ std::unique_ptr<LumaDecoder> LumaDecoder::open(const std::string& path,
   s.packet = av_packet_alloc();
   if (s.frame == nullptr || s.packet == nullptr) return nullptr;
   d->frame_rate_ = container_frame_rate(*stream);
+  const uint8_t* matrix =
+      av_stream_get_side_data(stream, AV_PKT_DATA_DISPLAYMATRIX, nullptr);
+  if (matrix != nullptr) {
+    const double r =
+        av_display_rotation_get(reinterpret_cast<const int32_t*>(matrix));
+    if (std::isfinite(r)) d->rotation_deg_ = r == 0 ? 0 : r;  // no -0
+  }
   d->width_ = stream->codecpar->width;
   d->height_ = stream->codecpar->height;
   if (d->width_ <= 0 || d->height_ <= 0) return nullptr;
@@ -229,7 +273,8 @@ bool LumaDecoder::next(cv::Mat1b* luma, bool decode,
       f.pict_type == AV_PICTURE_TYPE_BI;
   if (owner != nullptr) owner->reset();
   const bool full = is_full_range(f);
-  if (decode && luma != nullptr && owner != nullptr && full) {
+  if (decode && luma != nullptr && owner != nullptr && full &&
+      luma_depth(f.format) == 8) {
     AVFrame* kept = av_frame_clone(s.frame);  // a new reference, no copy
     if (kept != nullptr) {
       *owner = std::shared_ptr<const void>(kept, [](const void* p) {
@@ -243,20 +288,36 @@ bool LumaDecoder::next(cv::Mat1b* luma, bool decode,
     }
   }
   if (decode && luma != nullptr) {
-    luma->create(height_, width_);
-    const auto& table = limited_to_full();
-    for (int y = 0; y < height_; ++y) {
-      const uint8_t* in = f.data[0] + static_cast<ptrdiff_t>(y) * f.linesize[0];
-      uint8_t* out = luma->ptr(y);
-      if (full) {
-        std::memcpy(out, in, static_cast<size_t>(width_));
-      } else {
-        for (int x = 0; x < width_; ++x) out[x] = table[in[x]];
-      }
+    const int depth = luma_depth(f.format);
+    if (s.table.empty() || s.table_depth != depth || s.table_full != full) {
+      s.table = luma_table(depth, full);
+      s.table_depth = depth;
+      s.table_full = full;
     }
+    copy_luma(f, s.table, full && depth == 8, luma);
   }
   av_frame_unref(s.frame);
   return true;
+}
+
+std::string why_no_frames(const std::string& path) {
+  AVFormatContext* format = nullptr;
+  if (avformat_open_input(&format, path.c_str(), nullptr, nullptr) < 0) {
+    return {};
+  }
+  std::string why;
+  if (avformat_find_stream_info(format, nullptr) >= 0) {
+    const int v =
+        av_find_best_stream(format, AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
+    if (v == AVERROR_STREAM_NOT_FOUND) {
+      why = "the file holds no video stream";
+    } else if (v >= 0 && format->streams[v]->nb_frames == 0 &&
+               format->streams[v]->duration <= 0 && format->duration <= 0) {
+      why = "the video stream holds no frames";
+    }
+  }
+  avformat_close_input(&format);
+  return why;
 }
 
 }  // namespace pushlab

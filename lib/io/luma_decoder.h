@@ -10,11 +10,12 @@ namespace pushlab {
 // Decodes a video file's frames straight to their luma plane with libav:
 // the tag tracker needs grey levels, and the YUV -> BGR -> grey round trip
 // of cv::VideoCapture costs as much as the decoding. Limited-range luma
-// (16..235) is expanded to 0..255 as a colour conversion would.
+// (16..235) is expanded to 0..255 as a colour conversion would; 9-16-bit
+// luma (10-bit video) is scaled to 8 bits.
 class LumaDecoder {
  public:
   // Nullptr when the file cannot be opened, has no video stream, or its
-  // pixel format has no 8-bit luma plane (the caller falls back to OpenCV).
+  // pixel format has no luma plane (the caller falls back to OpenCV).
   // threads: decoder threads (frame and slice threading), >= 1.
   static std::unique_ptr<LumaDecoder> open(const std::string& path,
                                            int threads);
@@ -40,6 +41,10 @@ class LumaDecoder {
   // The container's frame rate (frames per second); 0 when not announced.
   double frame_rate() const { return frame_rate_; }
 
+  // The display rotation the container asks for (degrees counter-clockwise,
+  // 0 when none); the frames are returned as stored, unrotated.
+  double rotation_deg() const { return rotation_deg_; }
+
   int width() const { return width_; }
   int height() const { return height_; }
   // Frames the container announces (stream count, else duration x rate).
@@ -54,7 +59,12 @@ class LumaDecoder {
   bool inter_coded_ = false;
   std::optional<double> time_s_;
   double frame_rate_ = 0;
+  double rotation_deg_ = 0;
   std::optional<long> count_hint_;
 };
+
+// Why libav cannot give a file's frames, where it can tell: "the file holds
+// no video stream", "the video stream holds no frames"; empty otherwise.
+std::string why_no_frames(const std::string& path);
 
 }  // namespace pushlab

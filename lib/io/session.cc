@@ -131,7 +131,7 @@ Session open_session(const std::string& dir,
     v.frame_span = last - first + 1;
     v.frames_lost = video.frames_lost();
     v.broke_off = video.broke_off();
-    for (std::string& w : video.loss_warnings()) {
+    for (std::string& w : video.warnings()) {
       s.warnings.push_back(std::move(w));
     }
     if (v.broke_off) {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -55,6 +56,33 @@ bool is_image_name(const fs::path& p) {
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return std::tolower(c); });
   return ext == ".png" || ext == ".jpg" || ext == ".jpeg";
+}
+
+// An MP4/MOV (an `ftyp` box first) whose top-level boxes hold no `moov`:
+// the index a recorder writes last, missing when it was cut off.
+bool mp4_without_moov(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  uint64_t at = 0;
+  bool first = true;
+  while (true) {
+    unsigned char head[16];
+    in.seekg(static_cast<std::streamoff>(at));
+    if (!in.read(reinterpret_cast<char*>(head), 8)) return !first;
+    const std::string type(reinterpret_cast<char*>(head) + 4, 4);
+    if (first && type != "ftyp") return false;
+    if (type == "moov") return false;
+    first = false;
+    uint64_t size = 0;
+    for (int b = 0; b < 4; ++b) size = size << 8 | head[b];
+    if (size == 1) {  // 64-bit size after the type
+      if (!in.read(reinterpret_cast<char*>(head) + 8, 8)) return true;
+      size = 0;
+      for (int b = 8; b < 16; ++b) size = size << 8 | head[b];
+    }
+    if (size == 0) return true;  // the last box runs to the end
+    if (size < 8) return true;   // not a box: no moov found before it
+    at += size;
+  }
 }
 
 // `frame,t`: frame 0, 1, 2, ... and strictly increasing t.
@@ -145,6 +173,18 @@ VideoSource::VideoSource(const std::string& session_dir,
       }
     }
     if (!ok || !(capture_->luma || capture_->cap.isOpened())) {
+      if (mp4_without_moov(path_)) {
+        throw_in_file(path_,
+                      "no 'moov' box: the MP4's index, which a recorder "
+                      "writes when it stops, is missing (a recording cut "
+                      "off?); no frame can be located without it");
+      }
+      const std::string why = why_no_frames(path_);
+      if (!why.empty()) {
+        throw_in_file(path_, fmt::format("{}; expected a recording with at "
+                                         "least one frame",
+                                         why));
+      }
       throw_in_file(path_,
                     "cannot open the video (OpenCV FFmpeg backend); expected "
                     "a container/codec FFmpeg decodes (mp4, avi, mkv) or a "
@@ -153,6 +193,7 @@ VideoSource::VideoSource(const std::string& session_dir,
     if (capture_->luma) {
       count_hint_ = capture_->luma->frame_count_hint();
       numbering_ = FrameNumbering(capture_->luma->frame_rate());
+      rotation_deg_ = capture_->luma->rotation_deg();
       cv::Mat1b luma;
       ok = capture_->luma->next(&luma);
       first = luma;
@@ -160,6 +201,9 @@ VideoSource::VideoSource(const std::string& session_dir,
       const double count = capture_->cap.get(cv::CAP_PROP_FRAME_COUNT);
       if (count >= 1 && count < 1e9) count_hint_ = static_cast<long>(count);
       numbering_ = FrameNumbering(capture_->cap.get(cv::CAP_PROP_FPS));
+      // Frames as stored, as with libav (the calibration is of those).
+      capture_->cap.set(cv::CAP_PROP_ORIENTATION_AUTO, 0);
+      rotation_deg_ = capture_->cap.get(cv::CAP_PROP_ORIENTATION_META);
       try {
         ok = capture_->cap.read(first) && !first.empty();
       } catch (const cv::Exception&) {
@@ -266,11 +310,17 @@ std::optional<double> VideoSource::capture_time_s() const {
   return ms / 1000;
 }
 
-std::vector<std::string> VideoSource::loss_warnings() const {
+std::vector<std::string> VideoSource::warnings() const {
   std::vector<std::string> out = image_warnings_;
   if (!image_dir_ && bag_times_.empty()) {
     out = numbering_warnings(path_, numbering_,
                              [this](long i) { return time_of(i); });
+  }
+  if (rotation_deg_ != 0 && std::isfinite(rotation_deg_)) {
+    out.push_back(fmt::format(
+        "{}: rotation metadata ({:g} deg) ignored: frames are used as stored "
+        "({}x{}), the orientation the camera calibration must be of",
+        path_, rotation_deg_, width_, height_));
   }
   if (broke_off_) {
     out.push_back(fmt::format("{}: decoding stopped after {} of {} frames",

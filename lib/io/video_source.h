@@ -72,8 +72,10 @@ class VideoSource {
   long frames_lost() const { return numbering_.lost(); }
   const std::vector<FrameGap>& gaps() const { return numbering_.gaps(); }
   // After the end: one warning per gap (frames, times, count), for frames
-  // numbered without timestamps, and for decoding that broke off.
-  std::vector<std::string> loss_warnings() const;
+  // numbered without timestamps, for decoding that broke off, and for
+  // display-rotation metadata (ignored: frames are used as stored, as the
+  // camera was calibrated).
+  std::vector<std::string> warnings() const;
 
   bool is_image_dir() const { return image_dir_; }
   // The video file or image directory, as a path.
@@ -116,6 +118,7 @@ class VideoSource {
   int height_ = 0;
   std::optional<long> count_hint_;
   long frames_read_ = 0;
+  double rotation_deg_ = 0;  // the container's display rotation
   FrameNumbering numbering_;
   long index_ = 0;  // of the frame last decoded
   std::vector<std::string> image_warnings_;

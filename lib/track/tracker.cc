@@ -521,7 +521,7 @@ void VideoTracker::finish_counts() {
   track_.rejected = bundle_detection_ ? bundle_detection_->rejected()
                                       : detection_->rejected();
   track_.frames_lost = source_.frames_lost();
-  for (std::string& w : source_.loss_warnings()) {
+  for (std::string& w : source_.warnings()) {
     track_.warnings.push_back(std::move(w));
   }
 }
