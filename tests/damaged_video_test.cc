@@ -7,6 +7,7 @@
 #include <cstring>
 #include <nlohmann/json.hpp>
 
+#include "damaged_session.h"
 #include "pushlab/io/csv_reader.h"
 #include "pushlab/io/frame_numbering.h"
 #include "test_support.h"
@@ -139,10 +140,7 @@ double distance_mm(const std::vector<std::string>& a,
 // The AVI demuxer resynchronises on the next chunk and counts on; frame
 // times come from the index, so every later frame keeps its time.
 TEST(DamagedVideo, TwentyKilobytesInTheMiddleOfAnAviLoseFramesNotTime) {
-  const fs::path made = test::generated_session(
-      "damaged-avi",
-      "multi-distance --pushes 2 --duration-scale 0.5 --fps 15 "
-      "--resolution 320x240 --video avi --seed 1");
+  const fs::path made = test::short_session("avi");
   const fs::path root = test::fresh_dir("damaged-avi");
   const fs::path session = root / "session";
   fs::copy(made, session, fs::copy_options::recursive);
@@ -210,33 +208,15 @@ TEST(DamagedVideo, TwentyKilobytesInTheMiddleOfAnAviLoseFramesNotTime) {
 // --- The rest of the catalogue: `pushlab info` (one pass over the video)
 // on a generated session with one manipulation.
 
-const char kShortSession[] =
-    "multi-distance --pushes 2 --duration-scale 0.5 --fps 15 "
-    "--resolution 320x240 --seed 1";
-constexpr long kFrames = 210;  // 14 s at 15 fps
-
-// A copy of the generated session `video` (mp4, avi, frames) to damage.
-fs::path session_copy(const std::string& name, const std::string& video) {
-  const fs::path made = test::generated_session(
-      "damaged-" + video, std::string(kShortSession) + " --video " + video);
-  const fs::path dir = test::fresh_dir("damaged-" + name) / "session";
-  fs::copy(made, dir, fs::copy_options::recursive);
-  return dir;
-}
-
-test::RunResult info(const fs::path& dir) {
-  return test::run(test::pushlab() + " info " + test::q(dir));
-}
-
 // Runs ffmpeg (quiet, overwriting); true when it succeeded.
 bool ffmpeg(const std::string& args) {
   return test::run("ffmpeg -nostdin -v error -y " + args).exit_code == 0;
 }
 
-void expect_has(const test::RunResult& r, const std::string& text) {
-  EXPECT_NE(r.output.find(text), std::string::npos)
-      << "output: " << r.output << "\nexpected: " << text;
-}
+using test::expect_has;
+using test::info;
+using test::session_copy;
+constexpr long kFrames = test::kShortFrames;
 
 TEST(DamagedVideo, CorruptJpegOfOneAviFrameIsThatFrameLost) {
   const fs::path dir = session_copy("avi-one-frame", "avi");

@@ -467,8 +467,15 @@ TEST(IoSession, InfoOnAnEpochClockMatchesTheRelativeClock) {
                        "1581072656.165 s"),
             std::string::npos)
       << r.out;
-  // One warning, for the partly covered push 2.
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  // Three warnings: the partly covered push 2, and the windows of this
+  // compressed session (pushes 0.5 s apart) overlapping, with every digit.
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 3) << r.err;
+  EXPECT_NE(r.err.find("pushes.csv:4: push 2's window [1581072655.4146, "
+                       "1581072656.7146] s overlaps push 1's "
+                       "[1581072654.8146, 1581072656.1146] s (line 3) by 0.7 "
+                       "s"),
+            std::string::npos)
+      << r.err;
 
   const Session s = open_session(dir.string());
   ASSERT_EQ(s.coverage.size(), 3u);

@@ -14,3 +14,5 @@ pushlab_test(usage_messages_test usage_messages_test.cc
 # The catalogue of damaged recordings (docs/session-format.md).
 pushlab_test(damaged_video_test damaged_video_test.cc
   SESSIONS "DamagedVideo.*")
+pushlab_test(damaged_biotac_test damaged_biotac_test.cc LABEL sessions)
+pushlab_test(damaged_pushes_test damaged_pushes_test.cc LABEL sessions)

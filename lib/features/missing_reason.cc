@@ -8,8 +8,12 @@
 namespace pushlab {
 namespace {
 
-std::string haptic_reason(double t0, const PdcSignal& signal,
+std::string haptic_reason(double t0, const HapticFeatures& haptic,
+                          const PdcSignal& signal,
                           const SessionManifest::Timing& timing) {
+  if (haptic.pdc_constant) {
+    return "push finger's PDC constant through the window (sensor dead?)";
+  }
   const double from = t0 + std::min(timing.baseline_s[0], timing.samples_s[0]);
   const double to = t0 + std::max(timing.baseline_s[1], timing.samples_s[3]);
   if (signal.t.empty() || to < signal.t.front() || from > signal.t.back()) {
@@ -54,7 +58,8 @@ std::string missing_reason(const PushFeatures& push, const PdcSignal& signal,
                            const FeatureOptions& options) {
   const double t0 = push.push.t_start;
   const std::string haptic =
-      push.haptic.haptic_ok ? "" : haptic_reason(t0, signal, timing);
+      push.haptic.haptic_ok ? ""
+                            : haptic_reason(t0, push.haptic, signal, timing);
   const std::string visual =
       push.visual.visual_ok
           ? ""

@@ -70,6 +70,17 @@ std::optional<double> pdc_baseline(const PdcSignal& signal, double from,
   return sum / static_cast<double>(hi - lo);
 }
 
+bool pdc_constant(const PdcSignal& signal, double from, double to) {
+  const std::vector<double>& ts = signal.t;
+  const size_t lo = std::lower_bound(ts.begin(), ts.end(), from) - ts.begin();
+  const size_t hi = std::upper_bound(ts.begin(), ts.end(), to) - ts.begin();
+  if (hi < lo + 2) return false;
+  for (size_t i = lo + 1; i < hi; ++i) {
+    if (signal.pdc[i] != signal.pdc[lo]) return false;
+  }
+  return true;
+}
+
 HapticFeatures compute_haptic_features(const PdcSignal& signal, double t0,
                                        const SessionManifest::Timing& timing,
                                        const HapticOptions& options) {
@@ -89,7 +100,10 @@ HapticFeatures compute_haptic_features(const PdcSignal& signal, double t0,
   f.pk2 = slope(2);
   f.pk3 = slope(3);
   f.pk4 = f.p[3];
-  f.haptic_ok = f.pk1 && f.pk2 && f.pk3 && f.pk4;
+  f.pdc_constant =
+      pdc_constant(signal, t0 + std::min(timing.baseline_s[0], s[0]),
+                   t0 + std::max(timing.baseline_s[1], s[3]));
+  f.haptic_ok = f.pk1 && f.pk2 && f.pk3 && f.pk4 && !f.pdc_constant;
   // One instant lost makes the push's haptic features missing as a whole:
   // a partial feature vector would enter the rewards as if complete.
   if (!f.haptic_ok) f.pk1 = f.pk2 = f.pk3 = f.pk4 = std::nullopt;

@@ -52,13 +52,20 @@ struct HapticFeatures {
   std::optional<double> pk1, pk2, pk3;  // counts/s
   std::optional<double> pk4;            // counts
   bool haptic_ok = false;
+  // The PDC took one value from the baseline to the last instant: a push
+  // always moves it, so the sensor was dead (pk1..pk4 missing).
+  bool pdc_constant = false;
 };
+
+// Whether the samples in [from, to] (two or more) all have one PDC value.
+bool pdc_constant(const PdcSignal& signal, double from, double to);
 
 // pk1..pk4 of a push starting at t0 (session clock) with the session's
 // timing: p(s) = PDC(t0 + s) - baseline over t0 + baseline_s,
 // pk_j = (p(s_j) - p(s_{j-1})) / (s_j - s_{j-1}) for j = 1..3, pk4 = p(s_3).
 // Anything missing stays missing (never zero); when one instant or the
-// baseline is missing, pk1..pk4 are all missing.
+// baseline is missing, or the PDC is constant over them (pdc_constant),
+// pk1..pk4 are all missing.
 HapticFeatures compute_haptic_features(const PdcSignal& signal, double t0,
                                        const SessionManifest::Timing& timing,
                                        const HapticOptions& options = {});

@@ -26,6 +26,9 @@ struct BiotacLog {
     double t_to;
   };
   std::vector<Gap> gaps(double min_gap_s = 0.1) const;
+  // Warnings where the sampling rate changes (a block of 50 intervals whose
+  // median is 1.5x or more that of the block before), at most 5.
+  std::vector<std::string> interval_changes() const;
 };
 
 // How a CSV-form log is read: session.yaml biotac.columns (native name ->

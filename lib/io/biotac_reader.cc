@@ -312,17 +312,50 @@ std::optional<double> time_in_seconds(const std::string& text,
   return *value / ticks;
 }
 
+namespace {
+
+// Why the time at i went back, where the log tells: the samples from i on
+// repeat earlier ones (a block written twice), or the clock jumped back by
+// more than a second (a reset). Empty otherwise.
+std::string why_time_went_back(const std::vector<double>& times,
+                               const std::vector<long>& lines, size_t i) {
+  const auto begin = times.begin();
+  const size_t j =
+      std::lower_bound(begin, begin + static_cast<long>(i) - 1, times[i]) -
+      begin;
+  if (j + 1 < i && times[j] == times[i]) {
+    size_t k = 1;
+    while (i + k < times.size() && j + k < i && times[i + k] == times[j + k]) {
+      ++k;
+    }
+    return fmt::format(
+        ": lines {}-{} repeat the times of lines {}-{} (a block written "
+        "twice?)",
+        lines[i], lines[i + k - 1], lines[j], lines[j + k - 1]);
+  }
+  constexpr double kResetS = 1.0;
+  if (times[i - 1] - times[i] > kResetS) {
+    return fmt::format(
+        ": the clock went back {} s (a clock reset?)",
+        times[i - 1] - times[i]);
+  }
+  return {};
+}
+
+}  // namespace
+
 void check_times(const std::vector<double>& times,
                  const std::vector<long>& lines, InputProblems& problems) {
   for (size_t i = 1; i < times.size(); ++i) {
     if (!(times[i] > times[i - 1])) {
+      const bool repeats = times[i] == times[i - 1];
       problems.at_line(
           lines[i],
           fmt::format("time {} s {} the previous sample's {} s (line "
-                      "{}); expected strictly increasing times",
-                      times[i],
-                      times[i] == times[i - 1] ? "repeats" : "goes back before",
-                      times[i - 1], lines[i - 1]),
+                      "{}){}; expected strictly increasing times",
+                      times[i], repeats ? "repeats" : "goes back before",
+                      times[i - 1], lines[i - 1],
+                      repeats ? "" : why_time_went_back(times, lines, i)),
           "times that do not increase");
     }
   }
@@ -376,6 +409,34 @@ std::vector<BiotacLog::Gap> BiotacLog::gaps(double min_gap_s) const {
   const double threshold = std::max(min_gap_s, 2.0 * median_interval());
   for (size_t i = 1; i < t.size(); ++i) {
     if (t[i] - t[i - 1] > threshold) out.push_back({t[i - 1], t[i]});
+  }
+  return out;
+}
+
+// Medians of consecutive blocks of kBlock intervals; a block whose median
+// differs from the one before by 1.5x or more is a change of rate.
+std::vector<std::string> BiotacLog::interval_changes() const {
+  constexpr size_t kBlock = 50;
+  constexpr size_t kListed = 5;
+  std::vector<std::string> out;
+  double previous = 0;
+  for (size_t from = 1; from + kBlock <= t.size(); from += kBlock) {
+    std::vector<double> dt(kBlock);
+    for (size_t k = 0; k < kBlock; ++k) {
+      dt[k] = t[from + k] - t[from + k - 1];
+    }
+    std::nth_element(dt.begin(), dt.begin() + kBlock / 2, dt.end());
+    const double median = dt[kBlock / 2];
+    if (previous > 0 && (median > 1.5 * previous || previous > 1.5 * median)) {
+      if (out.size() < kListed) {
+        out.push_back(fmt::format(
+            "{}: the sample interval changes from {:.4f} s to {:.4f} s near t "
+            "= {:.3f} s (BioTac clock): instants are interpolated at either "
+            "rate",
+            file, previous, median, t[from - 1]));
+      }
+    }
+    previous = median;
   }
   return out;
 }

@@ -173,8 +173,11 @@ CsvTable parse_csv(const std::string& text, const std::string& file,
     }
     if (options.check_shape && cells.size() != table.header.size()) {
       throw_at_line(file, record_line,
-                    fmt::format("expected {} cells as in the header, got {}",
-                                table.header.size(), cells.size()));
+                    fmt::format("expected {} cells as in the header, got {}{}",
+                                table.header.size(), cells.size(),
+                                cells.size() < table.header.size()
+                                    ? ": a row cut off, or a missing value?"
+                                    : ": a stray separator?"));
     }
     table.rows.push_back(std::move(cells));
     table.line_numbers.push_back(record_line);

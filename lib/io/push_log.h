@@ -35,4 +35,12 @@ struct CsvTable;
 // name table.file and its line numbers.
 PushLog push_log_from_table(const CsvTable& table);
 
+// Warnings about the log's order: a row whose t_start is before the row
+// above it (rows are used in the file's order), and a push whose window
+// [t_start + lead, t_start + tail] overlaps the next push's in time (each
+// push's features then include the other's motion). At most 10 of each,
+// then a count.
+std::vector<std::string> push_log_warnings(const PushLog& log, double lead,
+                                           double tail);
+
 }  // namespace pushlab

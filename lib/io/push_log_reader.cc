@@ -11,6 +11,7 @@
 #include "pushlab/io/csv_reader.h"
 #include "pushlab/io/input_error.h"
 #include "pushlab/io/push_log.h"
+#include "pushlab/io/time_text.h"
 
 namespace pushlab {
 
@@ -81,6 +82,64 @@ PushLog push_log_from_table(const CsvTable& table) {
                   "header");
   }
   return log;
+}
+
+namespace {
+
+// Up to kListed messages, then one counting the rest.
+void add_listed(std::vector<std::string>& out, std::vector<std::string> found,
+                const std::string& file, const std::string& what) {
+  constexpr size_t kListed = 10;
+  for (size_t k = 0; k < found.size() && k < kListed; ++k) {
+    out.push_back(std::move(found[k]));
+  }
+  if (found.size() > kListed) {
+    out.push_back(
+        fmt::format("{}: {} more {}", file, found.size() - kListed, what));
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> push_log_warnings(const PushLog& log, double lead,
+                                           double tail) {
+  std::vector<std::string> unsorted, overlaps;
+  const auto& p = log.pushes;
+  for (size_t i = 1; i < p.size(); ++i) {
+    if (p[i].t_start < p[i - 1].t_start) {
+      unsorted.push_back(fmt::format(
+          "{}:{}: push {} (t_start {} s) comes after push {} (t_start {} s, "
+          "line {}): rows not in time order; they are used in the file's "
+          "order",
+          log.file, p[i].line, p[i].push_id, seconds_text(p[i].t_start),
+          p[i - 1].push_id, seconds_text(p[i - 1].t_start), p[i - 1].line));
+    }
+  }
+  std::vector<const PushCommand*> by_time;
+  for (const PushCommand& c : p) by_time.push_back(&c);
+  std::stable_sort(by_time.begin(), by_time.end(),
+                   [](const PushCommand* a, const PushCommand* b) {
+                     return a->t_start < b->t_start;
+                   });
+  for (size_t i = 1; i < by_time.size(); ++i) {
+    const PushCommand& a = *by_time[i - 1];
+    const PushCommand& b = *by_time[i];
+    const double overlap = (a.t_start + tail) - (b.t_start + lead);
+    if (overlap > 0) {
+      overlaps.push_back(fmt::format(
+          "{}:{}: push {}'s window [{}, {}] s overlaps push {}'s [{}, {}] s "
+          "(line {}) by {:.3g} s: each push's features include the other's "
+          "motion",
+          log.file, b.line, b.push_id, seconds_text(b.t_start + lead),
+          seconds_text(b.t_start + tail), a.push_id,
+          seconds_text(a.t_start + lead), seconds_text(a.t_start + tail),
+          a.line, overlap));
+    }
+  }
+  std::vector<std::string> out;
+  add_listed(out, std::move(unsorted), log.file, "rows out of time order");
+  add_listed(out, std::move(overlaps), log.file, "overlapping push windows");
+  return out;
 }
 
 }  // namespace pushlab

@@ -97,6 +97,9 @@ Session open_session(const std::string& dir,
                                m.biotac.fingers, m.push_finger, biotac_options);
   }
   check_spring_finger(dir, m, s.biotac);
+  for (std::string& w : s.biotac.interval_changes()) {
+    s.warnings.push_back(std::move(w));
+  }
 
   // The constructor decodes the first frame, which gives the frame size.
   VideoSourceOptions video_options;
@@ -206,6 +209,9 @@ Session open_session(const std::string& dir,
               before ? "before" : "after"));
     }
     s.coverage.push_back(c);
+  }
+  for (std::string& w : push_log_warnings(s.pushes, lead, tail)) {
+    s.warnings.push_back(std::move(w));
   }
   return s;
 }
