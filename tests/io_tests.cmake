@@ -16,3 +16,4 @@ pushlab_test(damaged_video_test damaged_video_test.cc
   SESSIONS "DamagedVideo.*")
 pushlab_test(damaged_biotac_test damaged_biotac_test.cc LABEL sessions)
 pushlab_test(damaged_pushes_test damaged_pushes_test.cc LABEL sessions)
+pushlab_test(resource_limits_test resource_limits_test.cc)

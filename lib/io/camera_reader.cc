@@ -19,6 +19,7 @@
 #include "pushlab/io/camera_model.h"
 #include "pushlab/io/csv_reader.h"
 #include "pushlab/io/input_error.h"
+#include "pushlab/io/yaml_error.h"
 #include "pushlab/io/yaml_reader.h"
 
 namespace pushlab {
@@ -209,8 +210,7 @@ CameraModel read_ros_form(const std::string& path) {
   try {
     root = YAML::LoadFile(path);
   } catch (const YAML::ParserException& e) {
-    throw_at_line(path, e.mark.line + 1,
-                  fmt::format("YAML syntax error: {}", e.msg));
+    throw_at_line(path, e.mark.line + 1, yaml_syntax_message(e));
   } catch (const YAML::Exception& e) {
     throw_in_file(path, fmt::format("cannot read YAML: {}", e.msg));
   }

@@ -16,6 +16,10 @@ namespace {
 
 // Splits one record starting at `pos`; advances `pos` past its line end and
 // counts the physical lines it spans (quoted cells may hold newlines).
+// Far more columns than any log has (a ROS BioTac log has ~230): a line of
+// millions of cells is damage, refused before it takes the memory.
+constexpr size_t kMaxCells = 100000;
+
 std::vector<std::string> split_record(const std::string& text, size_t& pos,
                                       long& line, const std::string& file) {
   std::vector<std::string> cells;
@@ -47,6 +51,12 @@ std::vector<std::string> split_record(const std::string& text, size_t& pos,
       cells.push_back(std::move(cell));
       cell.clear();
       ++pos;
+      if (cells.size() >= kMaxCells) {
+        throw_at_line(file, start_line,
+                      fmt::format("more than {} cells in one row; expected a "
+                                  "CSV table of at most {} columns",
+                                  kMaxCells, kMaxCells));
+      }
     } else if (c == '\r' && pos + 1 < text.size() && text[pos + 1] == '\n') {
       pos += 2;
       ++line;

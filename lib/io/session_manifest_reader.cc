@@ -644,8 +644,7 @@ SessionManifest read_session_manifest(const std::string& session_dir) {
   try {
     root = YAML::LoadFile(file);
   } catch (const YAML::ParserException& e) {
-    throw_at_line(file, e.mark.line + 1,
-                  fmt::format("YAML syntax error: {}", e.msg));
+    throw_at_line(file, e.mark.line + 1, yaml_syntax_message(e));
   } catch (const YAML::BadFile&) {
     throw_in_file(file, "cannot open file");
   } catch (const YAML::Exception& e) {

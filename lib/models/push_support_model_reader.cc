@@ -11,6 +11,7 @@
 
 #include "pushlab/io/csv_reader.h"
 #include "pushlab/io/input_error.h"
+#include "pushlab/io/yaml_error.h"
 #include "pushlab/io/yaml_reader.h"
 #include "pushlab/models/push_support_model.h"
 
@@ -144,8 +145,7 @@ PushSupportInput read_push_support_input(const std::string& path) {
   } catch (const YAML::BadFile&) {
     throw_in_file(path, "cannot open the model file");
   } catch (const YAML::ParserException& e) {
-    throw_at_line(path, e.mark.line + 1,
-                  fmt::format("YAML syntax error: {}", e.msg));
+    throw_at_line(path, e.mark.line + 1, yaml_syntax_message(e));
   } catch (const YAML::Exception& e) {
     throw_in_file(path, fmt::format("cannot read YAML: {}", e.msg));
   }
