@@ -99,10 +99,14 @@ int run_synth(SynthArgs& a) {
         "--table-only writes pushes.csv only: not with --format bag");
   }
   OutputDir out(a.out);
-  if (a.table_only) {
-    generate_table(o, out);
-  } else {
-    generate_session(o, out);
+  try {
+    if (a.table_only) {
+      generate_table(o, out);
+    } else {
+      generate_session(o, out);
+    }
+  } catch (const OutputError& e) {
+    throw OutputError(out.as_final(e.what()));
   }
   out.write_text("provenance.json", provenance.dump());
   out.commit();

@@ -405,5 +405,20 @@ TEST(DamagedVideo, NoImageDecodesIsExitTwo) {
                     ": none of the 210 images decodes");
 }
 
+// The disk fills while synth writes the video (files of at most 100 x 512
+// bytes, SIGXFSZ ignored so the write fails with EFBIG): exit 2 naming the
+// file under its final name, and nothing left behind.
+TEST(DamagedVideo, DiskFullWhileWritingAVideoIsExitTwoLeavingNothing) {
+  const fs::path root = test::fresh_dir("damaged-disk-full");
+  const test::RunResult r =
+      test::run("ulimit -f 100; trap '' XFSZ; " + test::pushlab() + " synth " +
+                test::kShortSession + " -q -j 1 -o " + test::q(root / "s"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  expect_has(r, "error: " + (root / "s" / "video.mp4").string() +
+                    ": cannot write (writing a packet: File too large); "
+                    "nothing replaced");
+  EXPECT_TRUE(fs::is_empty(root)) << r.output;
+}
+
 }  // namespace
 }  // namespace pushlab

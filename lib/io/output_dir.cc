@@ -203,4 +203,14 @@ void write_file_atomic(const fs::path& path, const std::string& text) {
   fs::rename(tmp, path);
 }
 
+std::string OutputDir::as_final(const std::string& message) const {
+  std::string out = message;
+  const std::string staged = staging_.string(), named = dir_.string();
+  for (size_t at = out.find(staged); at != std::string::npos;
+       at = out.find(staged, at + named.size())) {
+    out.replace(at, staged.size(), named);
+  }
+  return out + "; nothing replaced";
+}
+
 }  // namespace pushlab

@@ -34,6 +34,9 @@ class OutputDir {
   void write_text(const std::string& relative, const std::string& text);
   // Puts the staged directory in place of dir().
   void commit();
+  // `message` with the staged directory named as dir() and "; nothing
+  // replaced": for errors of writers given path() (a full disk).
+  std::string as_final(const std::string& message) const;
 
   // As given (for messages).
   const std::filesystem::path& dir() const { return dir_; }

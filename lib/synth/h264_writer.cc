@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "pushlab/io/output_dir.h"
+
 extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
@@ -39,6 +41,13 @@ struct H264Writer::State {
           fmt::format("{}: {}: {}", path, what, av_message(code)));
     }
   }
+  // A failure to write the file (a full disk): the output is at fault.
+  void check_written(int code, const char* what) const {
+    if (code < 0) {
+      throw OutputError(fmt::format("{}: cannot write ({}: {})", path, what,
+                                    av_message(code)));
+    }
+  }
 
   // Sends one frame (or nullptr to flush) and writes what comes out.
   void encode(AVFrame* f) {
@@ -52,7 +61,8 @@ struct H264Writer::State {
       if (packet->duration == 0) packet->duration = 1;
       av_packet_rescale_ts(packet, codec->time_base, stream->time_base);
       packet->stream_index = stream->index;
-      check(av_interleaved_write_frame(format, packet), "writing a packet");
+      check_written(av_interleaved_write_frame(format, packet),
+                    "writing a packet");
     }
   }
 
@@ -109,9 +119,10 @@ void open_encoder(H264Writer::State& s, const std::string& path, int width,
   s.stream->time_base = s.codec->time_base;
   s.check(avcodec_parameters_from_context(s.stream->codecpar, s.codec),
           "setting the stream parameters");
-  s.check(avio_open(&s.format->pb, path.c_str(), AVIO_FLAG_WRITE),
-          "opening the file");
-  s.check(avformat_write_header(s.format, nullptr), "writing the header");
+  s.check_written(avio_open(&s.format->pb, path.c_str(), AVIO_FLAG_WRITE),
+                  "opening the file");
+  s.check_written(avformat_write_header(s.format, nullptr),
+                  "writing the header");
   s.header_written = true;
   s.frame = av_frame_alloc();
   s.packet = av_packet_alloc();
@@ -145,7 +156,7 @@ void finish_encoder(H264Writer::State& s) {
   if (s.closed || !s.header_written) return;
   s.closed = true;
   s.encode(nullptr);
-  s.check(av_write_trailer(s.format), "writing the trailer");
+  s.check_written(av_write_trailer(s.format), "writing the trailer");
 }
 
 }  // namespace
