@@ -335,9 +335,8 @@ std::string why_time_went_back(const std::vector<double>& times,
   }
   constexpr double kResetS = 1.0;
   if (times[i - 1] - times[i] > kResetS) {
-    return fmt::format(
-        ": the clock went back {} s (a clock reset?)",
-        times[i - 1] - times[i]);
+    return fmt::format(": the clock went back {} s (a clock reset?)",
+                       times[i - 1] - times[i]);
   }
   return {};
 }
