@@ -420,5 +420,16 @@ TEST(DamagedVideo, DiskFullWhileWritingAVideoIsExitTwoLeavingNothing) {
   EXPECT_TRUE(fs::is_empty(root)) << r.output;
 }
 
+// An undamaged bag topic: its frames are numbered as read, none lost and
+// no break (the frame numbering of files must not apply to it).
+TEST(DamagedVideo, UndamagedBagTopicHasNothingLost) {
+  const fs::path made = test::generated_session(
+      "damaged-bag", std::string(test::kShortSession) + " --format bag");
+  const test::RunResult r = info(made);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output.find("warning"), std::string::npos) << r.output;
+  expect_has(r, "(bag topic): 210 frames, 320x240");
+}
+
 }  // namespace
 }  // namespace pushlab

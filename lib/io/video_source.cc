@@ -324,17 +324,23 @@ std::vector<std::string> VideoSource::warnings() const {
   }
   if (broke_off_) {
     out.push_back(fmt::format("{}: decoding stopped after {} of {} frames",
-                              path_, numbering_.last() + 1,
+                              path_, frames_in_recording(),
                               count_hint_.value_or(0)));
   }
   return out;
+}
+
+// Up to the last frame read, lost ones included; a bag's frames are
+// numbered as read.
+long VideoSource::frames_in_recording() const {
+  return bag_times_.empty() ? numbering_.last() + 1 : frames_read_;
 }
 
 void VideoSource::finish() {
   ended_ = true;
   if (capture_ && capture_->bag) bag_clock_ = capture_->bag->clock();
   capture_.reset();
-  const long frames = numbering_.last() + 1;  // read and lost
+  const long frames = frames_in_recording();
   if (!image_dir_ && count_hint_ && frames < *count_hint_) broke_off_ = true;
   if (!times_.empty() && static_cast<long>(times_.size()) > frames &&
       !broke_off_) {

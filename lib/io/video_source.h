@@ -98,6 +98,7 @@ class VideoSource {
                   Frame& frame);
   std::optional<double> capture_time_s() const;
   void finish();
+  long frames_in_recording() const;
   void open_bag(const std::string& session_dir,
                 const SessionManifest& manifest);
 
