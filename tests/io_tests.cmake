@@ -11,3 +11,9 @@ pushlab_test(output_safety_test output_safety_test.cc
   SESSIONS "OutputApart.ExtractIntoItsSessionOrBelowItIsRefused:OutputDir.KilledExtractLeavesThePreviousResultByteForByte:OutputDir.FullDiskIsExitTwoWithThePreviousResultIntact")
 pushlab_test(usage_messages_test usage_messages_test.cc
   SESSIONS "ExtractReasons.*")
+# The catalogue of damaged recordings (docs/session-format.md).
+pushlab_test(damaged_video_test damaged_video_test.cc
+  SESSIONS "DamagedVideo.*")
+pushlab_test(damaged_biotac_test damaged_biotac_test.cc LABEL sessions)
+pushlab_test(damaged_pushes_test damaged_pushes_test.cc LABEL sessions)
+pushlab_test(resource_limits_test resource_limits_test.cc)
