@@ -11,6 +11,9 @@ endif()
 
 option(PUSHLAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PUSHLAB_TESTS "Build the GoogleTest suite" ON)
+# Only the readers of user data and their libFuzzer targets (tests/fuzz),
+# instrumented for coverage, ASan and UBSan: scripts/fuzz, with clang.
+option(PUSHLAB_FUZZ "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
 
 include(GNUInstallDirs)
 include(cmake/pushlab_targets.cmake)
@@ -57,6 +60,11 @@ file(CREATE_LINK ${PROJECT_SOURCE_DIR}/lib ${PUSHLAB_INCLUDE_DIR}/pushlab SYMBOL
 install(FILES ${PROJECT_BINARY_DIR}/generated/pushlab/version.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pushlab)
 
+if(PUSHLAB_FUZZ)
+  # The readers and their fuzz targets, nothing else (tests/fuzz).
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 add_subdirectory(lib/io)
 add_subdirectory(lib/tag)
 add_subdirectory(lib/track)

@@ -13,7 +13,11 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
   # target's own level.
   string(REPLACE "-O3" "" CMAKE_CXX_FLAGS_RELEASE "${CMAKE_CXX_FLAGS_RELEASE}")
   string(REPLACE "-O3" "" CMAKE_C_FLAGS_RELEASE "${CMAKE_C_FLAGS_RELEASE}")
-  if(PUSHLAB_SANITIZE)
+  if(PUSHLAB_FUZZ)
+    # libFuzzer's advice; -O1 also keeps the fuzz build short.
+    set(PUSHLAB_LIB_OPTIMIZATION -O1)
+    set(PUSHLAB_GLUE_OPTIMIZATION -O1)
+  elseif(PUSHLAB_SANITIZE)
     set(PUSHLAB_LIB_OPTIMIZATION -O2)
     set(PUSHLAB_GLUE_OPTIMIZATION -Og)
   else()
@@ -34,6 +38,15 @@ function(pushlab_target_options target kind)
       # libstdc++'s <regex> (std::function moved in _State): false positives
       # in a system header that the Release build does not show.
       -Wno-maybe-uninitialized)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+  if(PUSHLAB_FUZZ)
+    # Coverage feedback for libFuzzer in everything pushlab compiles; the
+    # fuzz executables link -fsanitize=fuzzer (tests/fuzz/CMakeLists.txt).
+    # Line tables name the source lines of a finding at little build cost.
+    target_compile_options(${target} PRIVATE
+      -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+      -fno-sanitize-recover=undefined -gline-tables-only)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
 endfunction()
