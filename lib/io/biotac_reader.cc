@@ -119,13 +119,21 @@ struct RosColumn {
   long list_size = -1;  // set by the first row
 };
 
-// The columns of `header` (with "%time" already "time") that carry Biotac
-// fields of the fingers in ros_fingers; `push_pdc_column` gets the header
-// name of the push finger's PDC when present.
+// A header's tactile or element number; -1 past 9 digits, which no
+// BioTac field has (and std::stoi would throw on).
+long header_number(const std::string& digits) {
+  return digits.size() > 9 ? -1 : std::stol(digits);
+}
+
+// The columns of `header` (with "%time" already "time", on line `line` of
+// `file`) that carry Biotac fields of the fingers in ros_fingers;
+// `push_pdc_column` gets the header name of the push finger's PDC when
+// present.
 std::vector<RosColumn> ros_columns(const std::vector<std::string>& header,
                                    const std::vector<std::string>& ros_fingers,
                                    const std::string& push_finger,
-                                   std::string& push_pdc_column) {
+                                   std::string& push_pdc_column,
+                                   const std::string& file, long line) {
   using Kind = RosColumn::Kind;
   static const std::regex tactile_re(R"(field\.tactiles(\d+)\.(\w+))");
   static const std::regex indexed_re(R"((pac|electrodes)(\d+))");
@@ -133,8 +141,8 @@ std::vector<RosColumn> ros_columns(const std::vector<std::string>& header,
   for (size_t c = 1; c < header.size(); ++c) {
     std::smatch m;
     if (!std::regex_match(header[c], m, tactile_re)) continue;
-    const size_t k = std::stoul(m[1].str());
-    if (k >= ros_fingers.size()) continue;
+    const long k = header_number(m[1].str());
+    if (k < 0 || static_cast<size_t>(k) >= ros_fingers.size()) continue;
     const std::string& finger = ros_fingers[k];
     const std::string field = m[2].str();
     if (finger == push_finger && field == "pdc") {
@@ -148,7 +156,14 @@ std::vector<RosColumn> ros_columns(const std::vector<std::string>& header,
     } else if (field == "electrodes") {
       columns.push_back({c, Kind::kList, finger + "_e", 1, false, finger});
     } else if (std::regex_match(field, im, indexed_re)) {
-      const int i = std::stoi(im[2].str());
+      const long i = header_number(im[2].str());
+      if (i < 0) {
+        throw_at_line(file, line,
+                      fmt::format("column '{}': element number {} is too "
+                                  "large; expected field.tactiles<k>.{}<i> "
+                                  "with i of at most 9 digits",
+                                  header[c], im[2].str(), im[1].str()));
+      }
       const std::string name = im[1].str() == "pac"
                                    ? fmt::format("{}_pac{}", finger, i)
                                    : fmt::format("{}_e{}", finger, i + 1);
@@ -258,7 +273,8 @@ BiotacLog read_ros(const std::string& text, const std::string& file,
     if (header.empty()) {
       header = cells;
       header[0] = header[0].substr(1);  // "%time" -> "time"
-      columns = ros_columns(header, ros_fingers, push_finger, push_pdc_column);
+      columns = ros_columns(header, ros_fingers, push_finger, push_pdc_column,
+                            file, line_no);
       continue;
     }
     read_ros_row(cells, header, line_no, columns, log);
