@@ -29,6 +29,16 @@ std::string field_or(const std::map<std::string, std::string>& m,
   return it == m.end() ? "" : it->second;
 }
 
+// rosbag_storage throws BagException for a chunk that does not decompress
+// or a message record its index points past; the bag's user gets the file.
+[[noreturn]] void throw_damaged(const std::string& path,
+                                const rosbag::BagException& e) {
+  throw_in_file(path, fmt::format("damaged: a chunk or message its index "
+                                  "names does not read back ({}, from "
+                                  "rosbag_storage)",
+                                  e.what()));
+}
+
 // rosbag_storage's reader: the index, chunk decompression and ordering.
 class StorageImpl : public BagReader::Impl {
  public:
@@ -89,21 +99,29 @@ class StorageCursor : public BagCursor {
 
   bool next(BagMessage& m) override {
     if (it_ == view_.end()) return false;
-    const rosbag::MessageInstance& instance = *it_;
-    buffer_.resize(instance.size());
-    ByteSink sink{buffer_.data()};
-    instance.write(sink);
-    m.connection = impl_.by_header_.at(instance.getConnectionHeader().get());
-    m.receive_ns = static_cast<long long>(instance.getTime().toNSec());
+    try {
+      const rosbag::MessageInstance& instance = *it_;
+      buffer_.resize(instance.size());
+      ByteSink sink{buffer_.data()};
+      instance.write(sink);
+      m.connection = impl_.by_header_.at(instance.getConnectionHeader().get());
+      m.receive_ns = static_cast<long long>(instance.getTime().toNSec());
+      ++it_;
+    } catch (const rosbag::BagException& e) {
+      throw_damaged(impl_.bag_.getFileName(), e);
+    }
     m.data = buffer_.data();
     m.size = buffer_.size();
-    ++it_;
     return true;
   }
 
   bool skip() override {
     if (it_ == view_.end()) return false;
-    ++it_;
+    try {
+      ++it_;
+    } catch (const rosbag::BagException& e) {
+      throw_damaged(impl_.bag_.getFileName(), e);
+    }
     return true;
   }
 
@@ -116,7 +134,11 @@ class StorageCursor : public BagCursor {
 
 std::unique_ptr<BagCursor> StorageImpl::messages(
     const std::set<std::string>& topics) {
-  return std::make_unique<StorageCursor>(*this, topics);
+  try {
+    return std::make_unique<StorageCursor>(*this, topics);
+  } catch (const rosbag::BagException& e) {
+    throw_damaged(bag_.getFileName(), e);
+  }
 }
 
 // pushlab's own reading of the records, for bags without a usable index.
