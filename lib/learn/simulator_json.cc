@@ -115,6 +115,12 @@ Simulator parse_simulator(const std::string& text, const std::string& file) {
     throw_in_file(file, fmt::format("not valid JSON (byte {}): expected a "
                                     "simulator.json of pushlab simulate train",
                                     e.byte));
+  } catch (const json::out_of_range& e) {
+    // A number beyond a double's range ("number overflow parsing '1e400'").
+    const std::string what = e.what();
+    throw_in_file(file, fmt::format("not valid JSON: {}; expected a "
+                                    "simulator.json of pushlab simulate train",
+                                    what.substr(what.find(']') + 2)));
   }
   const Reader r(file);
   if (!doc.is_object()) r.fail("(top level)", "expected a JSON object");
