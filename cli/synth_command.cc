@@ -22,6 +22,7 @@ struct SynthArgs {
   std::string timestamps = "regular";
   bool table_only = false;
   bool no_distractor = false;
+  std::string background = "textured";
   std::string bundle_cover;
   CommonOptions common;
 };
@@ -41,6 +42,7 @@ int run_synth(SynthArgs& a) {
   parse_resolution(a.resolution, a.synth);
   a.synth.irregular_timestamps = a.timestamps == "irregular";
   a.synth.distractor = !a.no_distractor;
+  a.synth.plain_background = a.background == "plain";
   a.synth.progress = !a.common.quiet;
   if (!a.bundle_cover.empty()) {
     double t0 = 0, t1 = 0;
@@ -89,6 +91,7 @@ int run_synth(SynthArgs& a) {
         fmt::format("{},{}", (*o.bundle_cover_s)[0], (*o.bundle_cover_s)[1]));
   }
   provenance.set_option("distractor", o.distractor);
+  provenance.set_option("background", a.background);
   provenance.set_option("pushes", o.max_pushes);
   provenance.set_option(
       "group", o.group ? nlohmann::json(*o.group) : nlohmann::json(nullptr));
@@ -206,6 +209,11 @@ std::function<int()> setup_synth_command(CLI::App& sub) {
                  "enhanced and virtual-frame, none for the others)");
   sub.add_flag("--no-distractor", a->no_distractor,
                "Leave out the second tag of another id");
+  sub.add_option("--background", a->background,
+                 "textured (a hand far behind) or plain (one grey: a scene "
+                 "that decodes fast, with --noise 0 and --no-distractor)")
+      ->check(CLI::IsMember({"textured", "plain"}))
+      ->capture_default_str();
   add_common_options(sub, a->common);
   return [a] { return run_synth(*a); };
 }

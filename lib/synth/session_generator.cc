@@ -524,6 +524,7 @@ FrameJob SceneMaker::operator()(long index) const {
   job.scene.object_tag.tvec = to_cv(tag_centre);
   job.scene.face.size_m = {0.14, 0.05};
   job.scene.texture_seed = constants_.texture_seed;
+  if (options_.plain_background) job.scene.background_texture_amplitude = 0;
   if (options_.distractor) {
     job.scene.distractors.push_back(constants_.distractor);
   }

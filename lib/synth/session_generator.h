@@ -49,6 +49,9 @@ struct SynthOptions {
   // A finger over the bundle's first tag from [0] to [1] s (session clock).
   std::optional<std::array<double, 2>> bundle_cover_s;
   bool distractor = true;
+  // An untextured background: the simpler scene of scripts/bench-extract,
+  // which decodes faster and shows what tracking costs beside decoding.
+  bool plain_background = false;
   int max_pushes = 0;  // > 0: only the protocol's first N pushes
   // session.yaml group; unset: generated-<manipulation> for the compared
   // experiments (enhanced, virtual-frame), none for the others.
