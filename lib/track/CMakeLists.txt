@@ -5,11 +5,14 @@ pushlab_library(track
   coding_error.cc
   excursions.cc
   normal_cdf.cc
+  photometric_model.cc
   photometric_refinement.cc
+  photometric_scan.cc
   so3.cc
   tag_detector.cc
   tag_candidates.cc
   tag_family.cc
+  tag_follower.cc
   tag_pose.cc
   temporal_smoothing.cc
   tracker.cc

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "pushlab/io/camera_model.h"
+#include "pushlab/track/photometric_scan.h"
 #include "pushlab/track/tag_family.h"
 #include "pushlab/track/tag_pose.h"
 
@@ -59,9 +60,10 @@ struct PhotometricResult {
 
 // Direct photometric alignment of the known tag image: the 6-DoF pose, a
 // photometric model (offset, gain, linear gain gradient, a tone curve) and
-// the edge blur across x and y edges are fitted by Ceres to the pixels around
-// every cell edge, each pixel's distortion-corrected ray intersected with the
-// tag plane. Thread-safe (const); the per-pixel rays are computed once.
+// the edge blur across x and y edges are fitted (Levenberg-Marquardt) to the
+// pixels around every cell edge, each pixel's distortion-corrected ray
+// intersected with the tag plane. Thread-safe (const); the per-pixel rays are
+// computed once.
 class PhotometricRefiner {
  public:
   PhotometricRefiner(const CameraModel& camera, TagTemplate tag, double size_m,
@@ -74,7 +76,8 @@ class PhotometricRefiner {
   TagTemplate tag_;
   double size_m_;
   PhotometricOptions options_;
-  std::vector<cv::Vec2d> rays_;  // undistorted normalised ray of each pixel
+  RayTable rays_;
+  std::vector<CellInfo> cells_;  // of tag_
 };
 
 }  // namespace pushlab

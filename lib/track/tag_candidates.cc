@@ -48,6 +48,17 @@ double corner_rms(const CameraModel& camera, const TagPose& pose,
   return std::sqrt(sum / 4);
 }
 
+Candidate refined_candidate(const PhotometricResult& refined) {
+  Candidate c;
+  c.pose = refined.pose;
+  c.covariance = refined.pose_covariance;
+  c.model_covariance = refined.model_covariance;
+  c.inflation = refined.inflation;
+  c.cost = refined.cost;
+  c.refined = true;
+  return c;
+}
+
 std::vector<Candidate> solve_candidates(
     const CameraModel& camera, const cv::Mat1b& image,
     const std::vector<TagPose>& poses, bool refine_all,
@@ -59,21 +70,16 @@ std::vector<Candidate> solve_candidates(
     const TagPose& pose = poses[i];
     Candidate c;
     c.pose = pose;
-    c.covariance = corner_covariance(camera, pose, size, 0.15);
     if (refiner != nullptr && (i == 0 || refine_all)) {
       const PhotometricResult r = refiner->refine(image, pose);
       // A refinement that wanders far from the corners has locked onto
       // something else (an occluding finger); keep the corner pose then.
       if (r.ok && rotation_angle(r.pose.rotation, pose.rotation) < 0.1 &&
           (r.pose.translation - pose.translation).norm() < 0.2 * size) {
-        c.pose = r.pose;
-        c.covariance = r.pose_covariance;
-        c.model_covariance = r.model_covariance;
-        c.inflation = r.inflation;
-        c.cost = r.cost;
-        c.refined = true;
+        c = refined_candidate(r);
       }
     }
+    if (!c.refined) c.covariance = corner_covariance(camera, pose, size, 0.15);
     c.pose.reproj_px = corner_rms(camera, c.pose, corners, size);
     candidates.push_back(c);
   }

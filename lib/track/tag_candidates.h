@@ -21,6 +21,9 @@ Eigen::Matrix<double, 6, 6> corner_covariance(const CameraModel& camera,
 double corner_rms(const CameraModel& camera, const TagPose& pose,
                   const std::array<cv::Point2d, 4>& corners, double size_m);
 
+// A refinement's pose and covariances as a candidate.
+Candidate refined_candidate(const PhotometricResult& refined);
+
 // The planar solutions `poses` of one tag as candidates: the first (or all,
 // with refine_all) refined on the tag pattern when a refiner is given.
 std::vector<Candidate> solve_candidates(
