@@ -34,7 +34,6 @@ struct ExtractArgs {
   std::string out;
   bool plots = false;
   double slip_pk4 = -1;  // < 0: 3 x the session's median |pk4|
-  int detect_every = TrackOptions().detect_every;
   CommonOptions common;
 };
 
@@ -143,7 +142,6 @@ int run_extract(const ExtractArgs& a) {
   FeatureOptions options;
   if (a.slip_pk4 >= 0) options.slip_pk4 = a.slip_pk4;
   TrackOptions track_options;
-  track_options.detect_every = a.detect_every;
   const Extraction e =
       extract_session(a.session, a.common, options, track_options);
   const Session& session = e.session;
@@ -155,7 +153,6 @@ int run_extract(const ExtractArgs& a) {
   provenance.set_option("session",
                         fs::absolute(a.session).lexically_normal().string());
   provenance.set_option("plots", a.plots);
-  provenance.set_option("detect_every", a.detect_every);
   provenance.set_option("slip_pk4", features.slip_pk4
                                         ? nlohmann::json(*features.slip_pk4)
                                         : nlohmann::json(nullptr));
@@ -215,12 +212,6 @@ std::function<int()> setup_extract_command(CLI::App& sub) {
                  "pk4 above which a push is a slip, counts (default: 3 x "
                  "the session's median |pk4|)")
       ->check(CLI::NonNegativeNumber);
-  sub.add_option("--detect-every", a->detect_every,
-                 "Frames from one libapriltag detection to the next while the "
-                 "refinement follows the tag from frame to frame (1: detect "
-                 "every frame)")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
   add_common_options(sub, a->common);
   return [a] { return run_extract(*a); };
 }

@@ -12,7 +12,6 @@ pushlab_library(track
   tag_detector.cc
   tag_candidates.cc
   tag_family.cc
-  tag_follower.cc
   tag_pose.cc
   temporal_smoothing.cc
   tracker.cc

@@ -31,7 +31,6 @@
 #include "pushlab/track/so3.h"
 #include "pushlab/track/tag_candidates.h"
 #include "pushlab/track/tag_detector.h"
-#include "pushlab/track/tag_follower.h"
 #include "pushlab/track/tag_pose.h"
 #include "pushlab/track/tracker_token.h"
 
@@ -103,24 +102,6 @@ class DetectionStage {
       last_corners_ = found->corners;
       solve_planar(token);
     }
-  }
-
-  // A frame followed from the previous one (tag_follower.h): the window,
-  // the jump limits and the planar solutions' order go on from its pose.
-  void follow(const Token& token, const TagPose& pose) {
-    const double s = size_m_ / 2;
-    const std::vector<cv::Point2d> p = project_tag_points(
-        camera_, pose, {{-s, s, 0}, {s, s, 0}, {s, -s, 0}, {-s, -s, 0}});
-    const long index = token.frame.index;
-    have_motion_ = have_last_ && index - last_frame_ == 1;
-    previous_corners_ = last_corners_;
-    for (int c = 0; c < 4; ++c) last_corners_[c] = p[c];
-    have_last_ = true;
-    last_frame_ = index;
-    last_detection_t_ = token.frame.t;
-    last_pose_ = pose.rotation;
-    last_pose_t_ = token.frame.t;
-    have_pose_ = true;
   }
 
   std::vector<int> other_ids() const {
@@ -301,9 +282,6 @@ class VideoTracker {
     }
   }
   void refine_token(Token& token, std::thread::id caller) const;
-  // Following: the serial stage refines and chooses (tag_follower.h).
-  bool following() const { return refiner_ && options_.detect_every > 1; }
-  void follow_token(Token& token);
   void collect(std::unique_ptr<Token> token);
   TrackedFrame collect_bundle(const Token& token);
   void finish_counts();
@@ -322,9 +300,6 @@ class VideoTracker {
   std::optional<ReadAhead> reader_;
   std::unique_ptr<DetectionStage> detection_;
   std::unique_ptr<PhotometricRefiner> refiner_;
-  TagFollower follower_;
-  std::optional<Eigen::Matrix3d> followed_previous_;  // as previous_, serially
-  double followed_previous_t_ = 0;
   // tag.bundle sessions instead: the layout, its detection and one refiner
   // per bundle tag (the template differs per id).
   std::vector<BundleTagLayout> layout_;
@@ -351,8 +326,7 @@ VideoTracker::VideoTracker(const Session& session, const TrackOptions& options,
               manifest_.tag.object_offset_m[2]),
       jobs_(job_count(options)),
       source_(session.dir, manifest_, video_options(jobs_)),
-      video_(source_.path()),
-      follower_(options.detect_every, session.camera.fx()) {
+      video_(source_.path()) {
   check_frame_size();
   // About a second of video read ahead absorbs the frames where the tag is
   // lost and the whole frame is searched (~20x a window's time). Decoding
@@ -435,11 +409,7 @@ void VideoTracker::run_pipeline() {
             [&](tbb::flow_control& control) { return read_token(control); }) &
             tbb::make_filter<Token*, Token*>(tbb::filter_mode::serial_in_order,
                                              [&](Token* token) {
-                                               if (following()) {
-                                                 follow_token(*token);
-                                               } else {
-                                                 detect_token(*token);
-                                               }
+                                               detect_token(*token);
                                                return token;
                                              }) &
             tbb::make_filter<Token*, Token*>(tbb::filter_mode::parallel,
@@ -481,7 +451,7 @@ void VideoTracker::refine_token(Token& token, std::thread::id caller) const {
                            layout_[view.layout_index].size_m,
                            bundle_refiners_[view.layout_index].get());
     }
-  } else if (token.detected && !token.resolved) {
+  } else if (token.detected) {
     token.candidates =
         solve_candidates(session_.camera, cv::Mat1b(token.frame.image),
                          token.poses, token.refine_all, token.detection.corners,
@@ -490,51 +460,6 @@ void VideoTracker::refine_token(Token& token, std::thread::id caller) const {
   // Only poses travel further: the frame's buffer goes back to the decoder.
   token.frame.image.release();
   token.frame.pixels_owner.reset();
-}
-
-// Serial, in frame order: a frame after a refined one is refined from that
-// pose moved on (TagFollower); the others, and the followed ones the
-// follower does not accept, are detected and refined from their corners.
-void VideoTracker::follow_token(Token& token) {
-  token.resolved = true;
-  const double t = token.frame.t;
-  const cv::Mat1b image = grey_image(token.frame);
-  if (const std::optional<TagPose> start = follower_.start(token.frame.index)) {
-    PhotometricResult r = refiner_->refine(image, *start);
-    if (follower_.moved(r, *start, manifest_.tag.size_m)) {
-      const PhotometricResult again = refiner_->refine(image, r.pose);
-      if (again.ok) r = again;
-    }
-    if (follower_.accept(r, *start, manifest_.tag.size_m)) {
-      const Candidate c = refined_candidate(r);
-      token.detected = true;
-      token.followed = true;
-      token.candidates = {c};
-      token.chosen = 0;
-      detection_->follow(token, c.pose);
-      follower_.keep(token.frame.index, c, false);
-      followed_previous_ = c.pose.rotation;
-      followed_previous_t_ = t;
-      return;
-    }
-  }
-  (*detection_)(token);
-  if (token.detected) {
-    token.candidates = solve_candidates(
-        session_.camera, image, token.poses, token.refine_all,
-        token.detection.corners, manifest_.tag.size_m, refiner_.get());
-  }
-  if (!token.detected || token.candidates.empty()) {
-    follower_.lose();
-    return;
-  }
-  const bool recent = followed_previous_ && t - followed_previous_t_ < 0.5;
-  token.chosen = choose_candidate(token.candidates,
-                                  recent ? &*followed_previous_ : nullptr);
-  const Candidate& kept = token.candidates[token.chosen];
-  follower_.keep(token.frame.index, kept, true);
-  followed_previous_ = kept.pose.rotation;
-  followed_previous_t_ = t;
 }
 
 void VideoTracker::collect(std::unique_ptr<Token> token) {
@@ -546,12 +471,9 @@ void VideoTracker::collect(std::unique_ptr<Token> token) {
     f = collect_bundle(*token);
   } else if (token->detected && !token->candidates.empty()) {
     const bool recent = previous_ && f.t - previous_t_ < 0.5;
-    const size_t k = token->resolved
-                         ? token->chosen
-                         : choose_candidate(token->candidates,
-                                            recent ? &*previous_ : nullptr);
+    const size_t k =
+        choose_candidate(token->candidates, recent ? &*previous_ : nullptr);
     f = to_frame(token->frame, *token, token->candidates[k], offset_);
-    if (token->followed) f.reproj_px = f.margin = NAN;  // no corners
     kept = token->candidates[k];
     if (token->candidates.size() > 1) alternate = token->candidates[1 - k];
     previous_ = f.rotation;

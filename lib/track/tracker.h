@@ -25,11 +25,6 @@ struct TrackOptions {
   // a chi-square (6 dof) above this is left out of that frame.
   double bundle_chi2_gate = 22.46;  // 99.9 % point
   SmoothingOptions smoothing;
-  // Frames from one libapriltag detection to the next while the refinement
-  // follows the tag (one tag, refine on): a frame after a refined one
-  // starts from its pose moved on by the last frame's motion, and is
-  // detected anyway where that fails. 1: every frame from its detection.
-  int detect_every = 8;
   // Refinement pixels per frame. The smoothing averages over a window fixed
   // in time, so a high frame rate puts more frames in it: the budget is
   // max_pixels for a window of smoothing.min_half_window_frames frames and

@@ -49,12 +49,6 @@ struct Token {
   std::vector<TagPose> poses;
   bool refine_all = true;  // no recent track: refine every solution
   std::vector<Candidate> candidates;
-  // Following (TrackOptions::detect_every > 1): candidates refined and the
-  // kept one chosen in the serial stage; followed when it started from
-  // the previous frame's pose rather than from corners.
-  bool resolved = false;
-  size_t chosen = 0;
-  bool followed = false;
   // tag.bundle sessions: every bundle tag seen, instead of the fields above.
   std::vector<TagView> views;
 };
