@@ -81,6 +81,15 @@ Extraction extract_session(const std::string& session_dir,
   });
   progress.finish();
   for (const std::string& w : e.track.warnings) spdlog::warn("{}", w);
+  if (e.track.frames_read > 0) {
+    const double per_frame = 1e3 / static_cast<double>(e.track.frames_read);
+    spdlog::debug(
+        "tracking CPU per frame over {} frames: decode {:.3f} ms, detection "
+        "{:.3f} ms, refinement {:.3f} ms",
+        e.track.frames_read, e.track.cpu_decode_s * per_frame,
+        e.track.cpu_detection_s * per_frame,
+        e.track.cpu_refinement_s * per_frame);
+  }
   e.features = compute_session_features(e.session, e.track, options);
   return e;
 }

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "pushlab/io/thread_cpu.h"
+
 namespace pushlab {
 
 ReadAhead::ReadAhead(VideoSource& source, size_t capacity)
@@ -28,9 +30,12 @@ void ReadAhead::read_all() {
         if (stop_) return;
       }
       Frame frame;
+      const double cpu = thread_cpu_seconds();
       const bool more = source_.read(frame);
+      const double used = thread_cpu_seconds() - cpu;
       {
         std::lock_guard<std::mutex> lock(mutex_);
+        decode_cpu_s_ += used;
         if (more) {
           frames_.push_back(std::move(frame));
         } else {

@@ -26,6 +26,9 @@ class ReadAhead {
   // The next frame, false at the end; rethrows what the reader threw
   // (InputError for bad timestamps) once the frames before it are taken.
   bool next(Frame& frame);
+  // CPU time the reader thread spent decoding (s), once next() returned
+  // false.
+  double decode_cpu_s() const { return decode_cpu_s_; }
 
  private:
   void read_all();
@@ -38,6 +41,7 @@ class ReadAhead {
   bool ended_ = false;
   bool stop_ = false;
   std::exception_ptr error_;
+  double decode_cpu_s_ = 0;  // under mutex_ until ended_
   std::thread reader_;
 };
 

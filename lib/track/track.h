@@ -52,6 +52,11 @@ struct Track {
   // refined frames' covariance is it times their model covariance); 0
   // when no frame was refined.
   double refinement_inflation = 0;
+  // CPU time of re-tracking's stages, summed over threads (s): decoding
+  // (the thread that reads; libav's own threads, used from 4 jobs on, are
+  // not counted), detection (libapriltag and the planar poses) and the
+  // photometric refinement. Not deterministic: for logs and benchmarks.
+  double cpu_decode_s = 0, cpu_detection_s = 0, cpu_refinement_s = 0;
   // The error inter-frame video coding adds to a pose (sd per rotation axis,
   // rad, then per position axis, m; coding_error.h), included in every sd.
   // Zero for intra-only video; NaN when the video is inter-coded but has too

@@ -22,6 +22,7 @@
 #include "pushlab/io/input_error.h"
 #include "pushlab/io/jobs.h"
 #include "pushlab/io/read_ahead.h"
+#include "pushlab/io/thread_cpu.h"
 #include "pushlab/io/video_source.h"
 #include "pushlab/track/bundle_detection.h"
 #include "pushlab/track/bundle_frame.h"
@@ -281,7 +282,7 @@ class VideoTracker {
       (*detection_)(token);
     }
   }
-  void refine_token(Token& token, std::thread::id caller) const;
+  void refine_token(Token& token, std::thread::id caller);
   void collect(std::unique_ptr<Token> token);
   TrackedFrame collect_bundle(const Token& token);
   void finish_counts();
@@ -313,6 +314,7 @@ class VideoTracker {
   bool at_end_ = false;
   std::optional<Eigen::Matrix3d> previous_;
   double previous_t_ = 0;
+  std::atomic<double> refinement_cpu_{0};  // refine_token runs in parallel
 };
 
 VideoTracker::VideoTracker(const Session& session, const TrackOptions& options,
@@ -409,7 +411,11 @@ void VideoTracker::run_pipeline() {
             [&](tbb::flow_control& control) { return read_token(control); }) &
             tbb::make_filter<Token*, Token*>(tbb::filter_mode::serial_in_order,
                                              [&](Token* token) {
+                                               const double cpu =
+                                                   thread_cpu_seconds();
                                                detect_token(*token);
+                                               track_.cpu_detection_s +=
+                                                   thread_cpu_seconds() - cpu;
                                                return token;
                                              }) &
             tbb::make_filter<Token*, Token*>(tbb::filter_mode::parallel,
@@ -431,8 +437,11 @@ void VideoTracker::run_pipeline() {
 
 Token* VideoTracker::read_token(tbb::flow_control& control) {
   auto token = std::make_unique<Token>();
-  if (at_end_ ||
-      !(reader_ ? reader_->next(token->frame) : source_.read(token->frame))) {
+  const double cpu = thread_cpu_seconds();
+  const bool more = !at_end_ && (reader_ ? reader_->next(token->frame)
+                                         : source_.read(token->frame));
+  if (!reader_) track_.cpu_decode_s += thread_cpu_seconds() - cpu;
+  if (!more) {
     at_end_ = true;
     control.stop();
     return nullptr;
@@ -441,8 +450,9 @@ Token* VideoTracker::read_token(tbb::flow_control& control) {
 }
 
 // Parallel: called on several threads at once.
-void VideoTracker::refine_token(Token& token, std::thread::id caller) const {
+void VideoTracker::refine_token(Token& token, std::thread::id caller) {
   if (jobs_ > 1) run_in_background_once(caller);
+  const double cpu = thread_cpu_seconds();
   if (token.detected && bundle_detection_) {
     for (TagView& view : token.views) {
       view.candidates =
@@ -457,6 +467,7 @@ void VideoTracker::refine_token(Token& token, std::thread::id caller) const {
                          token.poses, token.refine_all, token.detection.corners,
                          manifest_.tag.size_m, refiner_.get());
   }
+  refinement_cpu_ += thread_cpu_seconds() - cpu;
   // Only poses travel further: the frame's buffer goes back to the decoder.
   token.frame.image.release();
   token.frame.pixels_owner.reset();
@@ -514,6 +525,8 @@ TrackedFrame VideoTracker::collect_bundle(const Token& token) {
 }
 
 void VideoTracker::finish_counts() {
+  if (reader_) track_.cpu_decode_s = reader_->decode_cpu_s();
+  track_.cpu_refinement_s = refinement_cpu_.load();
   track_.frames_read = source_.frames_read();
   track_.broke_off = source_.broke_off();
   track_.other_ids_seen = bundle_detection_ ? bundle_detection_->other_ids()
