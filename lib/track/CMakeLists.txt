@@ -5,7 +5,9 @@ pushlab_library(track
   coding_error.cc
   excursions.cc
   normal_cdf.cc
+  photometric_model.cc
   photometric_refinement.cc
+  photometric_scan.cc
   so3.cc
   tag_detector.cc
   tag_candidates.cc
