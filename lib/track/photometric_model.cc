@@ -91,27 +91,6 @@ inline TemplateValue template_value(const NormalCdfTable& cdf,
   return t;
 }
 
-// The value alone.
-inline double template_value_only(const NormalCdfTable& cdf,
-                                  const PixelData& pixel, double xc, double yc,
-                                  const double* sigma) {
-  const double inv_x = 1 / sigma[0], inv_y = 1 / sigma[1];
-  double px[4], py[4];
-  for (int k = 0; k < 4; ++k) {
-    px[k] = normal_cdf(cdf, (xc - (pixel.ci - 1 + k)) * inv_x);
-    py[k] = normal_cdf(cdf, (yc - (pixel.cj - 1 + k)) * inv_y);
-  }
-  double value = 0;
-  for (int b = 0; b < 3; ++b) {
-    double g = 0;
-    for (int a = 0; a < 3; ++a) {
-      if (pixel.white & (1u << (3 * b + a))) g += px[a] - px[a + 1];
-    }
-    value += (py[b] - py[b + 1]) * g;
-  }
-  return value;
-}
-
 // The camera's tone curve bends a blurred edge's profile (gamma, JPEG and
 // demosaicing too), which moves where the fit puts the edge: the blurred
 // template value v in [0, 1] becomes v + c v (1 - v), c = 0 being linear.
@@ -190,21 +169,6 @@ void pose_homography(const FrameContext& context, const double* omega,
   plane_homography(context, r, t, homography);
 }
 
-double pixel_residual(const FrameContext& context, const NormalCdfTable& cdf,
-                      const PixelData& pixel, const double* homography,
-                      const PhotometricParameters& x) {
-  const double* photo = x.data() + kPhoto;
-  double xc, yc;
-  tag_plane_point(homography, pixel.u, pixel.v, &xc, &yc);
-  const double value =
-      template_value_only(cdf, pixel, xc, yc, x.data() + kSigma);
-  const double scale = context.cell_m / context.half_size;
-  const double xn = (xc - context.half_n) * scale,
-               yn = (yc - context.half_n) * scale;
-  return pixel.observed - photo[0] -
-         (photo[1] + photo[2] * xn + photo[3] * yn) * tone(value, photo[4]);
-}
-
 PixelModel::PixelModel(const FrameContext& context,
                        const std::vector<PixelData>& pixels)
     : context_(context),
@@ -220,14 +184,6 @@ void PixelModel::evaluate(const PhotometricParameters& x) {
     residuals_[i] =
         pixel_linearization(context_, pixels_[i], cdf_, x, homography, row);
     row += kPhotometricParameters;
-  }
-}
-
-void PixelModel::evaluate_residuals(const PhotometricParameters& x) {
-  double h[9];
-  pose_homography(context_, x.data() + kOmega, x.data() + kDt, h);
-  for (size_t i = 0; i < pixels_.size(); ++i) {
-    residuals_[i] = pixel_residual(context_, cdf_, pixels_[i], h, x);
   }
 }
 

@@ -60,8 +60,6 @@ class PixelModel {
 
   // Residuals and gradient rows at x (rows() is N x 13, row-major).
   void evaluate(const PhotometricParameters& x);
-  // Residuals alone, into residuals(); rows() keeps an earlier point's.
-  void evaluate_residuals(const PhotometricParameters& x);
 
   struct NormalEquations {
     Eigen::Matrix<double, kPhotometricParameters, kPhotometricParameters>
@@ -74,8 +72,6 @@ class PixelModel {
 
   const std::vector<double>& residuals() const { return residuals_; }
   const std::vector<double>& rows() const { return rows_; }
-  const std::vector<PixelData>& pixels() const { return pixels_; }
-  const FrameContext& context() const { return context_; }
   // Keeps the latest evaluation aside (before trying a step) and brings it
   // back (when the step is rejected).
   void save() {
@@ -96,11 +92,5 @@ class PixelModel {
   std::vector<double> residuals_, rows_;
   std::vector<double> saved_residuals_, saved_rows_;
 };
-
-// Unweighted residual of one pixel at the pose whose plane homography is
-// given, under the photometric parameters x.
-double pixel_residual(const FrameContext& context, const NormalCdfTable& cdf,
-                      const PixelData& pixel, const double* homography,
-                      const PhotometricParameters& x);
 
 }  // namespace pushlab
