@@ -13,8 +13,10 @@
 
 #include <cmath>
 #include <fstream>
+#include <new>
 #include <opencv2/core/persistence.hpp>
 #include <sstream>
+#include <stdexcept>
 
 #include "pushlab/io/camera_model.h"
 #include "pushlab/io/csv_reader.h"
@@ -131,6 +133,15 @@ CameraModel read_opencv_form(const std::string& path) {
   } catch (const cv::Exception& e) {
     throw_in_file(
         path, fmt::format("not a valid OpenCV FileStorage YAML: {}", e.err));
+  } catch (const std::length_error&) {
+    // OpenCV's parser sizes a string from damaged text (fuzzing found it).
+    throw_in_file(path,
+                  "not a valid OpenCV FileStorage YAML: its parser read a "
+                  "length beyond the file");
+  } catch (const std::bad_alloc&) {
+    throw_in_file(path,
+                  "not a valid OpenCV FileStorage YAML: its parser asked for "
+                  "more memory than the file can need");
   }
   validate_camera_model(path, c);
   return c;
