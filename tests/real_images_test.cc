@@ -49,6 +49,24 @@ TEST(RealImages, BoardRigidityMeetsThePrecisionTargets) {
   EXPECT_LE(refined.z_rotation_sd, 1.25);
 }
 
+// extract's own track (smoothed, at 30 fps): the smoothing cannot average a
+// hand-held camera's frames, so they are refined on the full pixel budget
+// (pixel_budget.h) and meet the same targets; on the smaller budget of 30
+// fps they did not (p50 0.363 deg).
+TEST(RealImages, ExtractsTrackMeetsThePrecisionTargets) {
+  const auto dir = test::real_data("visp-rbt-a");
+  TrackOptions options;
+  options.jobs = 1;
+  const test::RigidityStats extract = test::board_rigidity(
+      test::track_board(dir, board_ids(), options), board_ids());
+  std::printf("extract: rot p50 %.3f p95 %.3f deg, mm p95 %.2f, z sd %.3f\n",
+              extract.rotation_p50_deg, extract.rotation_p95_deg,
+              extract.translation_p95_mm, extract.z_rotation_sd);
+  EXPECT_LE(extract.rotation_p50_deg, 0.35);
+  EXPECT_LE(extract.rotation_p95_deg, 1.5);
+  EXPECT_LE(extract.translation_p95_mm, 8.0);
+}
+
 // Every frame where libapriltag alone (full frame) finds a tag of the board
 // is a tracked frame, refined or not.
 TEST(RealImages, TrackerKeepsEveryFrameLibapriltagDetects) {

@@ -8,6 +8,7 @@ pushlab_library(track
   photometric_model.cc
   photometric_refinement.cc
   photometric_scan.cc
+  pixel_budget.cc
   so3.cc
   tag_detector.cc
   tag_candidates.cc

@@ -13,7 +13,9 @@ BundleDetectionStage::BundleDetectionStage(const Session& session,
       camera_(session.camera),
       options_(options),
       layout_(std::move(layout)),
-      tags_(layout_.size()) {}
+      tags_(layout_.size()),
+      reach_(layout_.size(),
+             SmoothingReach(options.smoothing, session.manifest.video.fps)) {}
 
 // The window around the tags of the last frame, each moved by its last
 // motion, and the corners the last bundle pose gives the tags facing the
@@ -92,7 +94,14 @@ void BundleDetectionStage::operator()(Token& token) {
   token.views = std::move(views);
   solve_planar(token);
   token.detected = !token.views.empty();
-  if (token.detected) remember(token);
+  if (!token.detected) return;
+  for (TagView& view : token.views) {
+    const TagState& s = tags_[view.layout_index];
+    view.full_budget = reach_[view.layout_index].needs_full_budget(
+        s.seen && index - s.frame == 1, s.corners, view.detection.corners,
+        token.frame.t - s.t, view.poses.front().translation.z(), camera_.fx());
+  }
+  remember(token);
 }
 
 // The best detection of each bundle id, with the single tag's margin and
@@ -124,7 +133,10 @@ std::vector<TagView> BundleDetectionStage::select(
       return v.layout_index == k;
     });
     if (same == views.end()) {
-      views.push_back({k, d, {}, true, {}});
+      TagView view;
+      view.layout_index = k;
+      view.detection = d;
+      views.push_back(std::move(view));
     } else if (d.margin > same->detection.margin) {
       same->detection = d;
     }
@@ -192,6 +204,7 @@ void BundleDetectionStage::remember(const Token& token) {
     s.previous = s.corners;
     s.seen = true;
     s.frame = index;
+    s.t = token.frame.t;
     s.corners = view.detection.corners;
     if (largest == nullptr ||
         side_px(view.detection.corners) > side_px(largest->detection.corners)) {

@@ -6,6 +6,7 @@
 
 #include "pushlab/io/session.h"
 #include "pushlab/track/bundle_pose.h"
+#include "pushlab/track/pixel_budget.h"
 #include "pushlab/track/tag_detector.h"
 #include "pushlab/track/tracker.h"
 #include "pushlab/track/tracker_token.h"
@@ -34,6 +35,7 @@ class BundleDetectionStage {
   struct TagState {
     bool seen = false;
     long frame = 0;
+    double t = 0;
     std::array<cv::Point2d, 4> corners;
     bool have_motion = false;  // previous from the frame before
     std::array<cv::Point2d, 4> previous;
@@ -49,6 +51,7 @@ class BundleDetectionStage {
   TrackOptions options_;
   std::vector<BundleTagLayout> layout_;
   std::vector<TagState> tags_;
+  std::vector<SmoothingReach> reach_;  // per tag of layout_
   double last_detection_t_ = 0;
   bool have_detection_ = false;
   // The bundle pose from the last frame's corners (planar, unrefined).

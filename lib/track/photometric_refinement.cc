@@ -288,8 +288,10 @@ PhotometricRefiner::PhotometricRefiner(const CameraModel& camera,
       rays_(camera),
       cells_(cell_neighbourhoods(tag_)) {}
 
-PhotometricResult PhotometricRefiner::refine(const cv::Mat1b& image,
-                                             const TagPose& init) const {
+PhotometricResult PhotometricRefiner::refine(
+    const cv::Mat1b& image, const TagPose& init,
+    std::optional<int> max_pixels) const {
+  const int budget = max_pixels.value_or(options_.max_pixels);
   PhotometricResult result;
   if (image.cols != camera_.width || image.rows != camera_.height) {
     return result;
@@ -301,15 +303,15 @@ PhotometricResult PhotometricRefiner::refine(const cv::Mat1b& image,
   const double band = options_.band_px / cell_px;  // in cells
   const PixelBox box = template_box(camera_, context);
   rays_.prepare(box);
-  EdgeSamples samples = scan_edges(
-      {image, rays_, cells_, context}, box, band,
-      scan_stride(options_.max_pixels, options_.band_px, box, cell_px));
+  EdgeSamples samples =
+      scan_edges({image, rays_, cells_, context}, box, band,
+                 scan_stride(budget, options_.band_px, box, cell_px));
   std::vector<PixelData>& pixels = samples.pixels;
   if (pixels.size() < kMinPixels || samples.black_count < 20 ||
       samples.white_count < 20) {
     return result;
   }
-  subsample(pixels, options_.max_pixels);
+  subsample(pixels, budget);
   const double black_level =
       histogram_median(samples.black, samples.black_count);
   const double white_level =

@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <vector>
 
 #include "pushlab/io/camera_model.h"
@@ -69,7 +70,9 @@ class PhotometricRefiner {
   PhotometricRefiner(const CameraModel& camera, TagTemplate tag, double size_m,
                      const PhotometricOptions& options = {});
 
-  PhotometricResult refine(const cv::Mat1b& image, const TagPose& init) const;
+  // max_pixels, when given, is this frame's budget instead of the options'.
+  PhotometricResult refine(const cv::Mat1b& image, const TagPose& init,
+                           std::optional<int> max_pixels = {}) const;
 
  private:
   CameraModel camera_;

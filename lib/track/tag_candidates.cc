@@ -63,7 +63,7 @@ std::vector<Candidate> solve_candidates(
     const CameraModel& camera, const cv::Mat1b& image,
     const std::vector<TagPose>& poses, bool refine_all,
     const std::array<cv::Point2d, 4>& corners, double size_m,
-    const PhotometricRefiner* refiner) {
+    const PhotometricRefiner* refiner, std::optional<int> max_pixels) {
   const double size = size_m;
   std::vector<Candidate> candidates;
   for (size_t i = 0; i < poses.size(); ++i) {
@@ -71,7 +71,7 @@ std::vector<Candidate> solve_candidates(
     Candidate c;
     c.pose = pose;
     if (refiner != nullptr && (i == 0 || refine_all)) {
-      const PhotometricResult r = refiner->refine(image, pose);
+      const PhotometricResult r = refiner->refine(image, pose, max_pixels);
       // A refinement that wanders far from the corners has locked onto
       // something else (an occluding finger); keep the corner pose then.
       if (r.ok && rotation_angle(r.pose.rotation, pose.rotation) < 0.1 &&

@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <vector>
 
 #include "pushlab/io/camera_model.h"
@@ -25,12 +26,13 @@ double corner_rms(const CameraModel& camera, const TagPose& pose,
 Candidate refined_candidate(const PhotometricResult& refined);
 
 // The planar solutions `poses` of one tag as candidates: the first (or all,
-// with refine_all) refined on the tag pattern when a refiner is given.
+// with refine_all) refined on the tag pattern when a refiner is given, on
+// max_pixels when given (PhotometricRefiner::refine).
 std::vector<Candidate> solve_candidates(
     const CameraModel& camera, const cv::Mat1b& image,
     const std::vector<TagPose>& poses, bool refine_all,
     const std::array<cv::Point2d, 4>& corners, double size_m,
-    const PhotometricRefiner* refiner);
+    const PhotometricRefiner* refiner, std::optional<int> max_pixels = {});
 
 // Index of the candidate to keep, given the previous kept rotation.
 size_t choose_candidate(const std::vector<Candidate>& candidates,

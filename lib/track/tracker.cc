@@ -29,6 +29,7 @@
 #include "pushlab/track/coding_error.h"
 #include "pushlab/track/excursions.h"
 #include "pushlab/track/photometric_refinement.h"
+#include "pushlab/track/pixel_budget.h"
 #include "pushlab/track/so3.h"
 #include "pushlab/track/tag_candidates.h"
 #include "pushlab/track/tag_detector.h"
@@ -46,7 +47,8 @@ class DetectionStage {
         id_(session.manifest.tag.id),
         camera_(session.camera),
         size_m_(session.manifest.tag.size_m),
-        options_(options) {}
+        options_(options),
+        reach_(options.smoothing, session.manifest.video.fps) {}
 
   void operator()(Token& token) {
     const cv::Mat1b image = grey_image(token.frame);
@@ -93,6 +95,7 @@ class DetectionStage {
       found = select(detector_.detect(image, {}, decimate), index);
     }
     if (found) {
+      const double dt = token.frame.t - last_detection_t_;
       token.detected = true;
       token.detection = *found;
       last_detection_t_ = token.frame.t;
@@ -102,6 +105,11 @@ class DetectionStage {
       last_frame_ = index;
       last_corners_ = found->corners;
       solve_planar(token);
+      if (token.detected) {
+        token.full_budget = reach_.needs_full_budget(
+            recent, previous_corners_, last_corners_, dt,
+            token.poses.front().translation.z(), camera_.fx());
+      }
     }
   }
 
@@ -178,6 +186,7 @@ class DetectionStage {
   CameraModel camera_;
   double size_m_;
   TrackOptions options_;
+  SmoothingReach reach_;
   bool have_pose_ = false;
   Eigen::Matrix3d last_pose_;
   double last_pose_t_ = 0;
@@ -283,6 +292,11 @@ class VideoTracker {
     }
   }
   void refine_token(Token& token, std::thread::id caller);
+  // The full budget for a frame the smoothing will not average; the
+  // refiners' own (refinement_pixels) otherwise.
+  std::optional<int> frame_budget(bool full) const {
+    return full ? std::optional<int>(options_.max_pixels) : std::nullopt;
+  }
   void collect(std::unique_ptr<Token> token);
   TrackedFrame collect_bundle(const Token& token);
   void finish_counts();
@@ -459,13 +473,14 @@ void VideoTracker::refine_token(Token& token, std::thread::id caller) {
           solve_candidates(session_.camera, cv::Mat1b(token.frame.image),
                            view.poses, view.refine_all, view.detection.corners,
                            layout_[view.layout_index].size_m,
-                           bundle_refiners_[view.layout_index].get());
+                           bundle_refiners_[view.layout_index].get(),
+                           frame_budget(view.full_budget));
     }
   } else if (token.detected) {
-    token.candidates =
-        solve_candidates(session_.camera, cv::Mat1b(token.frame.image),
-                         token.poses, token.refine_all, token.detection.corners,
-                         manifest_.tag.size_m, refiner_.get());
+    token.candidates = solve_candidates(
+        session_.camera, cv::Mat1b(token.frame.image), token.poses,
+        token.refine_all, token.detection.corners, manifest_.tag.size_m,
+        refiner_.get(), frame_budget(token.full_budget));
   }
   refinement_cpu_ += thread_cpu_seconds() - cpu;
   // Only poses travel further: the frame's buffer goes back to the decoder.

@@ -30,7 +30,8 @@ struct TrackOptions {
   // max_pixels for a window of smoothing.min_half_window_frames frames and
   // shrinks in proportion to the frames in the window (never below
   // min_pixels), keeping the pixels per window, and the smoothed precision,
-  // what they are at low rates.
+  // what they are at low rates. Frames the smoothing will not average over
+  // a half window get max_pixels (pixel_budget.h).
   int max_pixels = 2000;
   int min_pixels = 600;
 };

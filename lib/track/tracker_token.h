@@ -37,6 +37,7 @@ struct TagView {
   TagDetection detection;
   std::vector<TagPose> poses;  // planar solutions, the likelier first
   bool refine_all = true;
+  bool full_budget = false;  // pixel_budget.h
   std::vector<Candidate> candidates;
 };
 
@@ -48,6 +49,9 @@ struct Token {
   // Planar solutions from the corners, the one continuing the track first.
   std::vector<TagPose> poses;
   bool refine_all = true;  // no recent track: refine every solution
+  // Refined on the full pixel budget: the smoothing will not average this
+  // frame over a half window (pixel_budget.h).
+  bool full_budget = false;
   std::vector<Candidate> candidates;
   // tag.bundle sessions: every bundle tag seen, instead of the fields above.
   std::vector<TagView> views;
