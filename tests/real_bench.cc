@@ -8,7 +8,10 @@
 // calibrated from the frames), beside the best single pair.
 #include <fmt/format.h>
 
+#include <cstdlib>
 #include <cstring>
+#include <sstream>
+#include <string>
 
 #include "real_rigidity.h"
 #include "test_support.h"
@@ -157,9 +160,13 @@ int main(int argc, char** argv) {
       pairs = true;
     } else if (std::strcmp(argv[i], "--ids") == 0 && i + 1 < argc) {
       ids.clear();
-      for (const char* c = argv[++i]; *c != '\0'; ++c) {
-        if (*c != ',') ids.push_back(std::atoi(c));
-        while (c[1] != '\0' && c[1] != ',') ++c;
+      std::stringstream list(argv[++i]);
+      for (std::string id; std::getline(list, id, ',');) {
+        if (!id.empty()) ids.push_back(std::atoi(id.c_str()));
+      }
+      if (ids.size() < 2) {
+        fmt::print(stderr, "real_bench: --ids needs two or more tag ids\n");
+        return 2;
       }
     } else {
       fmt::print(stderr, "usage: real_bench [--pairs] [--ids 2,3,4,5,6]\n");
