@@ -184,7 +184,10 @@ TEST(DamagedVideo, TwentyKilobytesInTheMiddleOfAnAviLoseFramesNotTime) {
 
   // Every frame after the gap has its true time (truth/frames.csv) and the
   // pose of the undamaged extraction at that time; next to the gap the
-  // temporal smoothing has fewer neighbours.
+  // temporal smoothing has fewer neighbours, and the gap (0.27 s) starts a
+  // smoothing segment, so the 5 frames after it are refined on the full
+  // pixel budget (docs/methods.md, "The pixel budget"), which the smoothing
+  // carries 5 frames on.
   const auto truth = rows_by_frame(made / "truth" / "frames.csv");
   const auto want = rows_by_frame(whole / "track.csv");
   const auto got = rows_by_frame(damaged / "track.csv");
@@ -197,7 +200,7 @@ TEST(DamagedVideo, TwentyKilobytesInTheMiddleOfAnAviLoseFramesNotTime) {
     const auto& w = want.at(frame);
     ASSERT_EQ(row[2], w[2]) << frame;  // detected
     if (row[2] != "1") continue;
-    const bool near_gap = frame >= kFirst - 3 && frame < kFirst + 6;
+    const bool near_gap = frame >= kFirst - 3 && frame < kFirst + 3 + 5 + 5;
     EXPECT_LT(angle_between_deg(row, w), near_gap ? 0.1 : 1e-4) << frame;
     EXPECT_LT(distance_mm(row, w), near_gap ? 0.1 : 1e-6) << frame;
     compared += frame > kFirst;

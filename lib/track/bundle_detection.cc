@@ -98,8 +98,9 @@ void BundleDetectionStage::operator()(Token& token) {
   for (TagView& view : token.views) {
     const TagState& s = tags_[view.layout_index];
     view.full_budget = reach_[view.layout_index].needs_full_budget(
-        s.seen && index - s.frame == 1, s.corners, view.detection.corners,
-        token.frame.t - s.t, view.poses.front().translation.z(), camera_.fx());
+        s.seen && token.frame.t - s.t <= options_.smoothing.max_gap_s,
+        s.corners, view.detection.corners, token.frame.t - s.t,
+        view.poses.front().translation.z(), camera_.fx());
   }
   remember(token);
 }

@@ -46,15 +46,15 @@ SmoothingReach::SmoothingReach(const SmoothingOptions& smoothing, double fps)
                              fps > 0 ? smoothing.half_window_s * fps : 0.0)))) {
 }
 
-bool SmoothingReach::needs_full_budget(bool recent,
+bool SmoothingReach::needs_full_budget(bool followed,
                                        const std::array<cv::Point2d, 4>& before,
                                        const std::array<cv::Point2d, 4>& now,
                                        double dt_s, double depth_m,
                                        double focal_px) {
-  const bool followed =
-      recent &&
+  const bool same_segment =
+      followed &&
       !outpaces_smoothing(before, now, dt_s, depth_m, focal_px, smoothing_);
-  run_ = followed ? run_ + 1 : 0;
+  run_ = same_segment ? run_ + 1 : 0;
   return run_ < half_window_frames_;
 }
 

@@ -31,9 +31,11 @@ class SmoothingReach {
  public:
   SmoothingReach(const SmoothingOptions& smoothing, double fps);
 
-  // The next detected frame: `recent` when the frame before it had the tag
-  // too (before its corners, dt_s earlier). True: refine on the full budget.
-  bool needs_full_budget(bool recent, const std::array<cv::Point2d, 4>& before,
+  // The next detected frame: `followed` when the last detection (its corners
+  // `before`, dt_s earlier) is within the smoothing's max_gap_s. True: refine
+  // on the full budget.
+  bool needs_full_budget(bool followed,
+                         const std::array<cv::Point2d, 4>& before,
                          const std::array<cv::Point2d, 4>& now, double dt_s,
                          double depth_m, double focal_px);
 

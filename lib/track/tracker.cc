@@ -96,6 +96,7 @@ class DetectionStage {
     }
     if (found) {
       const double dt = token.frame.t - last_detection_t_;
+      const bool had_last = have_last_;
       token.detected = true;
       token.detection = *found;
       last_detection_t_ = token.frame.t;
@@ -106,8 +107,10 @@ class DetectionStage {
       last_corners_ = found->corners;
       solve_planar(token);
       if (token.detected) {
+        // Followed as the smoothing follows: within its max_gap_s.
+        const bool followed = had_last && dt <= options_.smoothing.max_gap_s;
         token.full_budget = reach_.needs_full_budget(
-            recent, previous_corners_, last_corners_, dt,
+            followed, previous_corners_, last_corners_, dt,
             token.poses.front().translation.z(), camera_.fx());
       }
     }
