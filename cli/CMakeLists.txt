@@ -33,6 +33,7 @@ add_executable(pushlab
   repeatability_plots.cc
   reward_map_command.cc
   reward_options.cc
+  search_options.cc
   reward_map_outputs.cc
   reward_map_plots.cc
   robustness_command.cc

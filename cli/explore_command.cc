@@ -23,6 +23,7 @@
 #include "pushlab/io/push_table_reader.h"
 #include "pushlab/learn/simulator_json.h"
 #include "reward_options.h"
+#include "search_options.h"
 #include "usage_error.h"
 
 namespace pushlab {
@@ -37,9 +38,7 @@ struct ExploreArgs {
                                       "suggest-haptic"};
   int runs = 50, budget = 0, initial = 5;
   double noise = 1;
-  std::string acquisition = "aei";
-  std::string surrogate = "features";
-  double xi = 0, kappa = 2;
+  SearchCliOptions search;
   uint64_t seed = 1;
   CommonOptions common;
 };
@@ -164,10 +163,7 @@ ExploreContext make_context(const ExploreArgs& a, const Simulator& sim) {
         c.noise_source[k] = noise.from_repeats[k] ? "repeats" : "residual";
     }
   }
-  s.search.rule = *acquisition_rule(a.acquisition);  // checked by CLI
-  s.search.surrogate = *surrogate_kind(a.surrogate);
-  s.search.xi = a.xi;
-  s.search.kappa = a.kappa;
+  apply_search_options(a.search, s.search);
   c.truth = simulated_truth(sim, s);
   return c;
 }
@@ -189,10 +185,10 @@ int run_explore(const ExploreArgs& a) {
   provenance.set_option("budget", context.budget);
   provenance.set_option("initial", a.initial);
   provenance.set_option("noise", a.noise);
-  provenance.set_option("surrogate", a.surrogate);
-  provenance.set_option("acquisition", a.acquisition);
-  provenance.set_option("xi", a.xi);
-  provenance.set_option("kappa", a.kappa);
+  provenance.set_option("surrogate", a.search.surrogate);
+  provenance.set_option("acquisition", a.search.acquisition);
+  provenance.set_option("xi", a.search.xi);
+  provenance.set_option("kappa", a.search.kappa);
   provenance.set_option("seed", a.seed);
   OutputDir out(a.out);
   out.write_text("summary.csv", summary_csv(results, context));
@@ -256,22 +252,9 @@ std::function<int()> setup_explore_command(CLI::App& sub) {
                  "the residual of training.mse; 0: noise-free)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  sub.add_option("--surrogate", a->surrogate,
-                 "The suggest strategies' surrogate: features (a GP per "
-                 "feature of the reward) or reward (a GP of the reward)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"features", "reward"}));
-  sub.add_option("--acquisition", a->acquisition,
-                 "aei (augmented expected improvement, for noisy pushes), ei "
-                 "(expected improvement) or ucb (upper confidence bound)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"aei", "ei", "ucb"}));
-  sub.add_option("--xi", a->xi, "EI's margin over the incumbent")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  sub.add_option("--kappa", a->kappa, "UCB's multiple of the posterior sd")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+  add_search_options(sub, a->search,
+                     "The suggest strategies' surrogate: features (a GP per "
+                     "feature of the reward) or reward (a GP of the reward)");
   sub.add_option("--seed", a->seed, "Seed of the designs and the push noise")
       ->capture_default_str();
   add_common_options(sub, a->common);

@@ -16,6 +16,7 @@
 #include "pushlab/io/push_table_reader.h"
 #include "reward_map.h"
 #include "reward_options.h"
+#include "search_options.h"
 #include "suggest.h"
 #include "usage_error.h"
 
@@ -27,9 +28,7 @@ struct SuggestArgs {
   RewardOptions rewards;
   std::string reward = "combined";
   std::string theta, alpha, distance;
-  std::string acquisition = "aei";
-  std::string surrogate = "features";
-  double xi = 0, kappa = 2;
+  SearchCliOptions search;
   int batch = 1;
   int draws = 1000;
   uint64_t seed = 1;
@@ -73,11 +72,7 @@ void print_search(const DirectionSearch& search,
 
 SearchSettings search_settings(const SuggestArgs& a) {
   SearchSettings s;
-  // CLI has checked the key.
-  s.rule = *acquisition_rule(a.acquisition);
-  s.surrogate = *surrogate_kind(a.surrogate);
-  s.xi = a.xi;
-  s.kappa = a.kappa;
+  apply_search_options(a.search, s);
   s.batch = a.batch;
   s.best_draws = a.draws;
   s.seed = a.seed;
@@ -139,10 +134,10 @@ int run_suggest(const SuggestArgs& a) {
         std::vector<double>{context.axes[k].lo, context.axes[k].hi,
                             context.axes[k].step});
   }
-  provenance.set_option("surrogate", a.surrogate);
-  provenance.set_option("acquisition", a.acquisition);
-  provenance.set_option("xi", a.xi);
-  provenance.set_option("kappa", a.kappa);
+  provenance.set_option("surrogate", a.search.surrogate);
+  provenance.set_option("acquisition", a.search.acquisition);
+  provenance.set_option("xi", a.search.xi);
+  provenance.set_option("kappa", a.search.kappa);
   provenance.set_option("k", a.batch);
   provenance.set_option("draws", a.draws);
   provenance.set_option("seed", a.seed);
@@ -186,23 +181,10 @@ std::function<int()> setup_suggest_command(CLI::App& sub) {
                  "believer)")
       ->capture_default_str()
       ->check(CLI::Range(1, 100));
-  sub.add_option("--surrogate", a->surrogate,
-                 "features (a GP per feature the reward is computed from, "
-                 "the reward by Monte Carlo over them) or reward (a GP of "
-                 "the reward itself)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"features", "reward"}));
-  sub.add_option("--acquisition", a->acquisition,
-                 "aei (augmented expected improvement, for noisy pushes), ei "
-                 "(expected improvement) or ucb (upper confidence bound)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"aei", "ei", "ucb"}));
-  sub.add_option("--xi", a->xi, "EI's margin over the incumbent (reward units)")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  sub.add_option("--kappa", a->kappa, "UCB's multiple of the posterior sd")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+  add_search_options(sub, a->search,
+                     "features (a GP per feature the reward is computed "
+                     "from, the reward by Monte Carlo over them) or reward "
+                     "(a GP of the reward itself)");
   sub.add_option("--draws", a->draws,
                  "Posterior draws for the believed best's interval (0: none)")
       ->capture_default_str()
