@@ -281,6 +281,17 @@ std::unique_ptr<BagCursor> ScanImpl::messages(
   return std::make_unique<ScanCursor>(*this, topics);
 }
 
+// Every chunk's index against its records, before rosbag_storage is given
+// the index (it reads where an offset points, past its buffer if need be).
+// Costs one decompression of every chunk at open.
+bool index_matches_records(const std::string& path, const BagRecordScan& scan) {
+  std::ifstream in(path, std::ios::binary);
+  for (const BagRecordScan::Chunk& chunk : scan.chunks) {
+    if (!bag_index_matches_records(in, chunk)) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 BagReader::BagReader(const std::string& path) {
@@ -297,7 +308,12 @@ BagReader::BagReader(const std::string& path) {
     comp.uncompressed += c.uncompressed;
   }
   std::string storage_error;
-  if (scan.index_pos != 0 && scan.index_pos <= scan.bytes && scan.clean_end) {
+  if (scan.index_pos != 0 && scan.index_pos <= scan.bytes && scan.clean_end &&
+      !index_matches_records(path, scan)) {
+    storage_error =
+        "its index names message records that are not in their chunks";
+  } else if (scan.index_pos != 0 && scan.index_pos <= scan.bytes &&
+             scan.clean_end) {
     try {
       auto storage = std::make_unique<StorageImpl>(path);
       std::set<std::string> names;

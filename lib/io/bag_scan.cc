@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <roslz4/lz4s.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 
@@ -15,6 +16,8 @@ namespace {
 constexpr char kMagic[] = "#ROSBAG V2.0\n";
 constexpr std::uint8_t kOpBagHeader = 0x03;
 constexpr std::uint8_t kOpChunk = 0x05;
+constexpr std::uint8_t kOpIndexData = 0x04;
+constexpr std::uint8_t kOpMessageData = 0x02;
 constexpr std::uint8_t kOpConnection = 0x07;
 
 std::uint32_t u32(const std::uint8_t* p) {
@@ -206,6 +209,17 @@ BagRecordScan scan_bag_records(const std::string& path) {
                   : "a chunk cut off by the end of the file");
         break;
       }
+    } else if (op == kOpIndexData && have_len && data_len <= left &&
+               !scan.chunks.empty()) {
+      // Version 1: count entries of (time sec, time nsec, offset), u32 each.
+      std::vector<std::uint8_t> data(data_len);
+      if (bag_field_u32(fields, "ver") == 1 &&
+          read_exact(in, data.data(), data_len)) {
+        auto& offsets = scan.chunks.back().index_offsets;
+        for (size_t k = 0; k + 12 <= data.size(); k += 12) {
+          offsets.push_back(u32(data.data() + k + 8));
+        }
+      }
     } else if (op == kOpConnection && have_len && data_len <= left) {
       std::vector<std::uint8_t> data(data_len);
       std::map<std::string, std::string> conn;
@@ -260,6 +274,7 @@ std::vector<BagRecord> parse_bag_records(
     const std::uint32_t header_len = u32(data.data() + at);
     if (header_len > data.size() - at - 4) break;
     BagRecord r;
+    r.offset = at;
     if (!parse_bag_fields(data.data() + at + 4, header_len, &r.fields)) break;
     r.op = op_of(r.fields);
     const size_t len_at = at + 4 + header_len;
@@ -271,6 +286,23 @@ std::vector<BagRecord> parse_bag_records(
     records.push_back(std::move(r));
   }
   return records;
+}
+
+bool bag_index_matches_records(std::ifstream& in,
+                               const BagRecordScan::Chunk& chunk) {
+  if (chunk.index_offsets.empty()) return true;
+  bool complete = false;
+  const std::vector<std::uint8_t> data = read_bag_chunk(in, chunk, &complete);
+  std::vector<std::uint64_t> starts;
+  for (const BagRecord& r : parse_bag_records(data)) {
+    if (r.op == kOpMessageData) starts.push_back(r.offset);
+  }
+  for (const std::uint32_t offset : chunk.index_offsets) {
+    if (!std::binary_search(starts.begin(), starts.end(), offset)) {
+      return false;
+    }
+  }
+  return true;
 }
 
 }  // namespace pushlab

@@ -21,6 +21,9 @@ struct BagRecordScan {
     std::string compression;     // none | bz2 | lz4
     std::uint64_t uncompressed = 0;
     bool complete = true;  // false: cut off or never closed
+    // Where the index records (op 4) after the chunk put its messages: the
+    // offsets of their records in the uncompressed bytes.
+    std::vector<std::uint32_t> index_offsets;
   };
   std::vector<Chunk> chunks;
   // Top-level connection records (the index section repeats them).
@@ -36,6 +39,7 @@ BagRecordScan scan_bag_records(const std::string& path);
 
 // One record of a chunk's data: op, header fields, data span.
 struct BagRecord {
+  std::uint64_t offset = 0;  // where the record starts in the chunk's bytes
   std::uint8_t op = 0;
   std::map<std::string, std::string> fields;
   std::uint64_t data_offset = 0;  // in the chunk's uncompressed bytes
@@ -49,6 +53,12 @@ std::vector<std::uint8_t> read_bag_chunk(std::ifstream& in,
                                          bool* complete);
 // The records of a chunk's bytes up to the first that is cut off.
 std::vector<BagRecord> parse_bag_records(const std::vector<std::uint8_t>& data);
+
+// Whether every offset the index gives a chunk (index_offsets) is the
+// start of a message record in its bytes: rosbag_storage trusts them, and
+// one that points into the middle of a record has it read past its buffer.
+bool bag_index_matches_records(std::ifstream& in,
+                               const BagRecordScan::Chunk& chunk);
 
 // Header fields `len name=value` packed in `size` bytes (a record header,
 // or a connection record's data); false when damaged.

@@ -77,6 +77,35 @@ void validate_camera_model(const std::string& file, const CameraModel& c) {
 
 namespace {
 
+// OpenCV allocates rows x cols before it reads the data: a damaged size
+// must be an error, not a 17 GB allocation (fuzzing found it).
+void check_matrix_size(const std::string& path, const char* key,
+                       const cv::FileNode& node, int max_elements) {
+  if (!node.isMap()) {
+    throw_at_key(path, key,
+                 "expected an !!opencv-matrix (rows, cols, dt, data)");
+  }
+  const cv::FileNode rows = node["rows"], cols = node["cols"];
+  if (!rows.isInt() || !cols.isInt()) {
+    throw_at_key(path, key, "expected whole numbers for rows and cols");
+  }
+  const long r = static_cast<int>(rows), c = static_cast<int>(cols);
+  if (r < 0 || c < 0 || r * c > max_elements) {
+    throw_at_key(path, key,
+                 fmt::format("expected at most {} elements, got rows {} and "
+                             "cols {}",
+                             max_elements, r, c));
+  }
+  const cv::FileNode data = node["data"];
+  const long n = data.isSeq() ? static_cast<long>(data.size()) : 0;
+  if (n != r * c) {
+    throw_at_key(path, key,
+                 fmt::format("expected rows x cols = {} numbers in data, got "
+                             "{}",
+                             r * c, n));
+  }
+}
+
 CameraModel read_opencv_form(const std::string& path) {
   CameraModel c;
   try {
@@ -100,6 +129,7 @@ CameraModel read_opencv_form(const std::string& path) {
     if (k_node.empty() || k_node.isNone()) {
       throw_at_key(path, "camera_matrix", "required key is missing");
     }
+    check_matrix_size(path, "camera_matrix", k_node, 9);
     cv::Mat k;
     k_node >> k;
     if (k.rows != 3 || k.cols != 3 || k.channels() != 1) {
@@ -118,6 +148,7 @@ CameraModel read_opencv_form(const std::string& path) {
     if (d_node.empty() || d_node.isNone()) {
       throw_at_key(path, "distortion_coefficients", "required key is missing");
     }
+    check_matrix_size(path, "distortion_coefficients", d_node, 14);
     cv::Mat d;
     d_node >> d;
     if (!d.empty()) {
