@@ -81,6 +81,12 @@ TEST(FuzzReplay, EveryRegressionIsAnInputErrorNamingWhereItIs) {
       const std::string expected = trimmed(file_bytes(expect_file));
       const auto rejected =
           fuzz::run_fuzz_input(target.entry, file_bytes(input));
+      if (expected == "accepted") {
+        // Damage the reader recovers from (with a warning), e.g. a bag read
+        // by scanning instead of through its damaged index.
+        EXPECT_FALSE(rejected) << input << ": " << rejected.value_or("");
+        continue;
+      }
       ASSERT_TRUE(rejected) << input << " was accepted";
       EXPECT_NE(rejected->find(expected), std::string::npos)
           << input << ": expected the message to hold '" << expected

@@ -285,6 +285,7 @@ std::unique_ptr<BagCursor> ScanImpl::messages(
 // the index (it reads where an offset points, past its buffer if need be).
 // Costs one decompression of every chunk at open.
 bool index_matches_records(const std::string& path, const BagRecordScan& scan) {
+  if (!bag_index_positions_match(scan)) return false;
   std::ifstream in(path, std::ios::binary);
   for (const BagRecordScan::Chunk& chunk : scan.chunks) {
     if (!bag_index_matches_records(in, chunk)) return false;
@@ -311,7 +312,8 @@ BagReader::BagReader(const std::string& path) {
   if (scan.index_pos != 0 && scan.index_pos <= scan.bytes && scan.clean_end &&
       !index_matches_records(path, scan)) {
     storage_error =
-        "its index names message records that are not in their chunks";
+        "its index points at records that are not there (checked before "
+        "rosbag_storage reads it)";
   } else if (scan.index_pos != 0 && scan.index_pos <= scan.bytes &&
              scan.clean_end) {
     try {

@@ -18,6 +18,7 @@ constexpr std::uint8_t kOpBagHeader = 0x03;
 constexpr std::uint8_t kOpChunk = 0x05;
 constexpr std::uint8_t kOpIndexData = 0x04;
 constexpr std::uint8_t kOpMessageData = 0x02;
+constexpr std::uint8_t kOpChunkInfo = 0x06;
 constexpr std::uint8_t kOpConnection = 0x07;
 
 std::uint32_t u32(const std::uint8_t* p) {
@@ -171,6 +172,15 @@ BagRecordScan scan_bag_records(const std::string& path) {
       break;
     }
     const std::uint8_t op = op_of(fields);
+    scan.record_starts.push_back(at);
+    if (op == kOpChunkInfo) {
+      const auto pos = fields.find("chunk_pos");
+      if (pos != fields.end() && pos->second.size() == 8) {
+        std::uint64_t chunk_pos = 0;
+        std::memcpy(&chunk_pos, pos->second.data(), 8);
+        scan.chunk_info_positions.push_back(chunk_pos);
+      }
+    }
     std::uint32_t data_len = 0;
     const bool have_len = read_exact(in, len, 4);
     if (have_len) data_len = u32(len);
@@ -228,6 +238,8 @@ BagRecordScan scan_bag_records(const std::string& path) {
         conn["topic"] = fields["topic"];
         conn["conn"] = fields["conn"];
         scan.connections.push_back(conn);
+      } else {
+        scan.damaged_connection = true;
       }
     }
     if (!have_len || data_len > left) {
@@ -301,6 +313,24 @@ bool bag_index_matches_records(std::ifstream& in,
     if (!std::binary_search(starts.begin(), starts.end(), offset)) {
       return false;
     }
+  }
+  return true;
+}
+
+bool bag_index_positions_match(const BagRecordScan& scan) {
+  const auto is_record = [&](std::uint64_t pos) {
+    return std::binary_search(scan.record_starts.begin(),
+                              scan.record_starts.end(), pos);
+  };
+  // A bag without connections has its (empty) index section at the end.
+  const bool index_at_record =
+      is_record(scan.index_pos) || scan.index_pos == scan.bytes;
+  if (scan.damaged_connection || !index_at_record) return false;
+  for (const std::uint64_t pos : scan.chunk_info_positions) {
+    const bool chunk = std::any_of(
+        scan.chunks.begin(), scan.chunks.end(),
+        [&](const BagRecordScan::Chunk& c) { return c.pos == pos; });
+    if (!chunk) return false;
   }
   return true;
 }

@@ -28,6 +28,12 @@ struct BagRecordScan {
   std::vector<Chunk> chunks;
   // Top-level connection records (the index section repeats them).
   std::vector<std::map<std::string, std::string>> connections;
+  // Where every top-level record read starts, in file order, and the
+  // chunk positions the index's chunk info records (op 6) give.
+  std::vector<std::uint64_t> record_starts;
+  std::vector<std::uint64_t> chunk_info_positions;
+  // A top-level connection record whose data (its fields) did not parse.
+  bool damaged_connection = false;
   bool clean_end = true;          // every record ended where the file does
   std::uint64_t stop_offset = 0;  // where reading stopped, when not clean
   std::string stop_reason;
@@ -53,6 +59,12 @@ std::vector<std::uint8_t> read_bag_chunk(std::ifstream& in,
                                          bool* complete);
 // The records of a chunk's bytes up to the first that is cut off.
 std::vector<BagRecord> parse_bag_records(const std::vector<std::uint8_t>& data);
+
+// Whether the index section's pointers (the header's index_pos, each chunk
+// info's chunk_pos) land on records this scan read, and every connection
+// record's fields parsed: rosbag_storage seeks there and parses what it
+// finds, past its buffer when a length in it is wrong.
+bool bag_index_positions_match(const BagRecordScan& scan);
 
 // Whether every offset the index gives a chunk (index_offsets) is the
 // start of a message record in its bytes: rosbag_storage trusts them, and
