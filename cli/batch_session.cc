@@ -117,6 +117,7 @@ SessionOutcome run_batch_session(const BatchSession& session,
   try {
     SessionOpenOptions open;
     open.scan_video = false;
+    open.biotac_margins_s = {0.0, 0.0};  // the manifest and files suffice
     s = open_session(session.dir, open);
     outcome.experiment = s.manifest.experiment;
     outcome.manipulation = s.manifest.manipulation;

@@ -16,6 +16,7 @@
 #include "extract.h"
 #include "extract_plots.h"
 #include "pushlab/features/finger_tables.h"
+#include "pushlab/features/pdc_envelope.h"
 #include "pushlab/features/push_features.h"
 #include "pushlab/features/push_series.h"
 #include "pushlab/io/input_error.h"
@@ -65,13 +66,25 @@ std::vector<std::string> session_inputs(const Session& s) {
   return files;
 }
 
+std::pair<double, double> kept_biotac_margins(const SeriesOptions& series) {
+  const HapticOptions& h = series.features.haptic;
+  const double reach = h.average_half_width_s + h.max_gap_s;
+  return {std::max(series.lead_s, 0.2) + reach,
+          std::max(series.tail_s, 1.2) + reach};
+}
+
 Extraction extract_session(const std::string& session_dir,
                            const CommonOptions& common,
                            const FeatureOptions& options,
-                           TrackOptions& track_options) {
+                           TrackOptions& track_options,
+                           const std::vector<BiotacRowSink*>& biotac_sinks) {
   Extraction e;
   SessionOpenOptions open;
   open.scan_video = false;  // the tracker reads every frame anyway
+  SeriesOptions series;
+  series.features = options;
+  open.biotac_margins_s = kept_biotac_margins(series);
+  open.biotac_sinks = biotac_sinks;
   e.session = open_session(session_dir, open);
   for (const std::string& w : e.session.warnings) spdlog::warn("{}", w);
   track_options.jobs = resolved_jobs(common);
@@ -95,6 +108,24 @@ Extraction extract_session(const std::string& session_dir,
 }
 
 namespace {
+
+// signals.csv, one row at a time as the BioTac log streams past once more:
+// its grid covers the whole session at 50 Hz, too long a table to build in
+// memory for a long log.
+void write_signals(OutputDir& out, const Session& session, const Track& track,
+                   const SessionSeries& series, const SeriesOptions& options) {
+  out.write_pieces("signals.csv", [&](const OutputDir::Put& put) {
+    CsvWriter csv(signals_table_header(series.fingers));
+    SignalRows rows(session.manifest, session.biotac.whole(), track, options,
+                    [&](const SeriesRow& row) {
+                      csv.cell(row.t);
+                      signal_cells(csv, row);
+                      if (csv.text().size() > (1 << 20)) put(csv.take_text());
+                    });
+    stream_biotac(session, {&rows.sink()});
+    put(csv.take_text());
+  });
+}
 
 // The error inter-frame coding adds to every pose's sd (coding_error.h):
 // zero for intra-only video, null where it could not be measured.
@@ -151,8 +182,9 @@ int run_extract(const ExtractArgs& a) {
   FeatureOptions options;
   if (a.slip_pk4 >= 0) options.slip_pk4 = a.slip_pk4;
   TrackOptions track_options;
+  PdcEnvelope envelope;  // for signals.png, as the log streams
   const Extraction e =
-      extract_session(a.session, a.common, options, track_options);
+      extract_session(a.session, a.common, options, track_options, {&envelope});
   const Session& session = e.session;
   const Track& track = e.track;
   const SessionFeatures& features = e.features;
@@ -173,6 +205,7 @@ int run_extract(const ExtractArgs& a) {
 
   SeriesOptions series_options;
   series_options.features = options;
+  series_options.signals = false;  // streamed below, row by row
   const SessionSeries series = compute_session_series(
       session.manifest, session.biotac, track, features, series_options);
 
@@ -181,9 +214,9 @@ int run_extract(const ExtractArgs& a) {
   out.write_text("pushes.csv", push_table_csv(features));
   out.write_text("fingers.csv", finger_table_csv(features));
   out.write_text("series.csv", series_table_csv(series));
-  out.write_text("signals.csv", signals_table_csv(series));
-  plot_session_signals(out.path("signals.png").string(), session, track,
-                       features);
+  write_signals(out, session, track, series, series_options);
+  plot_session_signals(out.path("signals.png").string(), session, envelope,
+                       track, features);
   if (a.plots) {
     for (const PushFeatures& p : features.pushes) {
       plot_push(out.path(fmt::format("pushes/{}.png", p.push.push_id)).string(),

@@ -63,6 +63,7 @@ std::vector<double> zeroed_by_push(
 // The other fingers of the log, zeroed like the push finger, as thin lines
 // in a colour of their own.
 void add_other_fingers(Panel& panel, const Session& session,
+                       const PdcEnvelope& envelope,
                        const SessionFeatures& features) {
   const SessionManifest& m = session.manifest;
   const std::map<std::string, int> colors{
@@ -74,9 +75,9 @@ void add_other_fingers(Panel& panel, const Session& session,
       const FingerFeatures* f = find_finger(p, finger.finger);
       if (f && f->baseline) baselines.push_back({p.push.t_start, *f->baseline});
     }
+    const PdcSignal points = envelope.points(finger.finger);
     Series line{
-        finger.signal.t,
-        zeroed_by_push(finger.signal, baselines, m.timing.baseline_s[0]),
+        points.t, zeroed_by_push(points, baselines, m.timing.baseline_s[0]),
         finger.role == "spring" ? finger.finger + " (spring)" : finger.finger,
         palette_color(colors.at(finger.finger))};
     line.width = 0.7;
@@ -93,10 +94,10 @@ std::string push_title(const PushFeatures& p) {
 }  // namespace
 
 void plot_session_signals(const std::string& png_path, const Session& session,
-                          const Track& track, const SessionFeatures& features) {
+                          const PdcEnvelope& envelope, const Track& track,
+                          const SessionFeatures& features) {
   const SessionManifest& m = session.manifest;
-  const PdcSignal pdc =
-      pdc_signal(session.biotac, m.push_finger, m.biotac.clock_offset_s);
+  const PdcSignal pdc = envelope.points(m.push_finger);
   std::vector<Span> spans;
   for (const PushFeatures& p : features.pushes) {
     spans.push_back({p.push.t_start + m.timing.window_s[0],
@@ -138,7 +139,7 @@ void plot_session_signals(const std::string& png_path, const Session& session,
   zero.series.push_back({pdc.t,
                          zeroed_by_push(pdc, baselines, m.timing.baseline_s[0]),
                          m.push_finger + " (push)", palette_color(0)});
-  add_other_fingers(zero, session, features);
+  add_other_fingers(zero, session, envelope, features);
   Series samples;
   samples.label = "samples p(s_i)";
   samples.color = palette_color(3);

@@ -65,10 +65,10 @@ void print_overview(const Session& session) {
       m.experiment, m.manipulation, m.support_model, m.push_finger,
       m.spring_finger ? ", spring finger " + *m.spring_finger : "");
   if (m.group) fmt::print("group         {}\n", *m.group);
-  const double t0 =
-      std::min(v.t_first, session.biotac.t.front() + m.biotac.clock_offset_s);
-  const double t1 =
-      std::max(v.t_last, session.biotac.t.back() + m.biotac.clock_offset_s);
+  const double t0 = std::min(
+      v.t_first, session.biotac.whole().first() + m.biotac.clock_offset_s);
+  const double t1 = std::max(
+      v.t_last, session.biotac.whole().last() + m.biotac.clock_offset_s);
   fmt::print(
       "duration      {:.3f} s (session clock {:.3f} .. {:.3f} s; video "
       "and BioTac both {:.3f} .. {:.3f} s)\n",
@@ -127,7 +127,8 @@ void print_biotac(const Session& session) {
   for (const auto& [finger, values] : b.pdc) {
     fingers += (fingers.empty() ? "" : " ") + finger;
   }
-  const double median = b.median_interval();
+  const BiotacTimeline times = b.whole();  // every row, kept or not
+  const double median = times.median_interval();
   fmt::print(
       "biotac        {} ({} form): {} samples, {:.3f} .. {:.3f} s on "
       "the BioTac clock, offset {} s\n",
@@ -136,12 +137,12 @@ void print_biotac(const Session& session) {
       : b.ros_form   ? "rostopic -p"
       : b.mapped     ? "biotac.columns"
                      : "native",
-      b.t.size(), b.t.front(), b.t.back(), m.biotac.clock_offset_s);
+      times.rows(), times.first(), times.last(), m.biotac.clock_offset_s);
   fmt::print(
       "              PDC of {}; {} other channels; {:.1f} Hz (median "
       "interval {:.4f} s)\n",
-      fingers, b.extra.size(), median > 0 ? 1.0 / median : 0.0, median);
-  const auto gaps = b.gaps();
+      fingers, b.extra_channels, median > 0 ? 1.0 / median : 0.0, median);
+  const auto gaps = times.gaps();
   double largest = 0;
   for (const auto& g : gaps) largest = std::max(largest, g.t_to - g.t_from);
   if (gaps.empty()) {
@@ -233,7 +234,9 @@ std::function<int()> setup_info_command(CLI::App& sub) {
         fs::path(options->session).extension() == ".bag") {
       return print_bag_info(options->session);
     }
-    const Session session = open_session(options->session);
+    SessionOpenOptions open;
+    open.biotac_margins_s = {0.0, 0.0};  // info needs the rows' statistics
+    const Session session = open_session(options->session, open);
     for (const auto& warning : session.warnings) spdlog::warn("{}", warning);
     for (const auto& c : session.coverage) {
       if (c.fraction < 1.0) {

@@ -6,6 +6,8 @@ pushlab_library(features
   finger_features.cc
   finger_tables.cc
   missing_reason.cc
+  pdc_envelope.cc
+  pdc_grid_sampler.cc
   pose_uncertainty.cc
   push_features.cc
   push_series.cc

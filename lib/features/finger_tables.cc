@@ -6,12 +6,14 @@ namespace pushlab {
 namespace {
 
 // The header after the time columns: one PDC per finger, then the attitude.
-std::vector<std::string> signal_header(std::vector<std::string> header,
-                                       const SessionSeries& series) {
-  for (const std::string& f : series.fingers) header.push_back(f + "_pdc");
+std::vector<std::string> signal_header(
+    std::vector<std::string> header, const std::vector<std::string>& fingers) {
+  for (const std::string& f : fingers) header.push_back(f + "_pdc");
   header.insert(header.end(), {"yaw_deg", "pitch_deg", "roll_deg"});
   return header;
 }
+
+}  // namespace
 
 void signal_cells(CsvWriter& csv, const SeriesRow& row) {
   for (const std::optional<double>& pdc : row.pdc) csv.cell(pdc);
@@ -21,8 +23,6 @@ void signal_cells(CsvWriter& csv, const SeriesRow& row) {
   }
   csv.end_row();
 }
-
-}  // namespace
 
 std::string finger_table_csv(const SessionFeatures& features) {
   CsvWriter csv({"session", "push_id", "finger", "role", "pdc_0", "pdc_1",
@@ -42,7 +42,7 @@ std::string finger_table_csv(const SessionFeatures& features) {
 }
 
 std::string series_table_csv(const SessionSeries& series) {
-  CsvWriter csv(signal_header({"push_id", "t_rel"}, series));
+  CsvWriter csv(signal_header({"push_id", "t_rel"}, series.fingers));
   for (const PushSeries& push : series.pushes) {
     for (const SeriesRow& row : push.rows) {
       csv.cell(push.push_id).cell(row.t);
@@ -52,8 +52,13 @@ std::string series_table_csv(const SessionSeries& series) {
   return csv.text();
 }
 
+std::vector<std::string> signals_table_header(
+    const std::vector<std::string>& fingers) {
+  return signal_header({"t"}, fingers);
+}
+
 std::string signals_table_csv(const SessionSeries& series) {
-  CsvWriter csv(signal_header({"t"}, series));
+  CsvWriter csv(signals_table_header(series.fingers));
   for (const SeriesRow& row : series.signals) {
     csv.cell(row.t);
     signal_cells(csv, row);

@@ -1,9 +1,11 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "pushlab/features/push_features.h"
 #include "pushlab/features/push_series.h"
+#include "pushlab/io/csv_writer.h"
 
 namespace pushlab {
 
@@ -14,5 +16,9 @@ std::string finger_table_csv(const SessionFeatures& features);
 std::string series_table_csv(const SessionSeries& series);
 // signals.csv: t,<f>_pdc...,yaw_deg,pitch_deg,roll_deg.
 std::string signals_table_csv(const SessionSeries& series);
+// Its header and one row's cells after t, for writing it row by row.
+std::vector<std::string> signals_table_header(
+    const std::vector<std::string>& fingers);
+void signal_cells(CsvWriter& csv, const SeriesRow& row);
 
 }  // namespace pushlab

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "pushlab/features/rotation.h"
+#include "pushlab/io/biotac_rows.h"
 #include "pushlab/stats/angles.h"
 
 namespace pushlab {
@@ -33,6 +35,18 @@ std::optional<Eigen::Matrix3d> first_rotation(const Track& track,
   return chordal_mean_rotation(rotations);
 }
 
+// The attitude at t against `reference`, missing without one or a pose.
+std::optional<Eigen::Vector3d> attitude_at(
+    const Track& track, double t,
+    const std::optional<Eigen::Matrix3d>& reference,
+    const SeriesOptions& options) {
+  if (!reference) return std::nullopt;
+  const std::optional<Eigen::Matrix3d> r =
+      rotation_at(track, t, options.max_frame_gap_s);
+  if (!r) return std::nullopt;
+  return tait_bryan_zyx_angles(reference->transpose() * *r) * kDegPerRad;
+}
+
 // One grid row at `t` (session clock): each finger's PDC minus its offset
 // (the push's baseline, or 0 for raw signals), the attitude against
 // `reference`. `t_row` is what the row's time column says.
@@ -51,14 +65,7 @@ SeriesRow grid_row(double t, double t_row,
                           ? std::optional<double>(*raw - *offsets[f])
                           : std::nullopt);
   }
-  if (reference) {
-    const std::optional<Eigen::Matrix3d> r =
-        rotation_at(track, t, options.max_frame_gap_s);
-    if (r) {
-      row.attitude_deg =
-          tait_bryan_zyx_angles(reference->transpose() * *r) * kDegPerRad;
-    }
-  }
+  row.attitude_deg = attitude_at(track, t, reference, options);
   return row;
 }
 
@@ -132,21 +139,43 @@ SessionSeries compute_session_series(const SessionManifest& manifest,
     out.pushes.push_back(std::move(series));
   }
 
+  if (!options.signals) return out;
+  if (static_cast<long long>(biotac.t.size()) != biotac.rows()) {
+    throw std::logic_error(
+        "compute_session_series: signals need every row of the BioTac log; "
+        "stream them (SignalRows) from a log read around the pushes");
+  }
+  SignalRows signals(
+      manifest, biotac.whole(), track, options,
+      [&out](const SeriesRow& row) { out.signals.push_back(row); });
+  replay_rows(biotac, manifest.biotac.clock_offset_s, {&signals.sink()});
+  return out;
+}
+
+SignalRows::SignalRows(const SessionManifest& manifest,
+                       const BiotacTimeline& biotac_times, const Track& track,
+                       const SeriesOptions& options, Emit emit)
+    : track_(track),
+      options_(options),
+      r_0_(first_rotation(track, options.first_frames_s)),
+      emit_(std::move(emit)) {
   // The whole session: from the first to the last instant either stream has.
-  double t_first = biotac.t.front() + manifest.biotac.clock_offset_s;
-  double t_last = biotac.t.back() + manifest.biotac.clock_offset_s;
+  double t_first = biotac_times.first() + manifest.biotac.clock_offset_s;
+  double t_last = biotac_times.last() + manifest.biotac.clock_offset_s;
   if (!track.frames.empty()) {
     t_first = std::min(t_first, track.frames.front().t);
     t_last = std::max(t_last, track.frames.back().t);
   }
-  const std::optional<Eigen::Matrix3d> r_0 =
-      first_rotation(track, options.first_frames_s);
-  const std::vector<std::optional<double>> raw(fingers.size(), 0.0);
-  for (long k = first_index(t_first); k <= last_index(t_last); ++k) {
-    const double t = static_cast<double>(k) / kSeriesRate;
-    out.signals.push_back(grid_row(t, t, fingers, raw, track, r_0, options));
-  }
-  return out;
+  sampler_.emplace(
+      first_index(t_first), last_index(t_last), kSeriesRate,
+      options.features.haptic,
+      [this](long k, const std::vector<std::optional<double>>& pdc) {
+        const double t = static_cast<double>(k) / kSeriesRate;
+        row_.t = t;
+        row_.pdc = pdc;
+        row_.attitude_deg = attitude_at(track_, t, r_0_, options_);
+        emit_(row_);
+      });
 }
 
 }  // namespace pushlab

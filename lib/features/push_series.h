@@ -1,11 +1,13 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "pushlab/features/finger_features.h"
+#include "pushlab/features/pdc_grid_sampler.h"
 #include "pushlab/features/push_features.h"
 #include "pushlab/io/extract_series.h"
 #include "pushlab/track/track.h"
@@ -29,6 +31,9 @@ struct SeriesOptions {
   // signals.csv: R_0 is the mean of the tracked frames within this long of
   // the first one.
   double first_frames_s = 1.0;
+  // Fill SessionSeries::signals (which needs every row of the log in
+  // memory); off, they are streamed with SignalRows instead.
+  bool signals = true;
 };
 
 // One grid instant: each finger's PDC and the attitude (yaw, pitch, roll in
@@ -64,5 +69,30 @@ SessionSeries compute_session_series(const SessionManifest& manifest,
                                      const Track& track,
                                      const SessionFeatures& features,
                                      const SeriesOptions& options = {});
+
+// signals.csv's rows one at a time, in order, as the BioTac log streams
+// through sink(): the grid from the first to the last instant either stream
+// has (the track is known), each finger's raw PDC by the instant rule, the
+// attitude relative to R_0. Memory stays flat however long the log.
+class SignalRows {
+ public:
+  using Emit = std::function<void(const SeriesRow&)>;
+  SignalRows(const SessionManifest& manifest,
+             const BiotacTimeline& biotac_times, const Track& track,
+             const SeriesOptions& options, Emit emit);
+  BiotacRowSink& sink() { return *sampler_; }
+  // The log's fingers in th ff mf rf lf order, once the log began.
+  const std::vector<std::string>& fingers() const {
+    return sampler_->fingers();
+  }
+
+ private:
+  const Track& track_;
+  SeriesOptions options_;
+  std::optional<Eigen::Matrix3d> r_0_;
+  Emit emit_;
+  SeriesRow row_;
+  std::optional<PdcGridSampler> sampler_;
+};
 
 }  // namespace pushlab

@@ -8,6 +8,8 @@ pushlab_library(io
   biotac_columns.cc
   biotac_csv_reader.cc
   biotac_reader.cc
+  biotac_rows.cc
+  biotac_timeline.cc
   camera_reader.cc
   camera_writer.cc
   child_process.cc

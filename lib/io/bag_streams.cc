@@ -241,6 +241,7 @@ BiotacLog read_bag_biotac(BagReader& bag, const std::string& topic,
       }
     }
   }
+  log.extra_channels = static_cast<long>(log.extra.size());
   if (!log.pdc.count(push_finger)) {
     throw_in_file(where,
                   fmt::format("no PDC for push_finger {}: the messages hold "

@@ -14,6 +14,7 @@
 
 #include "pushlab/io/biotac_columns.h"
 #include "pushlab/io/biotac_csv.h"
+#include "pushlab/io/biotac_rows.h"
 #include "pushlab/io/csv_reader.h"
 
 namespace pushlab {
@@ -53,49 +54,65 @@ std::string count_problem(size_t got, bool last_empty, const CsvShape& shape,
   return expected + ": a stray separator, or a decimal comma (0,5 for 0.5)?";
 }
 
-CsvShape check_shape(const CsvTable& table, InputProblems& problems) {
-  CsvShape shape;
-  const auto& header = table.header;
-  shape.named = header.size();
-  if (shape.named > 1 && header.back().empty()) --shape.named;
-  for (size_t i = 0; i < shape.named; ++i) {
+// The header's named columns; an empty or repeated name is a problem.
+size_t check_header(const std::vector<std::string>& header, long line,
+                    InputProblems& problems) {
+  size_t named = header.size();
+  if (named > 1 && header.back().empty()) --named;
+  for (size_t i = 0; i < named; ++i) {
     if (header[i].empty()) {
-      problems.at_line(table.header_line,
+      problems.at_line(line,
                        fmt::format("header column {} has no name", i + 1));
     }
     for (size_t j = 0; j < i; ++j) {
       if (!header[i].empty() && header[j] == header[i]) {
-        problems.at_line(table.header_line,
-                         fmt::format("duplicate column '{}'", header[i]));
+        problems.at_line(line, fmt::format("duplicate column '{}'", header[i]));
       }
     }
   }
-  if (!table.rows.empty()) {
-    const auto& first = table.rows[0];
-    shape.trailing = first.size() == shape.named + 1 && blank(first.back());
-  }
+  return named;
+}
+
+// Whether a row has the shape of the first (`first_line`); the first row
+// itself sets shape.trailing.
+bool check_row_shape(const std::vector<std::string>& row, long line,
+                     const std::vector<std::string>& header, long first_line,
+                     CsvShape& shape, InputProblems& problems) {
   const size_t width = shape.named + (shape.trailing ? 1 : 0);
+  if (row.size() != width) {
+    problems.at_line(
+        line,
+        count_problem(row.size(), !row.empty() && blank(row.back()), shape,
+                      first_line),
+        "the wrong number of cells");
+    return false;
+  }
+  if (shape.trailing && !blank(row.back())) {
+    problems.at_line(
+        line,
+        fmt::format("cell {} '{}' lies past the last named column '{}'; "
+                    "expected it empty, as the trailing comma of line {}",
+                    width, row.back(), header[shape.named - 1], first_line),
+        "a value past the last named column");
+    return false;
+  }
+  return true;
+}
+
+bool trailing_comma(const std::vector<std::string>& first_row, size_t named) {
+  return first_row.size() == named + 1 && blank(first_row.back());
+}
+
+CsvShape check_shape(const CsvTable& table, InputProblems& problems) {
+  CsvShape shape;
+  shape.named = check_header(table.header, table.header_line, problems);
+  if (!table.rows.empty()) {
+    shape.trailing = trailing_comma(table.rows[0], shape.named);
+  }
   for (size_t r = 0; r < table.rows.size(); ++r) {
-    const auto& row = table.rows[r];
-    const long line = table.line_numbers[r];
-    bool ok = row.size() == width;
-    if (!ok) {
-      problems.at_line(
-          line,
-          count_problem(row.size(), !row.empty() && blank(row.back()), shape,
-                        table.line_numbers[0]),
-          "the wrong number of cells");
-    } else if (shape.trailing && !blank(row.back())) {
-      problems.at_line(
-          line,
-          fmt::format("cell {} '{}' lies past the last named column '{}'; "
-                      "expected it empty, as the trailing comma of line {}",
-                      width, row.back(), header[shape.named - 1],
-                      table.line_numbers[0]),
-          "a value past the last named column");
-      ok = false;
-    }
-    shape.row_ok.push_back(ok);
+    shape.row_ok.push_back(check_row_shape(table.rows[r], table.line_numbers[r],
+                                           table.header, table.line_numbers[0],
+                                           shape, problems));
   }
   return shape;
 }
@@ -132,8 +149,71 @@ void cell_problem(InputProblems& problems, long line, const std::string& label,
       what);
 }
 
+// What turns a row's cells into a time and values: the plan and how its
+// cells are named in messages.
+struct RowReader {
+  BiotacColumnPlan plan;
+  long long ticks = 1;
+  std::vector<std::string> labels;
+  std::string time_label;
+  std::string time_expected;
+
+  RowReader(const std::vector<std::string>& header, const std::string& path,
+            long header_line, const std::string& push_finger,
+            const BiotacReadOptions& options, InputProblems& problems) {
+    plan = plan_biotac_columns(header, path, header_line, push_finger, options,
+                               problems);
+    ticks = ticks_per_second(options.time_unit, options.manifest, problems);
+    for (const auto& target : plan.targets) {
+      labels.push_back(column_label(header[target.column], target.name));
+    }
+    if (plan.time_column >= 0) {
+      time_label = column_label(header[plan.time_column], "t");
+    }
+    time_expected =
+        ticks == 1 ? "a finite number"
+                   : fmt::format("a finite number of {}", *options.time_unit);
+  }
+
+  void set_channels(BiotacRows& rows) const {
+    std::vector<std::string> names, fingers;
+    for (const auto& target : plan.targets) {
+      names.push_back(target.name);
+      fingers.push_back(target.pdc_finger);
+    }
+    rows.set_channels(names, fingers);
+  }
+
+  // The row's time and values; false (each bad cell a problem) otherwise.
+  bool read(const std::vector<std::string>& row, long line, double& t,
+            std::vector<double>& values, InputProblems& problems) const {
+    bool ok = true;
+    t = 0;
+    if (plan.time_column >= 0) {
+      const auto v = time_in_seconds(row[plan.time_column], ticks);
+      if (v) t = *v;
+      if (!v)
+        cell_problem(problems, line, time_label, time_expected,
+                     row[plan.time_column]);
+      ok = v.has_value();
+    }
+    values.resize(plan.targets.size());
+    for (size_t k = 0; k < plan.targets.size(); ++k) {
+      const std::string& cell = row[plan.targets[k].column];
+      const auto v = parse_finite_double(cell);
+      if (v) values[k] = *v;
+      if (!v) cell_problem(problems, line, labels[k], "a finite number", cell);
+      ok = ok && v.has_value();
+    }
+    return ok;
+  }
+};
+
 }  // namespace
 
+// Every row in memory: the problems in the order of the checks (the shape of
+// every row, the columns, the cells, the times), as the fallback of
+// read_biotac_csv_stream.
 BiotacLog read_biotac_csv(const std::string& text, const std::string& path,
                           const std::string& push_finger,
                           const BiotacReadOptions& options) {
@@ -144,61 +224,78 @@ BiotacLog read_biotac_csv(const std::string& text, const std::string& path,
   const CsvShape shape = check_shape(table, problems);
   const std::vector<std::string> header(table.header.begin(),
                                         table.header.begin() + shape.named);
-  const BiotacColumnPlan plan = plan_biotac_columns(
-      header, path, table.header_line, push_finger, options, problems);
-  const long long ticks =
-      ticks_per_second(options.time_unit, options.manifest, problems);
-
+  const RowReader reader(header, path, table.header_line, push_finger, options,
+                         problems);
   BiotacLog log;
   log.file = path;
   log.mapped = !options.columns.empty();
-  std::vector<std::vector<double>*> series;
-  std::vector<std::string> labels;
-  for (const auto& target : plan.targets) {
-    series.push_back(target.pdc_finger.empty() ? &log.extra[target.name]
-                                               : &log.pdc[target.pdc_finger]);
-    labels.push_back(column_label(header[target.column], target.name));
-  }
-  const std::string time_label =
-      plan.time_column < 0 ? "" : column_label(header[plan.time_column], "t");
-  const std::string time_expected =
-      ticks == 1 ? "a finite number"
-                 : fmt::format("a finite number of {}", *options.time_unit);
-  std::vector<double> values(plan.targets.size());
-  std::vector<long> lines;
+  BiotacReadOptions all;  // every row, no sinks
+  BiotacRows rows(log, all);
+  reader.set_channels(rows);
+  std::vector<double> values;
+  double t = 0;
   for (size_t r = 0; r < table.rows.size(); ++r) {
     if (!shape.row_ok[r]) continue;
-    const auto& row = table.rows[r];
     const long line = table.line_numbers[r];
-    bool ok = true;
-    double t = 0;
-    if (plan.time_column >= 0) {
-      const auto v = time_in_seconds(row[plan.time_column], ticks);
-      if (v) t = *v;
-      if (!v)
-        cell_problem(problems, line, time_label, time_expected,
-                     row[plan.time_column]);
-      ok = v.has_value();
+    if (reader.read(table.rows[r], line, t, values, problems)) {
+      rows.add(t, values, line);
     }
-    for (size_t k = 0; k < plan.targets.size(); ++k) {
-      const std::string& cell = row[plan.targets[k].column];
-      const auto v = parse_finite_double(cell);
-      if (v) values[k] = *v;
-      if (!v) cell_problem(problems, line, labels[k], "a finite number", cell);
-      ok = ok && v.has_value();
-    }
-    if (!ok) continue;
-    log.t.push_back(t);
-    lines.push_back(line);
-    for (size_t k = 0; k < series.size(); ++k) series[k]->push_back(values[k]);
   }
   if (table.rows.size() < 2) {
     problems.in_file(
         fmt::format("expected at least 2 samples, got {}", table.rows.size()));
-  } else if (plan.time_column >= 0 && log.t.size() >= 2) {
-    check_times(log.t, lines, problems);
+  } else if (reader.plan.time_column >= 0 && log.t.size() >= 2) {
+    check_times(log.t, rows.lines(), problems);
   }
   problems.throw_if_any();
+  return log;
+}
+
+// One pass, one row in memory at a time. Any problem throws InputError in
+// whatever order the pass met it; the caller then reads the file whole for
+// the message (read_biotac_csv).
+BiotacLog read_biotac_csv_stream(std::istream& in, const std::string& path,
+                                 const std::string& push_finger,
+                                 const BiotacReadOptions& options) {
+  CsvRecordStream records(in, path);
+  std::vector<std::string> cells;
+  long header_line = 0;
+  if (!records.next(cells, header_line)) {
+    throw_in_file(path, "empty file: expected a header line");
+  }
+  const std::vector<std::string> all_cells =
+      csv_header(cells, path, header_line, false);
+  InputProblems problems(path);
+  CsvShape shape;
+  shape.named = check_header(all_cells, header_line, problems);
+  const std::vector<std::string> header(all_cells.begin(),
+                                        all_cells.begin() + shape.named);
+  const RowReader reader(header, path, header_line, push_finger, options,
+                         problems);
+  problems.throw_if_any();
+  BiotacLog log;
+  log.file = path;
+  log.mapped = !options.columns.empty();
+  BiotacRows rows(log, options);
+  reader.set_channels(rows);
+  std::vector<double> values;
+  double t = 0;
+  long first_line = 0, line = 0, count = 0;
+  while (records.next(cells, line)) {
+    if (count++ == 0) {
+      first_line = line;
+      shape.trailing = trailing_comma(cells, shape.named);
+    }
+    if (!check_row_shape(cells, line, all_cells, first_line, shape, problems) ||
+        !reader.read(cells, line, t, values, problems)) {
+      problems.throw_if_any();
+    }
+    rows.add(t, values, line);
+  }
+  if (count < 2 || !rows.times_increase()) {
+    throw_in_file(path, "not a valid log");  // read whole for the message
+  }
+  rows.finish();
   return log;
 }
 

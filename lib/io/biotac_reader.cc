@@ -37,6 +37,7 @@
 
 #include "pushlab/io/biotac_csv.h"
 #include "pushlab/io/biotac_log.h"
+#include "pushlab/io/biotac_rows.h"
 #include "pushlab/io/csv_reader.h"
 #include "pushlab/io/input_error.h"
 #include "pushlab/io/session_manifest.h"
@@ -176,11 +177,29 @@ std::vector<RosColumn> ros_columns(const std::vector<std::string>& header,
   return columns;
 }
 
-// One data line's cells into `log`; `line_no` and `header` for messages.
+// The channels of the columns once the first row has fixed the lengths of
+// the list cells: each one's name and its finger when it is a PDC.
+void ros_channels(const std::vector<RosColumn>& columns,
+                  std::vector<std::string>& names,
+                  std::vector<std::string>& fingers) {
+  for (const RosColumn& col : columns) {
+    if (col.kind == RosColumn::Kind::kScalar) {
+      names.push_back(col.name);
+      fingers.push_back(col.pdc ? col.name : "");
+      continue;
+    }
+    for (long i = 0; i < col.list_size; ++i) {
+      names.push_back(fmt::format("{}{}", col.name, col.list_base + i));
+      fingers.push_back("");
+    }
+  }
+}
+
+// One data line's cells into `rows`; `line_no` and `header` for messages.
 void read_ros_row(const std::vector<std::string>& cells,
                   const std::vector<std::string>& header, long line_no,
-                  std::vector<RosColumn>& columns, BiotacLog& log) {
-  const std::string& file = log.file;
+                  std::vector<RosColumn>& columns, const std::string& file,
+                  BiotacRows& rows, std::vector<double>& out) {
   if (cells.size() != header.size()) {
     throw_at_line(
         file, line_no,
@@ -196,7 +215,8 @@ void read_ros_row(const std::vector<std::string>& cells,
                               "nanoseconds, got '{}'",
                               cells[0]));
   }
-  log.t.push_back(*t);
+  out.clear();
+  std::vector<double> values;
   for (RosColumn& col : columns) {
     const std::string& cell = cells[col.index];
     const auto bad = [&](const std::string& what) {
@@ -207,7 +227,7 @@ void read_ros_row(const std::vector<std::string>& cells,
     if (col.kind == RosColumn::Kind::kScalar) {
       const auto v = parse_finite_double(cell);
       if (!v) bad("a finite number");
-      (col.pdc ? log.pdc[col.name] : log.extra[col.name]).push_back(*v);
+      out.push_back(*v);
       continue;
     }
     // A list cell: "(1, 2, 3)" or "[1, 2, 3]".
@@ -215,7 +235,7 @@ void read_ros_row(const std::vector<std::string>& cells,
                              (cell.front() == '[' && cell.back() == ']'))) {
       bad("a list of numbers such as (1, 2, 3)");
     }
-    std::vector<double> values;
+    values.clear();
     const std::string inner = trim(cell.substr(1, cell.size() - 2));
     if (!inner.empty()) {
       std::stringstream items(inner);
@@ -230,11 +250,14 @@ void read_ros_row(const std::vector<std::string>& cells,
     if (static_cast<long>(values.size()) != col.list_size) {
       bad(fmt::format("{} values as in the first sample", col.list_size));
     }
-    for (size_t i = 0; i < values.size(); ++i) {
-      log.extra[fmt::format("{}{}", col.name, col.list_base + i)].push_back(
-          values[i]);
-    }
+    out.insert(out.end(), values.begin(), values.end());
   }
+  if (!rows.has_channels()) {
+    std::vector<std::string> names, fingers;
+    ros_channels(columns, names, fingers);
+    rows.set_channels(names, fingers);
+  }
+  rows.add(*t, out, line_no);
 }
 
 // How messages name the push finger's PDC column when the header lacks it.
@@ -248,18 +271,22 @@ std::string missing_pdc_column(const std::vector<std::string>& ros_fingers,
                            static_cast<int>(it - ros_fingers.begin()));
 }
 
-BiotacLog read_ros(const std::string& text, const std::string& file,
+// Line by line; with every row kept the times are checked as the CSV forms'
+// are, else a time that does not increase throws for the caller to read the
+// file again whole.
+BiotacLog read_ros(std::istream& in, const std::string& file,
                    const std::vector<std::string>& ros_fingers,
-                   const std::string& push_finger) {
+                   const std::string& push_finger,
+                   const BiotacReadOptions& options) {
   BiotacLog log;
   log.file = file;
   log.ros_form = true;
+  BiotacRows rows(log, options);
   std::vector<RosColumn> columns;
   std::vector<std::string> header;
-  std::vector<long> lines;
   std::string push_pdc_column;
+  std::vector<double> values;
 
-  std::istringstream in(text);
   std::string line;
   long line_no = 0;
   while (std::getline(in, line)) {
@@ -277,19 +304,29 @@ BiotacLog read_ros(const std::string& text, const std::string& file,
                             file, line_no);
       continue;
     }
-    read_ros_row(cells, header, line_no, columns, log);
-    lines.push_back(line_no);
+    read_ros_row(cells, header, line_no, columns, file, rows, values);
   }
+  if (in.bad()) throw_in_file(file, "read error");
   if (header.empty()) {
     throw_in_file(file, "empty file: expected a header line");
   }
-  InputProblems problems(file);
-  check_times(log.t, lines, problems);
-  problems.throw_if_any();
+  if (!rows.has_channels()) {  // no rows: the columns as the header has them
+    std::vector<std::string> names, fingers;
+    ros_channels(columns, names, fingers);
+    rows.set_channels(names, fingers);
+  }
+  if (rows.keeps_all()) {
+    InputProblems problems(file);
+    check_times(log.t, rows.lines(), problems);
+    problems.throw_if_any();
+  } else if (log.timeline.rows() < 2 || !rows.times_increase()) {
+    throw_in_file(file, "not a valid log");  // read whole for the message
+  }
   if (push_pdc_column.empty()) {
     push_pdc_column = missing_pdc_column(ros_fingers, push_finger);
   }
   check_push_finger(log, push_finger, push_pdc_column);
+  rows.finish();
   return log;
 }
 
@@ -380,80 +417,67 @@ void check_times(const std::vector<double>& times,
   }
 }
 
+namespace {
+
+// The form from the first line that is not a comment or blank.
+bool ros_form(std::istream& in) {
+  std::string line;
+  bool first = true;
+  while (std::getline(in, line)) {
+    if (first && line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);
+    first = false;
+    const std::string trimmed = trim(line);
+    if (!trimmed.empty() && trimmed[0] != '#') {
+      return line.compare(0, 5, "%time") == 0;
+    }
+  }
+  return false;
+}
+
+BiotacLog read_stream(std::istream& in, bool ros, const std::string& path,
+                      const std::vector<std::string>& ros_fingers,
+                      const std::string& push_finger,
+                      const BiotacReadOptions& options) {
+  if (ros) return read_ros(in, path, ros_fingers, push_finger, options);
+  return read_biotac_csv_stream(in, path, push_finger, options);
+}
+
+}  // namespace
+
+// One pass that keeps only what options.keep asks for. A log with a problem
+// is then read again with every row in memory, which words the problems as
+// a whole file shows them (a block written twice names the lines it
+// repeats, a CSV form lists every problem in the order of its checks).
 BiotacLog read_biotac_log(const std::string& path,
                           const std::vector<std::string>& ros_fingers,
                           const std::string& push_finger,
                           const BiotacReadOptions& options) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw_in_file(path, "cannot open file");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
-  // The first line that is not a comment or blank tells the form.
-  size_t pos = text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
-  while (pos < text.size()) {
-    const size_t eol = text.find('\n', pos);
-    const std::string line =
-        trim(text.substr(pos, eol == std::string::npos ? eol : eol - pos));
-    if (!line.empty() && line[0] != '#') break;
-    pos = eol == std::string::npos ? text.size() : eol + 1;
-  }
-  if (text.compare(pos, 5, "%time") == 0) {
-    reject_csv_keys(path, options);
-    return read_ros(text, path, ros_fingers, push_finger);
-  }
-  return read_biotac_csv(text, path, push_finger, options);
-}
-
-double BiotacLog::median_interval() const {
-  if (t.size() < 2) return 0;
-  std::vector<double> dt(t.size() - 1);
-  for (size_t i = 1; i < t.size(); ++i) dt[i - 1] = t[i] - t[i - 1];
-  const size_t mid = dt.size() / 2;
-  std::nth_element(dt.begin(), dt.begin() + mid, dt.end());
-  if (dt.size() % 2 == 1) return dt[mid];
-  const double upper = dt[mid];
-  const double lower = *std::max_element(dt.begin(), dt.begin() + mid);
-  return 0.5 * (lower + upper);
-}
-
-// A gap is an interval longer than min_gap_s and than twice the median
-// interval, so that a slow but regular log does not count every interval.
-std::vector<BiotacLog::Gap> BiotacLog::gaps(double min_gap_s) const {
-  std::vector<Gap> out;
-  const double threshold = std::max(min_gap_s, 2.0 * median_interval());
-  for (size_t i = 1; i < t.size(); ++i) {
-    if (t[i] - t[i - 1] > threshold) out.push_back({t[i - 1], t[i]});
-  }
-  return out;
-}
-
-// Medians of consecutive blocks of kBlock intervals; a block whose median
-// differs from the one before by 1.5x or more is a change of rate.
-std::vector<std::string> BiotacLog::interval_changes() const {
-  constexpr size_t kBlock = 50;
-  constexpr size_t kListed = 5;
-  std::vector<std::string> out;
-  double previous = 0;
-  for (size_t from = 1; from + kBlock <= t.size(); from += kBlock) {
-    std::vector<double> dt(kBlock);
-    for (size_t k = 0; k < kBlock; ++k) {
-      dt[k] = t[from + k] - t[from + k - 1];
+  const bool ros = ros_form(in);
+  if (ros) reject_csv_keys(path, options);
+  in.clear();
+  in.seekg(0);
+  try {
+    return read_stream(in, ros, path, ros_fingers, push_finger, options);
+  } catch (const InputError&) {
+    BiotacReadOptions whole = options;
+    whole.keep.reset();
+    whole.sinks.clear();
+    std::ifstream again(path, std::ios::binary);
+    if (ros) {
+      read_ros(again, path, ros_fingers, push_finger, whole);
+    } else {
+      std::ostringstream buffer;
+      buffer << again.rdbuf();
+      read_biotac_csv(buffer.str(), path, push_finger, whole);
     }
-    std::nth_element(dt.begin(), dt.begin() + kBlock / 2, dt.end());
-    const double median = dt[kBlock / 2];
-    if (previous > 0 && (median > 1.5 * previous || previous > 1.5 * median)) {
-      if (out.size() < kListed) {
-        out.push_back(fmt::format(
-            "{}: the sample interval changes from {:.4f} s to {:.4f} s near t "
-            "= {:.3f} s (BioTac clock): instants are interpolated at either "
-            "rate",
-            file, previous, median, t[from - 1]));
-      }
-    }
-    previous = median;
+    throw;  // the file read whole found nothing: the first pass's problem
   }
-  return out;
+}
+
+BiotacTimeline BiotacLog::whole() const {
+  return timeline.rows() > 0 ? timeline : BiotacTimeline::of(t);
 }
 
 }  // namespace pushlab

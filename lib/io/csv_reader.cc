@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -15,67 +16,77 @@ namespace pushlab {
 namespace {
 
 // Splits one record starting at `pos`; advances `pos` past its line end and
-// counts the physical lines it spans (quoted cells may hold newlines).
+// counts the physical lines it spans (quoted cells may hold newlines). When
+// `text` ends inside the record and more text may follow (`complete` false),
+// returns false and leaves `pos` and `line` as they were.
 // Far more columns than any log has (a ROS BioTac log has ~230): a line of
 // millions of cells is damage, refused before it takes the memory.
 constexpr size_t kMaxCells = 100000;
 
-std::vector<std::string> split_record(const std::string& text, size_t& pos,
-                                      long& line, const std::string& file) {
-  std::vector<std::string> cells;
+bool split_record(const std::string& text, size_t& pos, long& line,
+                  const std::string& file, bool complete,
+                  std::vector<std::string>& cells) {
+  cells.clear();
   std::string cell;
   bool quoted = false;
   const long start_line = line;
-  while (pos < text.size()) {
-    const char c = text[pos];
+  size_t at = pos;
+  long lines = line;
+  while (at < text.size()) {
+    const char c = text[at];
     if (quoted) {
       if (c == '"') {
-        if (pos + 1 < text.size() && text[pos + 1] == '"') {
+        if (at + 1 < text.size() && text[at + 1] == '"') {
           cell += '"';
-          pos += 2;
+          at += 2;
           continue;
         }
+        if (at + 1 == text.size() && !complete) return false;
         quoted = false;
-        ++pos;
+        ++at;
         continue;
       }
-      if (c == '\n') ++line;
+      if (c == '\n') ++lines;
       cell += c;
-      ++pos;
+      ++at;
       continue;
     }
     if (c == '"' && cell.empty()) {
       quoted = true;
-      ++pos;
+      ++at;
     } else if (c == ',') {
       cells.push_back(std::move(cell));
       cell.clear();
-      ++pos;
+      ++at;
       if (cells.size() >= kMaxCells) {
         throw_at_line(file, start_line,
                       fmt::format("more than {} cells in one row; expected a "
                                   "CSV table of at most {} columns",
                                   kMaxCells, kMaxCells));
       }
-    } else if (c == '\r' && pos + 1 < text.size() && text[pos + 1] == '\n') {
-      pos += 2;
-      ++line;
+    } else if (c == '\r' && at + 1 == text.size() && !complete) {
+      return false;  // a CRLF cut between the two
+    } else if (c == '\r' && at + 1 < text.size() && text[at + 1] == '\n') {
+      pos = at + 2;
+      line = lines + 1;
       cells.push_back(std::move(cell));
-      return cells;
+      return true;
     } else if (c == '\n') {
-      ++pos;
-      ++line;
+      pos = at + 1;
+      line = lines + 1;
       cells.push_back(std::move(cell));
-      return cells;
+      return true;
     } else {
       cell += c;
-      ++pos;
+      ++at;
     }
   }
+  if (!complete) return false;
   if (quoted) throw_at_line(file, start_line, "unterminated quoted cell");
   cells.push_back(std::move(cell));
-  ++line;
-  return cells;
+  pos = at;
+  line = lines + 1;
+  return true;
 }
 
 std::string trim(const std::string& s) {
@@ -143,44 +154,67 @@ long long CsvTable::integer(size_t row, int col) const {
   return static_cast<long long>(value);
 }
 
+CsvRecordStream::CsvRecordStream(std::istream& in, std::string file,
+                                 bool allow_comments)
+    : in_(in), file_(std::move(file)), allow_comments_(allow_comments) {}
+
+// Drops what was read and appends at least as much as is held: a record far
+// longer than one chunk is then re-split a logarithmic number of times.
+bool CsvRecordStream::fill() {
+  if (eof_) return false;
+  buffer_.erase(0, pos_);
+  pos_ = 0;
+  constexpr size_t kChunk = 1 << 20;
+  const size_t want = std::max(kChunk, buffer_.size());
+  const size_t had = buffer_.size();
+  buffer_.resize(had + want);
+  in_.read(buffer_.data() + had, static_cast<std::streamsize>(want));
+  const auto got = static_cast<size_t>(in_.gcount());
+  buffer_.resize(had + got);
+  if (in_.bad()) throw_in_file(file_, "read error");
+  if (got == 0) eof_ = true;
+  return got > 0;
+}
+
+bool CsvRecordStream::next(std::vector<std::string>& cells, long& line) {
+  if (!started_) {
+    started_ = true;
+    while (buffer_.size() < 3 && fill()) {
+    }
+    // A UTF-8 byte order mark is tolerated (spreadsheets write one).
+    if (buffer_.compare(0, 3, "\xEF\xBB\xBF") == 0) pos_ = 3;
+  }
+  for (;;) {
+    if (pos_ >= buffer_.size() && !fill()) return false;
+    const long record_line = line_;
+    if (allow_comments_ && buffer_[pos_] == '#') {
+      size_t eol = buffer_.find('\n', pos_);
+      while (eol == std::string::npos && fill()) eol = buffer_.find('\n', pos_);
+      pos_ = eol == std::string::npos ? buffer_.size() : eol + 1;
+      ++line_;
+      continue;
+    }
+    while (!split_record(buffer_, pos_, line_, file_, eof_, cells)) fill();
+    if (cells.size() == 1 && trim(cells[0]).empty()) continue;  // blank line
+    line = record_line;
+    return true;
+  }
+}
+
 CsvTable parse_csv(const std::string& text, const std::string& file,
                    const CsvReadOptions& options) {
+  std::istringstream in(text);
+  CsvRecordStream records(in, file, options.allow_comments);
   CsvTable table;
   table.file = file;
-  size_t pos = 0;
-  long line = 1;
-  bool have_header = false;
-  // A UTF-8 byte order mark is tolerated (spreadsheets write one).
-  if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) pos = 3;
-  while (pos < text.size()) {
-    const long record_line = line;
-    if (options.allow_comments && text[pos] == '#') {
-      const size_t eol = text.find('\n', pos);
-      pos = eol == std::string::npos ? text.size() : eol + 1;
-      ++line;
-      continue;
-    }
-    std::vector<std::string> cells = split_record(text, pos, line, file);
-    if (cells.size() == 1 && trim(cells[0]).empty()) continue;  // blank line
-    if (!have_header) {
-      for (auto& c : cells) c = trim(c);
-      table.header_line = record_line;
-      for (size_t i = 0; options.check_shape && i < cells.size(); ++i) {
-        if (cells[i].empty()) {
-          throw_at_line(file, record_line,
-                        fmt::format("header column {} has no name", i + 1));
-        }
-        for (size_t j = 0; j < i; ++j) {
-          if (cells[j] == cells[i]) {
-            throw_at_line(file, record_line,
-                          fmt::format("duplicate column '{}'", cells[i]));
-          }
-        }
-      }
-      table.header = std::move(cells);
-      have_header = true;
-      continue;
-    }
+  std::vector<std::string> cells;
+  long record_line = 0;
+  if (!records.next(cells, record_line)) {
+    throw_in_file(file, "empty file: expected a header line");
+  }
+  table.header_line = record_line;
+  table.header = csv_header(cells, file, record_line, options.check_shape);
+  while (records.next(cells, record_line)) {
     if (options.check_shape && cells.size() != table.header.size()) {
       throw_at_line(file, record_line,
                     fmt::format("expected {} cells as in the header, got {}{}",
@@ -192,8 +226,26 @@ CsvTable parse_csv(const std::string& text, const std::string& file,
     table.rows.push_back(std::move(cells));
     table.line_numbers.push_back(record_line);
   }
-  if (!have_header) throw_in_file(file, "empty file: expected a header line");
   return table;
+}
+
+std::vector<std::string> csv_header(std::vector<std::string> cells,
+                                    const std::string& file, long line,
+                                    bool check) {
+  for (auto& c : cells) c = trim(c);
+  for (size_t i = 0; check && i < cells.size(); ++i) {
+    if (cells[i].empty()) {
+      throw_at_line(file, line,
+                    fmt::format("header column {} has no name", i + 1));
+    }
+    for (size_t j = 0; j < i; ++j) {
+      if (cells[j] == cells[i]) {
+        throw_at_line(file, line,
+                      fmt::format("duplicate column '{}'", cells[i]));
+      }
+    }
+  }
+  return cells;
 }
 
 CsvTable read_csv(const std::string& path, const CsvReadOptions& options) {

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <istream>
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,6 +43,35 @@ CsvTable read_csv(const std::string& path, const CsvReadOptions& options = {});
 // The same from text already in memory; `file` names it in messages.
 CsvTable parse_csv(const std::string& text, const std::string& file,
                    const CsvReadOptions& options = {});
+
+// The records of a CSV stream one at a time, by parse_csv's rules (comment
+// and blank lines skipped, a UTF-8 byte order mark dropped), holding only the
+// stretch of the stream being split: a log of any length reads in flat memory.
+class CsvRecordStream {
+ public:
+  CsvRecordStream(std::istream& in, std::string file,
+                  bool allow_comments = true);
+  // The next record's cells and its first line; false at the end. Throws
+  // InputError for an unterminated quoted cell or a row of too many cells.
+  bool next(std::vector<std::string>& cells, long& line);
+
+ private:
+  bool fill();
+  std::istream& in_;
+  std::string file_;
+  bool allow_comments_;
+  std::string buffer_;
+  size_t pos_ = 0;
+  long line_ = 1;
+  bool eof_ = false;
+  bool started_ = false;
+};
+
+// A header record's cells, trimmed; with `check`, InputError for an empty or
+// repeated name (naming `file` and `line`).
+std::vector<std::string> csv_header(std::vector<std::string> cells,
+                                    const std::string& file, long line,
+                                    bool check);
 
 // Strict number parsing shared by the readers: the whole string must be a
 // finite decimal number.

@@ -2,6 +2,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace pushlab {
@@ -29,6 +30,9 @@ class CsvWriter {
   void end_row();
 
   const std::string& text() const { return text_; }
+  // The text so far, which the writer then forgets (a table written in
+  // pieces); rows go on as before.
+  std::string take_text() { return std::exchange(text_, {}); }
 
  private:
   void separator();

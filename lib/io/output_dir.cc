@@ -154,6 +154,24 @@ void OutputDir::write_text(const std::string& relative,
   write_whole(path(relative), text, (dir_ / relative).string());
 }
 
+void OutputDir::write_pieces(const std::string& relative,
+                             const std::function<void(const Put&)>& produce) {
+  const std::string what = (dir_ / relative).string();
+  std::ofstream out(path(relative), std::ios::binary);
+  const auto fail = [&what] {
+    const int error = errno;
+    throw OutputError(fmt::format("{}: cannot write ({}); nothing replaced",
+                                  what, std::strerror(error)));
+  };
+  if (!out) fail();
+  produce([&](const std::string& piece) {
+    out << piece;
+    if (!out) fail();  // a full disk stops the stream at once
+  });
+  out.close();
+  if (!out) fail();
+}
+
 void OutputDir::commit() {
   if (committed_) return;
   prune_empty(staging_);

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -32,6 +33,11 @@ class OutputDir {
   std::filesystem::path path(const std::string& relative);
   // Throws OutputError when the text cannot be written whole (disk full).
   void write_text(const std::string& relative, const std::string& text);
+  // The same for a file too long to build in memory: `produce` hands each
+  // piece, in order, to the function it is given.
+  using Put = std::function<void(const std::string&)>;
+  void write_pieces(const std::string& relative,
+                    const std::function<void(const Put&)>& produce);
   // Puts the staged directory in place of dir().
   void commit();
   // `message` with the staged directory named as dir() and "; nothing

@@ -7,6 +7,7 @@
 
 #include "pushlab/io/bag_reader.h"
 #include "pushlab/io/bag_streams.h"
+#include "pushlab/io/biotac_rows.h"
 #include "pushlab/io/input_error.h"
 #include "pushlab/io/time_text.h"
 #include "pushlab/io/video_source.h"
@@ -57,7 +58,50 @@ void check_spring_finger(const std::string& dir, const SessionManifest& m,
                   have.empty() ? "none" : have));
 }
 
+BiotacReadOptions biotac_read_options(const std::string& dir,
+                                      const SessionManifest& m) {
+  BiotacReadOptions options;
+  options.columns = m.biotac.columns;
+  options.time_unit = m.biotac.time_unit;
+  options.manifest = (fs::path(dir) / "session.yaml").string();
+  options.clock_offset_s = m.biotac.clock_offset_s;
+  return options;
+}
+
 }  // namespace
+
+void stream_biotac(const Session& s, const std::vector<BiotacRowSink*>& sinks) {
+  const SessionManifest& m = s.manifest;
+  if (m.biotac.topic || s.biotac.timeline.rows() == 0) {
+    replay_rows(s.biotac, m.biotac.clock_offset_s, sinks);
+    return;
+  }
+  BiotacReadOptions options = biotac_read_options(s.dir, m);
+  options.keep.emplace();  // no rows kept
+  options.sinks = sinks;
+  read_biotac_log(s.biotac.file, m.biotac.fingers, m.push_finger, options);
+}
+
+double timing_lead(const SessionManifest::Timing& timing) {
+  return std::min(
+      {timing.baseline_s[0], timing.window_s[0], timing.samples_s[0]});
+}
+
+double timing_tail(const SessionManifest::Timing& timing) {
+  return std::max(
+      {timing.baseline_s[1], timing.window_s[1], timing.samples_s[3]});
+}
+
+std::vector<std::pair<double, double>> push_spans(
+    const PushLog& pushes, const SessionManifest::Timing& timing,
+    const std::pair<double, double>& margins_s) {
+  std::vector<std::pair<double, double>> spans;
+  for (const PushCommand& push : pushes.pushes) {
+    spans.push_back({push.t_start + timing_lead(timing) - margins_s.first,
+                     push.t_start + timing_tail(timing) + margins_s.second});
+  }
+  return spans;
+}
 
 Session open_session(const std::string& dir,
                      const SessionOpenOptions& options) {
@@ -85,14 +129,18 @@ Session open_session(const std::string& dir,
     s.pushes = read_push_log(session_file(dir, m.pushes, "pushes"));
   }
   if (m.biotac.topic) {
+    // A bag's log is read whole (its messages are not read line by line).
     s.biotac = read_bag_biotac(*bag, *m.biotac.topic, m.biotac.fingers,
                                m.push_finger, m.bag->time, &clock);
     s.clocks.push_back(clock);
+    replay_rows(s.biotac, m.biotac.clock_offset_s, options.biotac_sinks);
   } else {
-    BiotacReadOptions biotac_options;
-    biotac_options.columns = m.biotac.columns;
-    biotac_options.time_unit = m.biotac.time_unit;
-    biotac_options.manifest = (fs::path(dir) / "session.yaml").string();
+    BiotacReadOptions biotac_options = biotac_read_options(dir, m);
+    biotac_options.sinks = options.biotac_sinks;
+    if (options.biotac_margins_s) {
+      biotac_options.keep =
+          push_spans(s.pushes, m.timing, *options.biotac_margins_s);
+    }
     s.biotac = read_biotac_log(session_file(dir, m.biotac.file, "biotac.file"),
                                m.biotac.fingers, m.push_finger, biotac_options);
   }
@@ -159,8 +207,9 @@ Session open_session(const std::string& dir,
 
   // The span where both streams exist, on the session clock.
   const double offset = m.biotac.clock_offset_s;
-  const double b_first = s.biotac.t.front() + offset;
-  const double b_last = s.biotac.t.back() + offset;
+  const BiotacTimeline biotac_times = s.biotac.whole();
+  const double b_first = biotac_times.first() + offset;
+  const double b_last = biotac_times.last() + offset;
   s.t_begin = std::max(v.t_first, b_first);
   s.t_end = std::min(v.t_last, b_last);
   if (!(s.t_end > s.t_begin)) {
@@ -179,11 +228,8 @@ Session open_session(const std::string& dir,
                     seconds_text(offset)));
   }
 
-  const auto& timing = m.timing;
-  const double lead =
-      std::min({timing.baseline_s[0], timing.window_s[0], timing.samples_s[0]});
-  const double tail =
-      std::max({timing.baseline_s[1], timing.window_s[1], timing.samples_s[3]});
+  const double lead = timing_lead(m.timing);
+  const double tail = timing_tail(m.timing);
   for (const PushCommand& push : s.pushes.pushes) {
     PushCoverage c;
     c.push_id = push.push_id;

@@ -2,6 +2,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "pushlab/io/bag_streams.h"
@@ -59,7 +60,29 @@ struct SessionOpenOptions {
   // Step through the whole video to count frames and check the timestamps;
   // otherwise the count comes from the timestamps file or the container.
   bool scan_video = true;
+  // Keep only the BioTac rows within these margins (s before, s after) of
+  // each push's span (push_spans); none keeps every row and column. The
+  // statistics of Session::biotac (rows, gaps, rates) cover every row
+  // either way.
+  std::optional<std::pair<double, double>> biotac_margins_s;
+  // Each gets every row of a CSV-form BioTac log as it streams.
+  std::vector<BiotacRowSink*> biotac_sinks;
 };
+
+// Every row of the session's BioTac log to `sinks` once more, keeping none
+// (a CSV form is read again line by line; a bag's log is in memory).
+void stream_biotac(const Session& session,
+                   const std::vector<BiotacRowSink*>& sinks);
+
+// The span of a push's timing around t_start: from the earliest of the
+// baseline, window and first sample to the latest of them.
+double timing_lead(const SessionManifest::Timing& timing);
+double timing_tail(const SessionManifest::Timing& timing);
+// Per push [t_start + lead - margins.first, t_start + tail + margins.second]
+// on the session clock.
+std::vector<std::pair<double, double>> push_spans(
+    const PushLog& pushes, const SessionManifest::Timing& timing,
+    const std::pair<double, double>& margins_s);
 
 // Reads and cross-checks every file of a session; throws InputError with the
 // first problem (file, line or key, what was expected).
