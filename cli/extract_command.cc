@@ -213,7 +213,9 @@ int run_extract(const ExtractArgs& a) {
   out.write_text("track.csv", track_table_csv(track));
   out.write_text("pushes.csv", push_table_csv(features));
   out.write_text("fingers.csv", finger_table_csv(features));
-  out.write_text("series.csv", series_table_csv(series));
+  out.write_pieces("series.csv", [&series](const OutputDir::Put& put) {
+    series_table_pieces(series, put);
+  });
   write_signals(out, session, track, series, series_options);
   plot_session_signals(out.path("signals.png").string(), session, envelope,
                        track, features);

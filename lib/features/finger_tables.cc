@@ -41,15 +41,24 @@ std::string finger_table_csv(const SessionFeatures& features) {
   return csv.text();
 }
 
-std::string series_table_csv(const SessionSeries& series) {
+void series_table_pieces(const SessionSeries& series,
+                         const std::function<void(const std::string&)>& put) {
   CsvWriter csv(signal_header({"push_id", "t_rel"}, series.fingers));
   for (const PushSeries& push : series.pushes) {
     for (const SeriesRow& row : push.rows) {
       csv.cell(push.push_id).cell(row.t);
       signal_cells(csv, row);
     }
+    if (csv.text().size() > (1 << 20)) put(csv.take_text());
   }
-  return csv.text();
+  put(csv.take_text());
+}
+
+std::string series_table_csv(const SessionSeries& series) {
+  std::string text;
+  series_table_pieces(series,
+                      [&text](const std::string& piece) { text += piece; });
+  return text;
 }
 
 std::vector<std::string> signals_table_header(

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,9 @@ namespace pushlab {
 std::string finger_table_csv(const SessionFeatures& features);
 // series.csv: push_id,t_rel,<f>_pdc...,yaw_deg,pitch_deg,roll_deg.
 std::string series_table_csv(const SessionSeries& series);
+// The same in pieces of about 1 MB, in order (a long session's table).
+void series_table_pieces(const SessionSeries& series,
+                         const std::function<void(const std::string&)>& put);
 // signals.csv: t,<f>_pdc...,yaw_deg,pitch_deg,roll_deg.
 std::string signals_table_csv(const SessionSeries& series);
 // Its header and one row's cells after t, for writing it row by row.

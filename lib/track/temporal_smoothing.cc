@@ -257,6 +257,12 @@ Eigen::Matrix<double, 6, 1> local_bias2(
 void smooth_track(std::vector<TrackedFrame>& frames,
                   const SmoothingOptions& o) {
   const std::vector<TrackedFrame> measured = frames;
+  smooth_track(frames, measured, o);
+}
+
+void smooth_track(std::vector<TrackedFrame>& frames,
+                  const std::vector<TrackedFrame>& measured,
+                  const SmoothingOptions& o) {
   std::vector<FrameFit> fits(frames.size());
   // Per coordinate: normalised squared residuals of the measurements about
   // the fit, of every frame and of the still frames, for the calibration.

@@ -30,6 +30,11 @@ struct SmoothingOptions {
 // coordinate. rotation_sd_rad becomes the precision of the smoothed value.
 void smooth_track(std::vector<TrackedFrame>& frames,
                   const SmoothingOptions& options = {});
+// The same when the caller holds the frames as measured already (`measured`
+// equal to `frames` on entry): no second copy of a long track.
+void smooth_track(std::vector<TrackedFrame>& frames,
+                  const std::vector<TrackedFrame>& measured,
+                  const SmoothingOptions& options);
 
 // Start/end (exclusive) indices of the segments smooth_track works on.
 std::vector<std::pair<size_t, size_t>> track_segments(

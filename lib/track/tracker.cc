@@ -193,18 +193,40 @@ class DetectionStage {
 
 // The frame's sd from the candidate's covariance: the object position
 // t + R offset moves with the rotation too.
-void set_sd(TrackedFrame& out, const Candidate& candidate,
+void set_sd(TrackedFrame& out, const Eigen::Matrix3d& rotation,
+            const Eigen::Matrix<double, 6, 6>& cov,
             const Eigen::Vector3d& offset) {
-  const Eigen::Matrix<double, 6, 6>& cov = candidate.covariance;
   out.rotation_sd_rad =
       cov.topLeftCorner<3, 3>().diagonal().cwiseMax(0).cwiseSqrt();
   // d(t + R Exp(w) offset) = dt - R [offset]x w.
   Eigen::Matrix<double, 3, 6> j;
-  j.leftCols<3>() = -candidate.pose.rotation * skew(offset);
+  j.leftCols<3>() = -rotation * skew(offset);
   j.rightCols<3>() = Eigen::Matrix3d::Identity();
   const Eigen::Matrix3d position = j * cov * j.transpose();
   out.position_sd_m = position.diagonal().cwiseMax(0).cwiseSqrt();
 }
+
+void set_sd(TrackedFrame& out, const Candidate& candidate,
+            const Eigen::Vector3d& offset) {
+  set_sd(out, candidate.pose.rotation, candidate.covariance, offset);
+}
+
+// What a frame's candidate keeps once the frame is tracked: the pose and
+// covariance set_sd reads, and for a refined one its inflation, the
+// covariance then being the model's until the session's inflation scales
+// it. A Candidate holds twice the matrices: on a long video (10^5 frames
+// and more) the difference is hundreds of MB.
+struct KeptCandidate {
+  TagPose pose;
+  Eigen::Matrix<double, 6, 6> covariance;
+  double inflation = 1;
+  bool refined = false;
+
+  static std::optional<KeptCandidate> of(const Candidate& c) {
+    return KeptCandidate{c.pose, c.refined ? c.model_covariance : c.covariance,
+                         c.inflation, c.refined};
+  }
+};
 
 TrackedFrame to_frame(const Frame& frame, const Token& token,
                       const Candidate& candidate,
@@ -288,7 +310,7 @@ class VideoTracker {
   void finish_counts();
   void check_detected() const;
   void apply_session_inflation();
-  void smooth();
+  void smooth(const std::vector<TrackedFrame>& measured);
 
   const Session& session_;
   const SessionManifest& manifest_;
@@ -308,9 +330,10 @@ class VideoTracker {
   std::vector<std::unique_ptr<PhotometricRefiner>> bundle_refiners_;
   Track track_;
   // The alternative planar solution of each frame, for the second pass.
-  std::vector<std::optional<Candidate>> alternates_;
-  // The kept solution of each frame, for the session's inflation.
-  std::vector<std::optional<Candidate>> kept_;
+  std::vector<std::optional<KeptCandidate>> alternates_;
+  // The kept solution of each frame when refined, for the session's
+  // inflation.
+  std::vector<std::optional<KeptCandidate>> kept_;
   bool at_end_ = false;
   std::optional<Eigen::Matrix3d> previous_;
   double previous_t_ = 0;
@@ -477,7 +500,7 @@ void VideoTracker::collect(std::unique_ptr<Token> token) {
   TrackedFrame f;
   f.frame = token->frame.index;
   f.t = token->frame.t;
-  std::optional<Candidate> alternate, kept;
+  std::optional<KeptCandidate> alternate, kept;
   if (bundle_detection_) {
     f = collect_bundle(*token);
   } else if (token->detected && !token->candidates.empty()) {
@@ -485,8 +508,12 @@ void VideoTracker::collect(std::unique_ptr<Token> token) {
     const size_t k =
         choose_candidate(token->candidates, recent ? &*previous_ : nullptr);
     f = to_frame(token->frame, *token, token->candidates[k], offset_);
-    kept = token->candidates[k];
-    if (token->candidates.size() > 1) alternate = token->candidates[1 - k];
+    if (token->candidates[k].refined) {
+      kept = KeptCandidate::of(token->candidates[k]);
+    }
+    if (token->candidates.size() > 1) {
+      alternate = KeptCandidate::of(token->candidates[1 - k]);
+    }
     previous_ = f.rotation;
     previous_t_ = f.t;
   }
@@ -566,28 +593,29 @@ void VideoTracker::check_detected() const {
 
 // Smooths, takes the planar solution consistent with the smoothed track,
 // then smooths again: a single flipped frame cannot survive its neighbours.
-void VideoTracker::smooth() {
-  std::vector<TrackedFrame> measured = track_.frames;
-  smooth_track(track_.frames, options_.smoothing);
-  bool swapped = false;
+void VideoTracker::smooth(const std::vector<TrackedFrame>& measured) {
+  smooth_track(track_.frames, measured, options_.smoothing);
+  // `measured` with the alternates swapped in, copied at the first swap only.
+  std::vector<TrackedFrame> swapped;
   for (size_t i = 0; i < measured.size(); ++i) {
     if (!alternates_[i] || !measured[i].detected) continue;
-    const Candidate& alt = *alternates_[i];
+    const KeptCandidate& alt = *alternates_[i];
     if (rotation_angle(alt.pose.rotation, track_.frames[i].rotation) <
         rotation_angle(measured[i].rotation, track_.frames[i].rotation)) {
       TrackedFrame f = measured[i];
       f.rotation = alt.pose.rotation;
       f.position_m = alt.pose.translation + alt.pose.rotation * offset_;
       f.reproj_px = alt.pose.reproj_px;
-      set_sd(f, alt, offset_);
-      measured[i] = f;
-      swapped = true;
+      set_sd(f, alt.pose.rotation, alt.covariance, offset_);
+      if (swapped.empty()) swapped = measured;
+      swapped[i] = f;
     }
   }
-  if (swapped) {
-    track_.frames = measured;
-    smooth_track(track_.frames, options_.smoothing);
+  if (!swapped.empty()) {
+    track_.frames = swapped;
+    smooth_track(track_.frames, swapped, options_.smoothing);
   }
+  alternates_ = {};  // done with
 }
 
 // One frame's sandwich inflation rests on ~20 edge lines and scatters by
@@ -607,14 +635,16 @@ void VideoTracker::apply_session_inflation() {
                    inflation.end());
   const double session = inflation[inflation.size() / 2];
   for (size_t i = 0; i < track_.frames.size(); ++i) {
-    for (std::optional<Candidate>* c : {&kept_[i], &alternates_[i]}) {
+    for (std::optional<KeptCandidate>* c : {&kept_[i], &alternates_[i]}) {
       if (!*c || !(*c)->refined) continue;
-      (*c)->covariance = (*c)->model_covariance * session;
+      (*c)->covariance = (*c)->covariance * session;  // the model's, scaled
     }
-    if (kept_[i] && kept_[i]->refined && track_.frames[i].detected) {
-      set_sd(track_.frames[i], *kept_[i], offset_);
+    if (kept_[i] && track_.frames[i].detected) {
+      set_sd(track_.frames[i], kept_[i]->pose.rotation, kept_[i]->covariance,
+             offset_);
     }
   }
+  kept_ = {};  // done with
   track_.refinement_inflation = session;
 }
 
@@ -628,7 +658,7 @@ Track VideoTracker::run() {
   // The intra frames' jumps on the measured frames (the smoothing would
   // hide them), whether the object moved on the smoothed ones.
   const std::vector<TrackedFrame> measured = track_.frames;
-  if (options_.smooth) smooth();
+  if (options_.smooth) smooth(measured);
   const CodingError coding = estimate_coding_error(measured, track_.frames);
   add_coding_error(track_.frames, coding);
   track_.coding_sd = coding.sd;
