@@ -217,13 +217,18 @@ int run_extract(const ExtractArgs& a) {
     series_table_pieces(series, put);
   });
   write_signals(out, session, track, series, series_options);
-  plot_session_signals(out.path("signals.png").string(), session, envelope,
-                       track, features);
-  if (a.plots) {
-    for (const PushFeatures& p : features.pushes) {
-      plot_push(out.path(fmt::format("pushes/{}.png", p.push.push_id)).string(),
-                session, track, p);
+  try {  // the figures' writers are given staging paths
+    plot_session_signals(out.path("signals.png").string(), session, envelope,
+                         track, features);
+    if (a.plots) {
+      for (const PushFeatures& p : features.pushes) {
+        plot_push(
+            out.path(fmt::format("pushes/{}.png", p.push.push_id)).string(),
+            session, track, p);
+      }
     }
+  } catch (const OutputError& e) {
+    throw OutputError(out.as_final(e.what()));
   }
   provenance.set_extra("frames", track.frames_read);
   provenance.set_extra("frames_lost", track.frames_lost);

@@ -185,6 +185,7 @@ void plot_session_signals(const std::string& png_path, const Session& session,
   angles.legend = LegendPlace::kOutsideRight;
   place_on_time_axis(angles, axis);
   fig.draw(2, angles);
+  fig.finish();  // a write that fails throws here, not in the destructor
 }
 
 void plot_push(const std::string& png_path, const Session& session,
@@ -285,6 +286,7 @@ void plot_push(const std::string& png_path, const Session& session,
   v.lines.push_back({0.0, false, {0, 0, 0, 0.4}, 1, ""});
   v.legend = LegendPlace::kOutsideRight;
   fig.draw(1, v);
+  fig.finish();
 }
 
 }  // namespace pushlab

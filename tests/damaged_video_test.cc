@@ -1,6 +1,7 @@
 // Damaged videos (issue 19, docs/session-format.md "Damaged recordings"):
 // frames lost in the middle keep the frames after them at their true times
 // and are named and counted; what cannot be read is exit 2 naming the file.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -136,14 +137,23 @@ double distance_mm(const std::vector<std::string>& a,
   return 1000 * std::sqrt(d2);
 }
 
+// The shared short session with `video`, and a copy of it to damage at
+// ROOT/session (ROOT a fresh directory `name`).
+struct DamagedCopy {
+  fs::path made, root, session;
+};
+DamagedCopy damaged_copy(const std::string& video, const std::string& name) {
+  DamagedCopy c{test::short_session(video), test::fresh_dir(name), {}};
+  c.session = c.root / "session";
+  fs::copy(c.made, c.session, fs::copy_options::recursive);
+  return c;
+}
+
 // The issue's case: 20 kB overwritten in the middle of a 15 fps MJPEG AVI.
 // The AVI demuxer resynchronises on the next chunk and counts on; frame
 // times come from the index, so every later frame keeps its time.
 TEST(DamagedVideo, TwentyKilobytesInTheMiddleOfAnAviLoseFramesNotTime) {
-  const fs::path made = test::short_session("avi");
-  const fs::path root = test::fresh_dir("damaged-avi");
-  const fs::path session = root / "session";
-  fs::copy(made, session, fs::copy_options::recursive);
+  const auto [made, root, session] = damaged_copy("avi", "damaged-avi");
   std::string avi = test::read_text(session / "video.avi");
   const std::vector<size_t> chunks = avi_frame_chunks(avi);
   const long frames = static_cast<long>(
@@ -203,6 +213,84 @@ TEST(DamagedVideo, TwentyKilobytesInTheMiddleOfAnAviLoseFramesNotTime) {
     compared += frame > kFirst;
   }
   EXPECT_GT(compared, frames / 3);
+}
+
+// The top-level MP4 box `type`: its offset and size.
+std::pair<size_t, size_t> mp4_box(const std::string& mp4, const char* type) {
+  for (size_t at = 0; at + 8 <= mp4.size();) {
+    const auto* b = reinterpret_cast<const unsigned char*>(mp4.data() + at);
+    const size_t size = (size_t{b[0]} << 24) | (size_t{b[1]} << 16) |
+                        (size_t{b[2]} << 8) | b[3];
+    if (std::memcmp(mp4.data() + at + 4, type, 4) == 0) return {at, size};
+    if (size < 8) break;
+    at += size;
+  }
+  return {0, 0};
+}
+
+// 20 kB overwritten in the middle of an H.264 MP4's mdat (inside the GOP of
+// 4-8 s; B-frames, an IDR frame every 4 s). The decoder drops the frames
+// whose slices it cannot parse and conceals the others; from the next IDR
+// frame (120) on, the pictures are the undamaged ones again. Measured: the
+// poses are equal to the undamaged extraction's to 1e-8 mm (rotation: the
+// 2e-6 deg of acos's rounding) except within two frames of the damaged
+// stretch, where the smoothing had other neighbours (up to 0.06 deg and
+// 0.02 mm, frames 107-108 and 120-121); the concealed frames lose the tag.
+TEST(DamagedVideo, TwentyKilobytesInTheMiddleOfAnH264MdatLoseFramesNotTime) {
+  const auto [made, root, session] = damaged_copy("mp4", "damaged-mdat");
+  std::string mp4 = test::read_text(session / "video.mp4");
+  const auto [mdat, mdat_size] = mp4_box(mp4, "mdat");
+  ASSERT_GT(mdat_size, 100000u);
+  const size_t from = mdat + mdat_size / 2;
+  for (size_t k = 0; k < 20000; ++k) {
+    mp4[from + k] = static_cast<char>((k * 37 + 11) % 256);
+  }
+  test::write_text(session / "video.mp4", mp4);
+
+  const fs::path whole = root / "whole";
+  const fs::path damaged = root / "damaged";
+  ASSERT_EQ(test::run(test::pushlab() + " extract -q " + test::q(made) +
+                      " -o " + test::q(whole))
+                .exit_code,
+            0);
+  const test::RunResult r =
+      test::run(test::pushlab() + " extract " + test::q(session) + " -o " +
+                test::q(damaged));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string video = (session / "video.mp4").string();
+  const char* lost[] = {
+      ": frames 109-111 (t 7.267-7.400 s) lost: 3 frames missing or not "
+      "decodable; later frames keep their times",
+      ": frames 113-116 (t 7.533-7.733 s) lost: 4 frames missing or not "
+      "decodable; later frames keep their times",
+      ": frame 119 (t 7.933 s) lost: 1 frame missing or not decodable; later "
+      "frames keep their times"};
+  for (const char* text : lost) test::expect_has(r, "warning: " + video + text);
+  const auto provenance = nlohmann::json::parse(
+      test::read_text(damaged / "provenance.json"))["extra"];
+  EXPECT_EQ(provenance["frames"], test::kShortFrames - 8);
+  EXPECT_EQ(provenance["frames_lost"], 8);
+
+  const auto truth = rows_by_frame(made / "truth" / "frames.csv");
+  const auto want = rows_by_frame(whole / "track.csv");
+  const auto got = rows_by_frame(damaged / "track.csv");
+  EXPECT_EQ(static_cast<long>(got.size()), test::kShortFrames - 8);
+  long compared = 0;
+  for (const auto& [frame, row] : got) {
+    EXPECT_NEAR(std::stod(row[1]), std::stod(truth.at(frame)[1]), 1e-9)
+        << frame;
+    const auto& w = want.at(frame);
+    const bool concealed = frame >= 109 && frame <= 119;
+    if (row[2] != "1" || w[2] != "1") {
+      EXPECT_TRUE(concealed) << frame;  // only there may the tag be lost
+      continue;
+    }
+    const bool near = frame >= 107 && frame <= 121;
+    EXPECT_LT(angle_between_deg(row, w), near ? 0.1 : 1e-4) << frame;
+    EXPECT_LT(distance_mm(row, w), near ? 0.05 : 1e-6) << frame;
+    compared += frame > 121;
+  }
+  EXPECT_GT(compared, 80);
 }
 
 // --- The rest of the catalogue: `pushlab info` (one pass over the video)
@@ -418,6 +506,53 @@ TEST(DamagedVideo, DiskFullWhileWritingAVideoIsExitTwoLeavingNothing) {
                     ": cannot write (writing a packet: File too large); "
                     "nothing replaced");
   EXPECT_TRUE(fs::is_empty(root)) << r.output;
+}
+
+// synth ARGS with files of at most BLOCKS x 512 bytes (SIGXFSZ ignored, so
+// that the write fails with EFBIG): exit 2, `message` after OUT/FILE (the
+// final name), and nothing left under OUT or beside it.
+void expect_synth_disk_full(const std::string& name, int blocks,
+                            const std::string& args, const std::string& file,
+                            const std::string& message) {
+  const fs::path root = test::fresh_dir("damaged-disk-full-" + name);
+  const test::RunResult r = test::run(
+      fmt::format("ulimit -f {}; trap '' XFSZ; ", blocks) + test::pushlab() +
+      " synth " + args + " -q -j 1 -o " + test::q(root / "s"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  expect_has(r, "error: " + (root / "s" / file).string() + message);
+  EXPECT_TRUE(fs::is_empty(root)) << r.output;
+}
+
+// OpenCV's AVI writer does not report the failed writes: the file's RIFF
+// chunks must end where it ends.
+TEST(DamagedVideo, DiskFullWhileWritingAnAviIsExitTwoLeavingNothing) {
+  expect_synth_disk_full(
+      "avi", 100, std::string(test::kShortSession) + " --video avi",
+      "video.avi",
+      ": cannot write (its 51200 bytes do not end where its RIFF headers "
+      "say, at 8: cut short by a full disk or a file size limit?); nothing "
+      "replaced");
+}
+
+// At 640x480 frame 0 (~70 kB) is the first file too large (biotac.csv,
+// ~46 kB, fits).
+TEST(DamagedVideo, DiskFullWhileWritingPngFramesIsExitTwoLeavingNothing) {
+  expect_synth_disk_full(
+      "png", 100,
+      "multi-distance --pushes 2 --duration-scale 0.5 --fps 15 --resolution "
+      "640x480 --seed 1 --video frames",
+      "frames/frame_000000.png",
+      ": cannot write (File too large); nothing replaced");
+}
+
+// rosbag's writer throws from its destructor when it cannot flush (once
+// std::terminate, exit 134 and the staging directory left behind).
+TEST(DamagedVideo, DiskFullWhileWritingABagIsExitTwoLeavingNothing) {
+  expect_synth_disk_full(
+      "bag", 100, std::string(test::kShortSession) + " --format bag",
+      "session.bag",
+      ": cannot write topic /camera/image_raw: Problem writing data to disk; "
+      "nothing replaced");
 }
 
 // An undamaged bag topic: its frames are numbered as read, none lost and

@@ -288,5 +288,33 @@ TEST(OutputDir, FullDiskIsExitTwoWithThePreviousResultIntact) {
   EXPECT_EQ(named(root, "."), std::vector<std::string>{});
 }
 
+// A figure that cannot be written whole (cv::imwrite once left it cut and
+// reported success: exit 0 with half a signals.png). A session whose tables
+// fit in 200 x 512 bytes and whose signals.png (~300 kB) does not.
+TEST(OutputDir,
+     FullDiskWhileWritingAFigureIsExitTwoWithThePreviousResultIntact) {
+  const fs::path session = test::generated_session(
+      "harden-figure",
+      "multi-distance --pushes 1 --duration-scale 0.3 --fps 5 --resolution "
+      "320x240 --seed 1");
+  const fs::path root = test::fresh_dir("output-dir-figure-full");
+  const fs::path out = root / "out";
+  const std::string extract = test::pushlab() + " extract " + test::q(session) +
+                              " -q -j 1 --plots -o " + test::q(out);
+  ASSERT_EQ(test::run(extract + " --slip-pk4 0.5").exit_code, 0);
+  const auto previous = test::snapshot(out);
+  ASSERT_GT(previous.at("signals.png").size(), 102400u);
+  ASSERT_LT(previous.at("series.csv").size(), 102400u);
+  const test::RunResult r =
+      test::run("ulimit -f 200; trap '' XFSZ; " + extract);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("error: " + (out / "signals.png").string() +
+                          ": cannot write (File too large); nothing replaced"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(test::snapshot(out), previous);
+  EXPECT_EQ(named(root, "."), std::vector<std::string>{});
+}
+
 }  // namespace
 }  // namespace pushlab

@@ -7,7 +7,9 @@
 #include <boost/make_shared.hpp>
 #include <cstring>
 #include <map>
+#include <memory>
 #include <stdexcept>
+#include <vector>
 
 #include "pushlab/io/output_dir.h"
 
@@ -73,13 +75,22 @@ namespace pushlab {
 
 struct BagWriter::Impl {
   std::string path;
-  rosbag::Bag bag;
+  std::unique_ptr<rosbag::Bag> bag = std::make_unique<rosbag::Bag>();
   bool open = false;
   // The connection header of each topic, as `rosbag record` writes it.
   std::map<std::string, boost::shared_ptr<ros::M_string>> headers;
 };
 
 namespace {
+
+// rosbag::Bag's destructor closes it, and a close that fails to write (a
+// full disk) throws there, which ends the process in std::terminate. A bag
+// whose write failed is therefore never destroyed: it stays reachable here
+// until the process ends (its error is on its way to exit 2).
+void abandon(std::unique_ptr<rosbag::Bag>& bag) {
+  static auto* failed = new std::vector<std::unique_ptr<rosbag::Bag>>;
+  failed->push_back(std::move(bag));
+}
 
 rosbag::CompressionType compression_type(const std::string& name) {
   if (name == "none") return rosbag::compression::Uncompressed;
@@ -97,14 +108,14 @@ BagWriter::BagWriter(const std::string& path, const std::string& compression,
   impl_->path = path;
   const rosbag::CompressionType type = compression_type(compression);
   try {
-    impl_->bag.open(path, rosbag::bagmode::Write);
+    impl_->bag->open(path, rosbag::bagmode::Write);
   } catch (const rosbag::BagException& e) {
     throw OutputError(
         fmt::format("{}: cannot create the bag: {}", path, e.what()));
   }
   impl_->open = true;
-  impl_->bag.setCompression(type);
-  impl_->bag.setChunkThreshold(chunk_threshold);
+  impl_->bag->setCompression(type);
+  impl_->bag->setChunkThreshold(chunk_threshold);
 }
 
 BagWriter::~BagWriter() {
@@ -132,8 +143,10 @@ void BagWriter::write(const std::string& topic, const RosMessageType& type,
   time.fromNSec(static_cast<std::uint64_t>(receive_ns));
   const RawRosMessage message{&type, data, static_cast<std::uint32_t>(size)};
   try {
-    impl_->bag.write(topic, time, message, header);
+    impl_->bag->write(topic, time, message, header);
   } catch (const rosbag::BagException& e) {
+    impl_->open = false;
+    abandon(impl_->bag);
     throw OutputError(fmt::format("{}: cannot write topic {}: {}", impl_->path,
                                   topic, e.what()));
   }
@@ -143,8 +156,9 @@ void BagWriter::close() {
   if (!impl_->open) return;
   impl_->open = false;
   try {
-    impl_->bag.close();
+    impl_->bag->close();
   } catch (const rosbag::BagException& e) {
+    abandon(impl_->bag);
     throw OutputError(fmt::format("{}: cannot write the bag's index: {}",
                                   impl_->path, e.what()));
   }

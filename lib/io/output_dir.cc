@@ -228,7 +228,13 @@ std::string OutputDir::as_final(const std::string& message) const {
        at = out.find(staged, at + named.size())) {
     out.replace(at, staged.size(), named);
   }
-  return out + "; nothing replaced";
+  // write_text's own errors say so already.
+  const std::string tail = "; nothing replaced";
+  if (out.size() >= tail.size() &&
+      out.compare(out.size() - tail.size(), tail.size(), tail) == 0) {
+    return out;
+  }
+  return out + tail;
 }
 
 }  // namespace pushlab

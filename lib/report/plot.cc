@@ -1,14 +1,20 @@
 #include "pushlab/report/plot.h"
 
+#include <fmt/format.h>
 #include <plplot/plstream.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
 #include <limits>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "pushlab/io/output_dir.h"
 #include "pushlab/report/plot_style.h"
 
 namespace pushlab {
@@ -119,8 +125,19 @@ void Figure::finish() {
   const std::vector<int> params{cv::IMWRITE_PNG_COMPRESSION, 1,
                                 cv::IMWRITE_PNG_STRATEGY,
                                 cv::IMWRITE_PNG_STRATEGY_RLE};
-  if (!cv::imwrite(png_path_, bgr, params)) {
-    throw std::runtime_error("cannot write " + png_path_);
+  // Encoded here and written with a check: cv::imwrite leaves a cut file
+  // under a full disk and reports success.
+  std::vector<std::uint8_t> png;
+  if (!cv::imencode(".png", bgr, png, params)) {
+    throw std::runtime_error("cannot encode " + png_path_);
+  }
+  std::ofstream out(png_path_, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(png.data()),
+            static_cast<std::streamsize>(png.size()));
+  out.close();
+  if (!out) {
+    throw OutputError(
+        fmt::format("{}: cannot write ({})", png_path_, std::strerror(errno)));
   }
   pixels_ = {};
 }

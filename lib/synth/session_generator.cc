@@ -9,6 +9,10 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <opencv2/calib3d.hpp>
@@ -622,6 +626,32 @@ void SceneMaker::add_occlusions(double t, const Eigen::Vector3d& tag_centre,
   }
 }
 
+// OpenCV's AVI writer does not report a failed write (a full disk): the file
+// must be as long as its RIFF chunks say, each chunk's size in its header
+// (patched in place when the writer closes). `name` is for the message.
+void check_avi_whole(const std::string& path,
+                     const std::filesystem::path& name) {
+  std::ifstream in(path, std::ios::binary);
+  std::error_code ec;
+  const auto size =
+      static_cast<std::uint64_t>(std::filesystem::file_size(path, ec));
+  std::uint64_t at = 0;
+  while (!ec && at + 8 <= size) {
+    char header[8];
+    in.seekg(static_cast<std::streamoff>(at));
+    if (!in.read(header, 8) || std::memcmp(header, "RIFF", 4) != 0) break;
+    std::uint32_t length = 0;
+    std::memcpy(&length, header + 4, 4);
+    at += 8 + length + (length & 1);
+  }
+  if (ec || at != size) {
+    throw OutputError(fmt::format(
+        "{}: cannot write (its {} bytes do not end where its RIFF headers "
+        "say, at {}: cut short by a full disk or a file size limit?)",
+        name.string(), ec ? 0 : size, at));
+  }
+}
+
 // MP4 through our own libx264 writer (deterministic), AVI as MJPG through
 // OpenCV (every frame its own JPEG), a directory of PNG frames, or the
 // session's bag.
@@ -635,6 +665,7 @@ class VideoOutput {
       h264_ = std::make_unique<H264Writer>(
           out.path(file).string(), options.width, options.height, options.fps);
     } else if (options.video == "avi") {
+      avi_file_ = file;
       const std::string path = out.path(file).string();
       mjpg_.open(path, cv::CAP_FFMPEG,
                  cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), options.fps,
@@ -652,9 +683,12 @@ class VideoOutput {
     if (bag_) {
       bag_->write_frame(index, image);
     } else if (options_.video == "frames") {
-      cv::imwrite(
-          out_.path(fmt::format("frames/frame_{:06}.png", index)).string(),
-          image);
+      // Encoded here and written by OutputDir, which reports a short write
+      // (cv::imwrite leaves a cut file under a full disk and says nothing).
+      std::vector<std::uint8_t> png;
+      cv::imencode(".png", image, png);
+      out_.write_text(fmt::format("frames/frame_{:06}.png", index),
+                      std::string(png.begin(), png.end()));
     } else if (h264_) {
       h264_->write(image);
     } else {
@@ -666,7 +700,10 @@ class VideoOutput {
   void close() {
     if (bag_) bag_->close();
     if (h264_) h264_->close();
-    if (mjpg_.isOpened()) mjpg_.release();
+    if (mjpg_.isOpened()) {
+      mjpg_.release();
+      check_avi_whole(out_.path(avi_file_).string(), out_.dir() / avi_file_);
+    }
     std::filesystem::remove(out_.path("frames/.keep"));
   }
 
@@ -676,6 +713,7 @@ class VideoOutput {
   SessionBagWriter* bag_;
   std::unique_ptr<H264Writer> h264_;
   cv::VideoWriter mjpg_;
+  std::string avi_file_;
 };
 
 // What the renderer reports of every frame, for truth/frames.csv.
