@@ -9,7 +9,8 @@ include(targets.cmake)
 set(reader_sources
   io/bag_frames.cc io/bag_reader.cc io/bag_scan.cc io/bag_streams.cc
   io/biotac_column_hints.cc io/biotac_columns.cc io/biotac_csv_reader.cc
-  io/biotac_reader.cc io/camera_reader.cc io/csv_reader.cc
+  io/biotac_reader.cc io/biotac_rows.cc io/biotac_timeline.cc
+  io/camera_reader.cc io/csv_reader.cc io/frame_numbering.cc
   io/input_error.cc io/luma_decoder.cc io/push_log_reader.cc
   io/push_table_reader.cc io/ros_message.cc io/ros_msg_definition.cc
   io/session_manifest_reader.cc io/sha256.cc io/time_text.cc
