@@ -25,12 +25,11 @@ std::vector<std::string> session_inputs(const Session& s);
 
 // Opens the session, re-tracks the tag and computes the features; throws
 // InputError for bad input (the tracker's included: tag never seen, ...).
-// The BioTac log is kept only around the pushes (kept_biotac_margins); each
-// of `biotac_sinks` sees every row as it streams.
-Extraction extract_session(
-    const std::string& session_dir, const CommonOptions& common,
-    const FeatureOptions& options, TrackOptions& track_options,
-    const std::vector<BiotacRowSink*>& biotac_sinks = {});
+// The BioTac log is kept only around the pushes (kept_biotac_margins).
+Extraction extract_session(const std::string& session_dir,
+                           const CommonOptions& common,
+                           const FeatureOptions& options,
+                           TrackOptions& track_options);
 
 // How far past each push's timing extract keeps the BioTac rows: the series'
 // lead and tail and the push figure's 0.2 s and 1.2 s, and beyond them the

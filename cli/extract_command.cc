@@ -76,15 +76,13 @@ std::pair<double, double> kept_biotac_margins(const SeriesOptions& series) {
 Extraction extract_session(const std::string& session_dir,
                            const CommonOptions& common,
                            const FeatureOptions& options,
-                           TrackOptions& track_options,
-                           const std::vector<BiotacRowSink*>& biotac_sinks) {
+                           TrackOptions& track_options) {
   Extraction e;
   SessionOpenOptions open;
   open.scan_video = false;  // the tracker reads every frame anyway
   SeriesOptions series;
   series.features = options;
   open.biotac_margins_s = kept_biotac_margins(series);
-  open.biotac_sinks = biotac_sinks;
   e.session = open_session(session_dir, open);
   for (const std::string& w : e.session.warnings) spdlog::warn("{}", w);
   track_options.jobs = resolved_jobs(common);
@@ -113,7 +111,8 @@ namespace {
 // its grid covers the whole session at 50 Hz, too long a table to build in
 // memory for a long log.
 void write_signals(OutputDir& out, const Session& session, const Track& track,
-                   const SessionSeries& series, const SeriesOptions& options) {
+                   const SessionSeries& series, const SeriesOptions& options,
+                   PdcEnvelope& envelope) {
   out.write_pieces("signals.csv", [&](const OutputDir::Put& put) {
     CsvWriter csv(signals_table_header(series.fingers));
     SignalRows rows(session.manifest, session.biotac.whole(), track, options,
@@ -122,7 +121,7 @@ void write_signals(OutputDir& out, const Session& session, const Track& track,
                       signal_cells(csv, row);
                       if (csv.text().size() > (1 << 20)) put(csv.take_text());
                     });
-    stream_biotac(session, {&rows.sink()});
+    stream_biotac(session, {&rows.sink(), &envelope});
     put(csv.take_text());
   });
 }
@@ -182,9 +181,8 @@ int run_extract(const ExtractArgs& a) {
   FeatureOptions options;
   if (a.slip_pk4 >= 0) options.slip_pk4 = a.slip_pk4;
   TrackOptions track_options;
-  PdcEnvelope envelope;  // for signals.png, as the log streams
   const Extraction e =
-      extract_session(a.session, a.common, options, track_options, {&envelope});
+      extract_session(a.session, a.common, options, track_options);
   const Session& session = e.session;
   const Track& track = e.track;
   const SessionFeatures& features = e.features;
@@ -216,7 +214,9 @@ int run_extract(const ExtractArgs& a) {
   out.write_pieces("series.csv", [&series](const OutputDir::Put& put) {
     series_table_pieces(series, put);
   });
-  write_signals(out, session, track, series, series_options);
+  // signals.png's PDC, gathered while signals.csv is written.
+  PdcEnvelope envelope(std::make_pair(session.t_begin, session.t_end));
+  write_signals(out, session, track, series, series_options, envelope);
   try {  // the figures' writers are given staging paths
     plot_session_signals(out.path("signals.png").string(), session, envelope,
                          track, features);

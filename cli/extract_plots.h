@@ -11,7 +11,8 @@ namespace pushlab {
 
 // OUT/signals.png: raw and zeroed push-finger PDC and the object's
 // yaw/pitch/roll over the session, push windows shaded; the PDC from the
-// envelope gathered as the log streamed (every sample of a short log).
+// envelope of [t_begin, t_end] gathered as the log streamed (every sample of
+// a short log).
 void plot_session_signals(const std::string& png_path, const Session& session,
                           const PdcEnvelope& envelope, const Track& track,
                           const SessionFeatures& features);

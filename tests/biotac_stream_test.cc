@@ -260,6 +260,14 @@ TEST(BiotacStream, EnvelopeKeepsEverySampleOfAShortLogAndTheExtremesOfALong) {
   EXPECT_EQ(*std::min_element(ff.pdc.begin(), ff.pdc.end()), -1000);
   const PdcSignal th = big.points("th");
   EXPECT_EQ(*std::max_element(th.pdc.begin(), th.pdc.end()), 1000);
+  // With a range, only its rows and the one either side of it.
+  PdcEnvelope ranged(std::make_pair(2.0, 3.0));
+  ranged.begin({"ff"});
+  for (int i = 0; i < 500; ++i) ranged.row(i * 0.01 + 0.005, {1.0 * i});
+  const PdcSignal r = ranged.points("ff");
+  ASSERT_EQ(r.t.size(), 102u);
+  EXPECT_EQ(r.pdc.front(), 199);  // t = 1.995 s
+  EXPECT_EQ(r.pdc.back(), 300);   // t = 3.005 s
   // The spike's time is its own.
   const auto at =
       std::max_element(ff.pdc.begin(), ff.pdc.end()) - ff.pdc.begin();

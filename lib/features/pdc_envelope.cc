@@ -12,6 +12,21 @@ void PdcEnvelope::begin(const std::vector<std::string>& fingers) {
 }
 
 void PdcEnvelope::row(double t, const std::vector<double>& pdc) {
+  if (!range_) return add(t, pdc);
+  if (past_) return;
+  if (t < range_->first) {
+    pending_ = true;
+    pending_t_ = t;
+    pending_pdc_ = pdc;
+    return;
+  }
+  if (pending_) add(pending_t_, pending_pdc_);
+  pending_ = false;
+  past_ = t > range_->second;
+  add(t, pdc);
+}
+
+void PdcEnvelope::add(double t, const std::vector<double>& pdc) {
   if (decimated()) {
     add_to_bins(t, pdc);
     return;

@@ -1,7 +1,9 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "pushlab/haptic/haptic_features.h"
@@ -19,6 +21,13 @@ class PdcEnvelope : public BiotacRowSink {
  public:
   static constexpr size_t kMaxPoints = 65536;
 
+  // Only the rows in `range` (session clock, the figure's time axis) and the
+  // one either side of it, so that the lines run to the axis' ends: the
+  // bins then cover what is drawn, however long the log runs past it.
+  explicit PdcEnvelope(
+      std::optional<std::pair<double, double>> range = std::nullopt)
+      : range_(range) {}
+
   void begin(const std::vector<std::string>& fingers) override;
   void row(double t, const std::vector<double>& pdc) override;
   void end() override {}
@@ -35,6 +44,13 @@ class PdcEnvelope : public BiotacRowSink {
   void add_to_bins(double t, const std::vector<double>& pdc);
   void halve();
 
+  void add(double t, const std::vector<double>& pdc);
+
+  std::optional<std::pair<double, double>> range_;
+  bool pending_ = false;  // the last row before the range, until it begins
+  double pending_t_ = 0;
+  std::vector<double> pending_pdc_;
+  bool past_ = false;  // the first row after the range came
   std::vector<std::string> fingers_;
   std::vector<double> t_;                 // every sample, until decimated
   std::vector<std::vector<double>> pdc_;  // per finger

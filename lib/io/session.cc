@@ -133,10 +133,8 @@ Session open_session(const std::string& dir,
     s.biotac = read_bag_biotac(*bag, *m.biotac.topic, m.biotac.fingers,
                                m.push_finger, m.bag->time, &clock);
     s.clocks.push_back(clock);
-    replay_rows(s.biotac, m.biotac.clock_offset_s, options.biotac_sinks);
   } else {
     BiotacReadOptions biotac_options = biotac_read_options(dir, m);
-    biotac_options.sinks = options.biotac_sinks;
     if (options.biotac_margins_s) {
       biotac_options.keep =
           push_spans(s.pushes, m.timing, *options.biotac_margins_s);

@@ -65,8 +65,6 @@ struct SessionOpenOptions {
   // statistics of Session::biotac (rows, gaps, rates) cover every row
   // either way.
   std::optional<std::pair<double, double>> biotac_margins_s;
-  // Each gets every row of a CSV-form BioTac log as it streams.
-  std::vector<BiotacRowSink*> biotac_sinks;
 };
 
 // Every row of the session's BioTac log to `sinks` once more, keeping none
