@@ -16,6 +16,7 @@
 #include "extract.h"
 #include "extract_plots.h"
 #include "pushlab/features/finger_tables.h"
+#include "pushlab/features/pdc_envelope.h"
 #include "pushlab/features/push_features.h"
 #include "pushlab/features/push_series.h"
 #include "pushlab/io/input_error.h"
@@ -65,6 +66,13 @@ std::vector<std::string> session_inputs(const Session& s) {
   return files;
 }
 
+std::pair<double, double> kept_biotac_margins(const SeriesOptions& series) {
+  const HapticOptions& h = series.features.haptic;
+  const double reach = h.average_half_width_s + h.max_gap_s;
+  return {std::max(series.lead_s, 0.2) + reach,
+          std::max(series.tail_s, 1.2) + reach};
+}
+
 Extraction extract_session(const std::string& session_dir,
                            const CommonOptions& common,
                            const FeatureOptions& options,
@@ -72,6 +80,9 @@ Extraction extract_session(const std::string& session_dir,
   Extraction e;
   SessionOpenOptions open;
   open.scan_video = false;  // the tracker reads every frame anyway
+  SeriesOptions series;
+  series.features = options;
+  open.biotac_margins_s = kept_biotac_margins(series);
   e.session = open_session(session_dir, open);
   for (const std::string& w : e.session.warnings) spdlog::warn("{}", w);
   track_options.jobs = resolved_jobs(common);
@@ -95,6 +106,25 @@ Extraction extract_session(const std::string& session_dir,
 }
 
 namespace {
+
+// signals.csv, one row at a time as the BioTac log streams past once more:
+// its grid covers the whole session at 50 Hz, too long a table to build in
+// memory for a long log.
+void write_signals(OutputDir& out, const Session& session, const Track& track,
+                   const SessionSeries& series, const SeriesOptions& options,
+                   PdcEnvelope& envelope) {
+  out.write_pieces("signals.csv", [&](const OutputDir::Put& put) {
+    CsvWriter csv(signals_table_header(series.fingers));
+    SignalRows rows(session.manifest, session.biotac.whole(), track, options,
+                    [&](const SeriesRow& row) {
+                      csv.cell(row.t);
+                      signal_cells(csv, row);
+                      if (csv.text().size() > (1 << 20)) put(csv.take_text());
+                    });
+    stream_biotac(session, {&rows.sink(), &envelope});
+    put(csv.take_text());
+  });
+}
 
 // The error inter-frame coding adds to every pose's sd (coding_error.h):
 // zero for intra-only video, null where it could not be measured.
@@ -173,6 +203,7 @@ int run_extract(const ExtractArgs& a) {
 
   SeriesOptions series_options;
   series_options.features = options;
+  series_options.signals = false;  // streamed below, row by row
   const SessionSeries series = compute_session_series(
       session.manifest, session.biotac, track, features, series_options);
 
@@ -180,15 +211,24 @@ int run_extract(const ExtractArgs& a) {
   out.write_text("track.csv", track_table_csv(track));
   out.write_text("pushes.csv", push_table_csv(features));
   out.write_text("fingers.csv", finger_table_csv(features));
-  out.write_text("series.csv", series_table_csv(series));
-  out.write_text("signals.csv", signals_table_csv(series));
-  plot_session_signals(out.path("signals.png").string(), session, track,
-                       features);
-  if (a.plots) {
-    for (const PushFeatures& p : features.pushes) {
-      plot_push(out.path(fmt::format("pushes/{}.png", p.push.push_id)).string(),
-                session, track, p);
+  out.write_pieces("series.csv", [&series](const OutputDir::Put& put) {
+    series_table_pieces(series, put);
+  });
+  // signals.png's PDC, gathered while signals.csv is written.
+  PdcEnvelope envelope(std::make_pair(session.t_begin, session.t_end));
+  write_signals(out, session, track, series, series_options, envelope);
+  try {  // the figures' writers are given staging paths
+    plot_session_signals(out.path("signals.png").string(), session, envelope,
+                         track, features);
+    if (a.plots) {
+      for (const PushFeatures& p : features.pushes) {
+        plot_push(
+            out.path(fmt::format("pushes/{}.png", p.push.push_id)).string(),
+            session, track, p);
+      }
     }
+  } catch (const OutputError& e) {
+    throw OutputError(out.as_final(e.what()));
   }
   provenance.set_extra("frames", track.frames_read);
   provenance.set_extra("frames_lost", track.frames_lost);
