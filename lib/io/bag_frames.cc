@@ -182,8 +182,8 @@ bool BagFrames::next(cv::Mat* image, double* t, bool decode) {
   const std::string where = fmt::format("{} (message {})", where_, index_);
   const RosValue msg = decoder_->decode(m, index_);
   *t = ros_seconds(message_time_ns(msg, m, time_, where_, index_));
-  if (const RosValue* h = msg.find("header")) {
-    lags_.add(m.receive_ns, (*h)["stamp"].nanoseconds());
+  if (const RosValue* stamp = header_stamp(msg)) {
+    lags_.add(m.receive_ns, stamp->nanoseconds());
   }
   ++index_;
   if (!decode) {

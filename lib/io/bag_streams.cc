@@ -113,13 +113,18 @@ std::string bag_stream_name(const std::string& bag, const std::string& topic) {
   return bag + ":" + topic;
 }
 
+const RosValue* header_stamp(const RosValue& message) {
+  const RosValue* header = message.find("header");
+  const RosValue* stamp = header ? header->find("stamp") : nullptr;
+  return stamp && stamp->type() == RosType::kTime ? stamp : nullptr;
+}
+
 long long message_time_ns(const RosValue& message, const BagMessage& m,
                           const std::string& time, const std::string& where,
                           long long index) {
   if (time == "receive") return m.receive_ns;
-  const RosValue* header = message.find("header");
-  const RosValue* stamp = header ? header->find("stamp") : nullptr;
-  if (!stamp || stamp->type() != RosType::kTime) {
+  const RosValue* stamp = header_stamp(message);
+  if (!stamp) {
     throw_in_file(where, fmt::format("message {}: {} has no header.stamp; "
                                      "expected the receive time for such a "
                                      "topic (session.yaml `bag: {{time: "
@@ -199,8 +204,8 @@ BiotacLog read_bag_biotac(BagReader& bag, const std::string& topic,
   for (; cursor->next(m); ++index) {
     const RosValue msg = decoder.decode(m, index);
     const long long t_ns = message_time_ns(msg, m, time, where, index);
-    if (const RosValue* h = msg.find("header")) {
-      lags.add(m.receive_ns, (*h)["stamp"].nanoseconds());
+    if (const RosValue* stamp = header_stamp(msg)) {
+      lags.add(m.receive_ns, stamp->nanoseconds());
     }
     const RosValue& tactiles = bag_field(msg, "tactiles", where);
     std::vector<std::pair<std::string, double>> values;
@@ -312,8 +317,8 @@ PushLog read_bag_pushes(BagReader& bag, const std::string& topic,
       row.push_back(
           exact(ros_seconds(message_time_ns(msg, m, time, where, index))));
     }
-    if (const RosValue* h = msg.find("header")) {
-      lags.add(m.receive_ns, (*h)["stamp"].nanoseconds());
+    if (const RosValue* stamp = header_stamp(msg)) {
+      lags.add(m.receive_ns, stamp->nanoseconds());
     }
     if (index == 0) table.header = header;
     table.rows.push_back(row);

@@ -61,6 +61,10 @@ class BagDecoder {
 const RosValue& bag_field(const RosValue& v, const char* name,
                           const std::string& where);
 
+// The message's header.stamp when it has one of type time (a stored
+// definition may lack it or give it another type), else none.
+const RosValue* header_stamp(const RosValue& message);
+
 // The message's time in ns on the clock `time` (header | receive): the
 // header's stamp, which must be set (non-zero), or the receive time.
 long long message_time_ns(const RosValue& message, const BagMessage& m,
