@@ -288,12 +288,16 @@ TEST(DamagedVideo, TwentyKilobytesInTheMiddleOfAnH264MdatLoseFramesNotTime) {
       EXPECT_TRUE(concealed) << frame;  // only there may the tag be lost
       continue;
     }
-    const bool near = frame >= 107 && frame <= 121;
+    // Near the damage the smoothing has other neighbours, and the 0.33 s
+    // gap 112-117 starts a smoothing segment: 117, 118 and 120 are refined
+    // on the full pixel budget (docs/methods.md, "The pixel budget"), which
+    // the smoothing (2.25 frames each side at 15 fps) carries to 124.
+    const bool near = frame >= 107 && frame <= 126;
     EXPECT_LT(angle_between_deg(row, w), near ? 0.1 : 1e-4) << frame;
     EXPECT_LT(distance_mm(row, w), near ? 0.05 : 1e-6) << frame;
-    compared += frame > 121;
+    compared += frame > 126;
   }
-  EXPECT_GT(compared, 80);
+  EXPECT_GT(compared, 75);
 }
 
 // --- The rest of the catalogue: `pushlab info` (one pass over the video)
