@@ -302,9 +302,11 @@ std::vector<BagRecord> parse_bag_records(
 
 bool bag_index_matches_records(std::ifstream& in,
                                const BagRecordScan::Chunk& chunk) {
-  if (chunk.index_offsets.empty()) return true;
   bool complete = false;
   const std::vector<std::uint8_t> data = read_bag_chunk(in, chunk, &complete);
+  // rosbag_storage allocates the size the chunk claims: it must be what
+  // the data decompress to (a damaged one asked for 256 MB: fuzzing).
+  if (!complete || data.size() != chunk.uncompressed) return false;
   std::vector<std::uint64_t> starts;
   for (const BagRecord& r : parse_bag_records(data)) {
     if (r.op == kOpMessageData) starts.push_back(r.offset);
