@@ -6,11 +6,14 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <vector>
 
 #include "batch.h"
 #include "pushlab/io/csv_writer.h"
+#include "pushlab/io/output_dir.h"
 #include "pushlab/rewards/reward_map.h"
 #include "pushlab/version.h"
 
@@ -277,7 +280,11 @@ void make_thumbnails(const fs::path& session_report) {
         0, 0, cv::INTER_AREA);
     const fs::path out = session_report / thumb_name(f);
     fs::create_directories(out.parent_path());
-    cv::imwrite(out.string(), thumb);
+    // Encoded here and written with a check: cv::imwrite says nothing on a
+    // full disk and leaves a cut file.
+    std::vector<std::uint8_t> png;
+    if (!cv::imencode(".png", thumb, png)) continue;
+    write_file_atomic(out, std::string(png.begin(), png.end()));
   }
 }
 

@@ -7,9 +7,10 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <opencv2/imgcodecs.hpp>
+#include <vector>
 
 #include "command.h"
 #include "pushlab/io/bag_frames.h"
@@ -127,20 +128,21 @@ long import_frames(BagReader& bag, const std::string& topic,
       const std::string format(msg["format"].text());
       const bool png = format.find("png") != std::string::npos;
       const RosValue& data = msg["data"];
-      std::ofstream file(
-          out.path(fmt::format("frames/{:06d}.{}", index, png ? "png" : "jpg")),
-          std::ios::binary);
-      file.write(reinterpret_cast<const char*>(data.data()),
-                 static_cast<std::streamsize>(data.byte_size()));
-      if (!file)
-        throw OutputError("cannot write a frame into " + out.dir().string());
+      // Through OutputDir, which checks the whole file reached the disk
+      // (cv::imwrite and an unclosed stream say nothing on a full disk).
+      out.write_text(
+          fmt::format("frames/{:06d}.{}", index, png ? "png" : "jpg"),
+          std::string(reinterpret_cast<const char*>(data.data()),
+                      data.byte_size()));
     } else {
       const cv::Mat pixels = ros_image_native(msg, at);
-      if (!cv::imwrite(
-              out.path(fmt::format("frames/{:06d}.png", index)).string(),
-              pixels)) {
-        throw OutputError("cannot write a frame into " + out.dir().string());
+      std::vector<std::uint8_t> encoded;
+      if (!cv::imencode(".png", pixels, encoded)) {
+        throw InputError(
+            fmt::format("{}: its pixels cannot be encoded as a PNG image", at));
       }
+      out.write_text(fmt::format("frames/{:06d}.png", index),
+                     std::string(encoded.begin(), encoded.end()));
     }
     progress.update(index + 1);
   }

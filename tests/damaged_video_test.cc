@@ -233,12 +233,14 @@ std::pair<size_t, size_t> mp4_box(const std::string& mp4, const char* type) {
 
 // 20 kB overwritten in the middle of an H.264 MP4's mdat (inside the GOP of
 // 4-8 s; B-frames, an IDR frame every 4 s). The decoder drops the frames
-// whose slices it cannot parse and conceals the others; from the next IDR
-// frame (120) on, the pictures are the undamaged ones again. Measured: the
-// poses are equal to the undamaged extraction's to 1e-8 mm (rotation: the
-// 2e-6 deg of acos's rounding) except within two frames of the damaged
-// stretch, where the smoothing had other neighbours (up to 0.06 deg and
-// 0.02 mm, frames 107-108 and 120-121); the concealed frames lose the tag.
+// whose slices it cannot parse and conceals the rest of the damage in frame
+// 112, which it flags; from the next intra frame (120) on, the pictures are
+// the undamaged ones again. Frame 112 and the B-frames 117-118 predicted
+// from it are left out (libavcodec 5.1.9 keeps the tag on them, 1.1 deg
+// and 2.8-3.3 deg off: poses that look right). Measured: the poses are
+// equal to the undamaged extraction's to 1e-8 mm (rotation: the 2e-6 deg
+// of acos's rounding) except within a few frames of the damaged stretch,
+// where the smoothing had other neighbours.
 TEST(DamagedVideo, TwentyKilobytesInTheMiddleOfAnH264MdatLoseFramesNotTime) {
   const auto [made, root, session] = damaged_copy("mp4", "damaged-mdat");
   std::string mp4 = test::read_text(session / "video.mp4");
@@ -262,36 +264,33 @@ TEST(DamagedVideo, TwentyKilobytesInTheMiddleOfAnH264MdatLoseFramesNotTime) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string video = (session / "video.mp4").string();
   const char* lost[] = {
-      ": frames 109-111 (t 7.267-7.400 s) lost: 3 frames missing or not "
+      ": frames 109-119 (t 7.267-7.933 s) lost: 11 frames missing or not "
       "decodable; later frames keep their times",
-      ": frames 113-116 (t 7.533-7.733 s) lost: 4 frames missing or not "
-      "decodable; later frames keep their times",
-      ": frame 119 (t 7.933 s) lost: 1 frame missing or not decodable; later "
-      "frames keep their times"};
+      ": 3 of the lost frames decoded with errors (the decoder concealed "
+      "damaged data) or were predicted from such data before the next intra "
+      "frame; left out: their pixels are partly the decoder's guesses"};
   for (const char* text : lost) test::expect_has(r, "warning: " + video + text);
   const auto provenance = nlohmann::json::parse(
       test::read_text(damaged / "provenance.json"))["extra"];
-  EXPECT_EQ(provenance["frames"], test::kShortFrames - 8);
-  EXPECT_EQ(provenance["frames_lost"], 8);
+  EXPECT_EQ(provenance["frames"], test::kShortFrames - 11);
+  EXPECT_EQ(provenance["frames_lost"], 11);
 
   const auto truth = rows_by_frame(made / "truth" / "frames.csv");
   const auto want = rows_by_frame(whole / "track.csv");
   const auto got = rows_by_frame(damaged / "track.csv");
-  EXPECT_EQ(static_cast<long>(got.size()), test::kShortFrames - 8);
+  EXPECT_EQ(static_cast<long>(got.size()), test::kShortFrames - 11);
   long compared = 0;
   for (const auto& [frame, row] : got) {
     EXPECT_NEAR(std::stod(row[1]), std::stod(truth.at(frame)[1]), 1e-9)
         << frame;
+    EXPECT_FALSE(frame >= 109 && frame <= 119) << frame;  // left out
     const auto& w = want.at(frame);
-    const bool concealed = frame >= 109 && frame <= 119;
-    if (row[2] != "1" || w[2] != "1") {
-      EXPECT_TRUE(concealed) << frame;  // only there may the tag be lost
-      continue;
-    }
-    // Near the damage the smoothing has other neighbours, and the 0.33 s
-    // gap 112-117 starts a smoothing segment: 117, 118 and 120 are refined
-    // on the full pixel budget (docs/methods.md, "The pixel budget"), which
-    // the smoothing (2.25 frames each side at 15 fps) carries to 124.
+    ASSERT_EQ(row[2], "1") << frame;
+    ASSERT_EQ(w[2], "1") << frame;
+    // Near the damage the smoothing has other neighbours, and the 0.8 s
+    // gap 108-120 starts a smoothing segment: 120 on are refined on the
+    // full pixel budget (docs/methods.md, "The pixel budget"), which the
+    // smoothing (2.25 frames each side at 15 fps) carries to 126.
     const bool near = frame >= 107 && frame <= 126;
     EXPECT_LT(angle_between_deg(row, w), near ? 0.1 : 1e-4) << frame;
     EXPECT_LT(distance_mm(row, w), near ? 0.05 : 1e-6) << frame;

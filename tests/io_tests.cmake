@@ -9,7 +9,7 @@ pushlab_test(bag_reader_test bag_reader_test.cc)
 pushlab_test(io_biotac_columns_test io_biotac_columns_test.cc)
 pushlab_test(bag_sessions_test bag_sessions_test.cc LABEL sessions SLOW "BagSessionsSweep.*")
 pushlab_test(output_safety_test output_safety_test.cc
-  SESSIONS "OutputApart.ExtractIntoItsSessionOrBelowItIsRefused:OutputDir.KilledExtractLeavesThePreviousResultByteForByte:OutputDir.FullDiskIsExitTwoWithThePreviousResultIntact:OutputDir.FullDiskWhileWritingAFigureIsExitTwoWithThePreviousResultIntact")
+  SESSIONS "OutputApart.ExtractIntoItsSessionOrBelowItIsRefused:OutputDir.KilledExtractLeavesThePreviousResultByteForByte:OutputDir.FullDiskIsExitTwoWithThePreviousResultIntact:OutputDir.FullDiskWhileWritingAFigureIsExitTwoWithThePreviousResultIntact:OutputDir.FullDiskWhileImportingFramesIsExitTwoWithThePreviousIntact")
 pushlab_test(usage_messages_test usage_messages_test.cc
   SESSIONS "ExtractReasons.*")
 # The catalogue of damaged recordings (docs/session-format.md).

@@ -316,5 +316,33 @@ TEST(OutputDir,
   EXPECT_EQ(named(root, "."), std::vector<std::string>{});
 }
 
+// import writes a frame per image message, once through cv::imwrite (PNG:
+// libpng's own "Write Error" and a message naming no file; JPEG bytes: an
+// unclosed stream, whose last bytes were not checked). A raw-image bag (PNG
+// frames of ~20 kB) into 30 x 512 bytes: the first frame cannot be written
+// whole, and the message names it and why.
+TEST(OutputDir, FullDiskWhileImportingFramesIsExitTwoWithThePreviousIntact) {
+  const fs::path session = test::generated_session(
+      "harden-import-bag",
+      "repeatability --pushes 1 --duration-scale 0.3 --fps 5 --resolution "
+      "320x240 --seed 1 --format bag");
+  const fs::path root = test::fresh_dir("output-dir-import-full");
+  const fs::path out = root / "out";
+  const std::string import = test::pushlab() + " import " +
+                             test::q(session / "session.bag") + " -q -o " +
+                             test::q(out);
+  ASSERT_EQ(test::run(import).exit_code, 0);
+  const auto previous = test::snapshot(out);
+  ASSERT_GT(previous.at("frames/000000.png").size(), 15360u);
+  const test::RunResult r = test::run("ulimit -f 30; trap '' XFSZ; " + import);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("error: " + (out / "frames/000000.png").string() +
+                          ": cannot write (File too large); nothing replaced"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(test::snapshot(out), previous);
+  EXPECT_EQ(named(root, "."), std::vector<std::string>{});
+}
+
 }  // namespace
 }  // namespace pushlab

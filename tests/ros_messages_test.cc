@@ -78,6 +78,21 @@ struct Decoded {
   const RosValue* find(std::string_view name) const { return value.find(name); }
 };
 
+TEST(RosMessages, FieldDeclaredTwiceIsRefusedWithItsName) {
+  // Fields are looked up by name: the second `repeat` would be read as the
+  // first, a Header (fuzzing found the push reader reading it as a number).
+  try {
+    RosMsgDefinition("lab/Push", "Header repeat\nint32 repeat\n",
+                     "session.bag:/push");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(),
+                 "session.bag:/push: message definition of lab/Push: "
+                 "lab/Push: field 'repeat' is declared twice; expected each "
+                 "field name once");
+  }
+}
+
 Decoded decode(const RosMsgDefinition& def, std::vector<std::uint8_t> bytes) {
   Decoded d{std::move(bytes), {}};
   d.value = decode_ros_message(def, d.bytes.data(), d.bytes.size(), "test");

@@ -31,6 +31,14 @@ class LumaDecoder {
   bool next(cv::Mat1b* luma, bool decode = true,
             std::shared_ptr<const void>* owner = nullptr);
 
+  // Frames the decoder made with errors that next() left out before the
+  // frame it returned (or before the end), and that have no timestamp to
+  // leave a gap in the numbering by.
+  int damaged_untimed() const { return damaged_untimed_; }
+  // All frames left out so far as made with errors or predicted from such
+  // (next()).
+  long damaged() const { return damaged_; }
+
   // Whether the frame next() returned was predicted from other frames (a
   // P or B frame of H.264, say) rather than coded on its own.
   bool inter_coded() const { return inter_coded_; }
@@ -52,11 +60,15 @@ class LumaDecoder {
 
  private:
   LumaDecoder() = default;
+  // The next frame out of the decoder into state_->frame; false at the end.
+  bool receive();
   struct State;
   std::unique_ptr<State> state_;
   int width_ = 0;
   int height_ = 0;
   bool inter_coded_ = false;
+  int damaged_untimed_ = 0;
+  long damaged_ = 0;
   std::optional<double> time_s_;
   double frame_rate_ = 0;
   double rotation_deg_ = 0;

@@ -188,6 +188,13 @@ RosMsgDefinition::RosMsgDefinition(const std::string& datatype,
         }
       }
       if (!primitive_type(base, &f.type)) f.type = RosType::kMessage;
+      // Fields are found by name: a second one of a name would be read as
+      // the first (genmsg refuses such definitions too).
+      if (spec->field(f.name) != nullptr) {
+        fail(block, fmt::format("field '{}' is declared twice; expected each "
+                                "field name once",
+                                f.name));
+      }
       spec->fields.push_back(f);
     }
     specs_.push_back(std::move(spec));

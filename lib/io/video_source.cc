@@ -316,6 +316,13 @@ std::vector<std::string> VideoSource::warnings() const {
     out = numbering_warnings(path_, numbering_,
                              [this](long i) { return time_of(i); });
   }
+  if (damaged_frames_ > 0) {
+    out.push_back(fmt::format(
+        "{}: {} of the lost frames decoded with errors (the decoder concealed "
+        "damaged data) or were predicted from such data before the next "
+        "intra frame; left out: their pixels are partly the decoder's guesses",
+        path_, damaged_frames_));
+  }
   if (rotation_deg_ != 0 && std::isfinite(rotation_deg_)) {
     out.push_back(fmt::format(
         "{}: rotation metadata ({:g} deg) ignored: frames are used as stored "
@@ -339,6 +346,7 @@ long VideoSource::frames_in_recording() const {
 void VideoSource::finish() {
   ended_ = true;
   if (capture_ && capture_->bag) bag_clock_ = capture_->bag->clock();
+  if (capture_ && capture_->luma) damaged_frames_ = capture_->luma->damaged();
   capture_.reset();
   const long frames = frames_in_recording();
   if (!image_dir_ && count_hint_ && frames < *count_hint_) broke_off_ = true;
@@ -357,6 +365,9 @@ bool VideoSource::read_video(cv::Mat& raw, std::shared_ptr<const void>& owner,
   if (capture_->luma) {
     cv::Mat1b luma;
     ok = capture_->luma->next(&luma, options_.decode, &owner);
+    for (int k = capture_->luma->damaged_untimed(); k > 0; --k) {
+      numbering_.skip();
+    }
     raw = luma;
     frame.inter_coded = ok && capture_->luma->inter_coded();
   } else {

@@ -113,6 +113,7 @@ class VideoSource {
   std::vector<double> bag_times_;  // of the bag frames read so far
   long skipped_ = 0;
   std::optional<StreamClock> bag_clock_;
+  long damaged_frames_ = 0;  // LumaDecoder::damaged at the end
   double fps_ = 30;
   double start_time_ = 0;
   int width_ = 0;

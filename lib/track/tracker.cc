@@ -223,21 +223,24 @@ void set_sd(TrackedFrame& out, const Candidate& candidate,
   set_sd(out, candidate.pose.rotation, candidate.covariance, offset);
 }
 
-// What a frame's candidate keeps once the frame is tracked: the pose and
-// covariance set_sd reads, and for a refined one its inflation, the
-// covariance then being the model's until the session's inflation scales
-// it. A Candidate holds twice the matrices: on a long video (10^5 frames
-// and more) the difference is hundreds of MB.
-struct KeptCandidate {
-  TagPose pose;
-  Eigen::Matrix<double, 6, 6> covariance;
-  double inflation = 1;
-  bool refined = false;
+// The covariance a tracked frame's sd comes from: a refined candidate's
+// model covariance, which the session's inflation scales once every frame
+// is read (apply_session_inflation), its own otherwise.
+const Eigen::Matrix<double, 6, 6>& kept_covariance(const Candidate& c) {
+  return c.refined ? c.model_covariance : c.covariance;
+}
 
-  static std::optional<KeptCandidate> of(const Candidate& c) {
-    return KeptCandidate{c.pose, c.refined ? c.model_covariance : c.covariance,
-                         c.inflation, c.refined};
-  }
+// The other planar solution of a frame, for the smoothing's second pass: the
+// pose and the sd set_sd makes of kept_covariance. Only these ~170 bytes
+// are kept per frame (a Candidate holds ~1 kB): on a long video (10^5
+// frames and more) the difference is hundreds of MB.
+struct AlternatePose {
+  size_t index = 0;  // into Track::frames
+  Eigen::Matrix3d rotation;
+  Eigen::Vector3d position_m;  // of the object
+  double reproj_px = 0;
+  Eigen::Vector3d rotation_sd_rad, position_sd_m;
+  bool refined = false;
 };
 
 TrackedFrame to_frame(const Frame& frame, const Token& token,
@@ -327,7 +330,7 @@ class VideoTracker {
   void finish_counts();
   void check_detected() const;
   void apply_session_inflation();
-  void smooth(const std::vector<TrackedFrame>& measured);
+  void smooth(std::vector<TrackedFrame>& measured);
 
   const Session& session_;
   const SessionManifest& manifest_;
@@ -346,11 +349,12 @@ class VideoTracker {
   std::unique_ptr<BundleDetectionStage> bundle_detection_;
   std::vector<std::unique_ptr<PhotometricRefiner>> bundle_refiners_;
   Track track_;
-  // The alternative planar solution of each frame, for the second pass.
-  std::vector<std::optional<KeptCandidate>> alternates_;
-  // The kept solution of each frame when refined, for the session's
-  // inflation.
-  std::vector<std::optional<KeptCandidate>> kept_;
+  // The alternative planar solutions, in frame order, of the frames that
+  // have one.
+  std::vector<AlternatePose> alternates_;
+  // Per frame, the sandwich inflation of its kept solution when refined
+  // (its sd then the model's), NaN otherwise: for the session's inflation.
+  std::vector<double> kept_inflation_;
   bool at_end_ = false;
   std::optional<Eigen::Matrix3d> previous_;
   double previous_t_ = 0;
@@ -518,27 +522,35 @@ void VideoTracker::collect(std::unique_ptr<Token> token) {
   TrackedFrame f;
   f.frame = token->frame.index;
   f.t = token->frame.t;
-  std::optional<KeptCandidate> alternate, kept;
+  double inflation = NAN;
   if (bundle_detection_) {
     f = collect_bundle(*token);
   } else if (token->detected && !token->candidates.empty()) {
     const bool recent = previous_ && f.t - previous_t_ < 0.5;
     const size_t k =
         choose_candidate(token->candidates, recent ? &*previous_ : nullptr);
-    f = to_frame(token->frame, *token, token->candidates[k], offset_);
-    if (token->candidates[k].refined) {
-      kept = KeptCandidate::of(token->candidates[k]);
+    const Candidate& chosen = token->candidates[k];
+    f = to_frame(token->frame, *token, chosen, offset_);
+    if (chosen.refined) {
+      set_sd(f, chosen.pose.rotation, chosen.model_covariance, offset_);
+      inflation = chosen.inflation;
     }
     if (token->candidates.size() > 1) {
-      alternate = KeptCandidate::of(token->candidates[1 - k]);
+      const Candidate& other = token->candidates[1 - k];
+      TrackedFrame sd;
+      set_sd(sd, other.pose.rotation, kept_covariance(other), offset_);
+      alternates_.push_back(
+          {track_.frames.size(), other.pose.rotation,
+           other.pose.translation + other.pose.rotation * offset_,
+           other.pose.reproj_px, sd.rotation_sd_rad, sd.position_sd_m,
+           other.refined});
     }
     previous_ = f.rotation;
     previous_t_ = f.t;
   }
   f.inter_coded = token->frame.inter_coded;
   track_.frames.push_back(f);
-  alternates_.push_back(alternate);
-  kept_.push_back(kept);
+  kept_inflation_.push_back(inflation);
   if (progress_) {
     progress_(static_cast<long>(track_.frames.size()), track_.frames_expected);
   }
@@ -611,29 +623,31 @@ void VideoTracker::check_detected() const {
 
 // Smooths, takes the planar solution consistent with the smoothed track,
 // then smooths again: a single flipped frame cannot survive its neighbours.
-void VideoTracker::smooth(const std::vector<TrackedFrame>& measured) {
+// The swapped frames go into `measured` for the second pass and back out
+// after it (the coding error is measured on the first solutions): one copy
+// of the track fewer than a swapped copy of `measured`.
+void VideoTracker::smooth(std::vector<TrackedFrame>& measured) {
   smooth_track(track_.frames, measured, options_.smoothing);
-  // `measured` with the alternates swapped in, copied at the first swap only.
-  std::vector<TrackedFrame> swapped;
-  for (size_t i = 0; i < measured.size(); ++i) {
-    if (!alternates_[i] || !measured[i].detected) continue;
-    const KeptCandidate& alt = *alternates_[i];
-    if (rotation_angle(alt.pose.rotation, track_.frames[i].rotation) <
-        rotation_angle(measured[i].rotation, track_.frames[i].rotation)) {
-      TrackedFrame f = measured[i];
-      f.rotation = alt.pose.rotation;
-      f.position_m = alt.pose.translation + alt.pose.rotation * offset_;
-      f.reproj_px = alt.pose.reproj_px;
-      set_sd(f, alt.pose.rotation, alt.covariance, offset_);
-      if (swapped.empty()) swapped = measured;
-      swapped[i] = f;
+  std::vector<std::pair<size_t, TrackedFrame>> originals;
+  for (const AlternatePose& alt : alternates_) {
+    TrackedFrame& f = measured[alt.index];
+    if (!f.detected) continue;
+    const Eigen::Matrix3d& smoothed = track_.frames[alt.index].rotation;
+    if (rotation_angle(alt.rotation, smoothed) <
+        rotation_angle(f.rotation, smoothed)) {
+      originals.emplace_back(alt.index, f);
+      f.rotation = alt.rotation;
+      f.position_m = alt.position_m;
+      f.reproj_px = alt.reproj_px;
+      f.rotation_sd_rad = alt.rotation_sd_rad;
+      f.position_sd_m = alt.position_sd_m;
     }
   }
-  if (!swapped.empty()) {
-    track_.frames = swapped;
-    smooth_track(track_.frames, swapped, options_.smoothing);
-  }
   alternates_ = {};  // done with
+  if (originals.empty()) return;
+  track_.frames = measured;
+  smooth_track(track_.frames, measured, options_.smoothing);
+  for (auto& [i, f] : originals) measured[i] = std::move(f);
 }
 
 // One frame's sandwich inflation rests on ~20 edge lines and scatters by
@@ -643,26 +657,29 @@ void VideoTracker::smooth(const std::vector<TrackedFrame>& measured) {
 // scales every refined frame's model covariance, whose shape and relative
 // size come from the frame's own residuals and geometry. (Bundle frames keep
 // their fused covariance: the reduced chi-square of their tags scales it.)
+// The sd is linear in the covariance's scale: the refined frames' sd, the
+// model's, times the square root of the session's inflation.
 void VideoTracker::apply_session_inflation() {
   std::vector<double> inflation;
-  for (const auto& c : kept_) {
-    if (c && c->refined) inflation.push_back(c->inflation);
+  for (double c : kept_inflation_) {
+    if (std::isfinite(c)) inflation.push_back(c);
   }
   if (inflation.empty()) return;
   std::nth_element(inflation.begin(), inflation.begin() + inflation.size() / 2,
                    inflation.end());
   const double session = inflation[inflation.size() / 2];
+  const double scale = std::sqrt(session);
   for (size_t i = 0; i < track_.frames.size(); ++i) {
-    for (std::optional<KeptCandidate>* c : {&kept_[i], &alternates_[i]}) {
-      if (!*c || !(*c)->refined) continue;
-      (*c)->covariance = (*c)->covariance * session;  // the model's, scaled
-    }
-    if (kept_[i] && track_.frames[i].detected) {
-      set_sd(track_.frames[i], kept_[i]->pose.rotation, kept_[i]->covariance,
-             offset_);
-    }
+    if (!std::isfinite(kept_inflation_[i])) continue;
+    track_.frames[i].rotation_sd_rad *= scale;
+    track_.frames[i].position_sd_m *= scale;
   }
-  kept_ = {};  // done with
+  for (AlternatePose& alt : alternates_) {
+    if (!alt.refined) continue;
+    alt.rotation_sd_rad *= scale;
+    alt.position_sd_m *= scale;
+  }
+  kept_inflation_ = {};  // done with
   track_.refinement_inflation = session;
 }
 
@@ -675,7 +692,7 @@ Track VideoTracker::run() {
   track_.rejected += reject_excursions(track_.frames, options_.smoothing);
   // The intra frames' jumps on the measured frames (the smoothing would
   // hide them), whether the object moved on the smoothed ones.
-  const std::vector<TrackedFrame> measured = track_.frames;
+  std::vector<TrackedFrame> measured = track_.frames;
   if (options_.smooth) smooth(measured);
   const CodingError coding = estimate_coding_error(measured, track_.frames);
   add_coding_error(track_.frames, coding);
