@@ -266,9 +266,9 @@ TEST(DamagedVideo, TwentyKilobytesInTheMiddleOfAnH264MdatLoseFramesNotTime) {
   const char* lost[] = {
       ": frames 109-119 (t 7.267-7.933 s) lost: 11 frames missing or not "
       "decodable; later frames keep their times",
-      ": 3 of the lost frames decoded with errors (the decoder concealed "
-      "damaged data) or were predicted from such data before the next intra "
-      "frame; left out: their pixels are partly the decoder's guesses"};
+      ": 3 frames decoded with errors (the decoder concealed damaged data) or "
+      "were predicted from such data before the next intra frame; left out: "
+      "their pixels are partly the decoder's guesses"};
   for (const char* text : lost) test::expect_has(r, "warning: " + video + text);
   const auto provenance = nlohmann::json::parse(
       test::read_text(damaged / "provenance.json"))["extra"];

@@ -276,9 +276,10 @@ bool LumaDecoder::next(cv::Mat1b* luma, bool decode,
   // after it up to the next intra frame, predicted from it: on them a tag gives
   // poses degrees off that look right (measured: 1-3 deg on H.264 B-frames
   // after 20 kB of damage). They are left out as lost frames; their timestamps
-  // make the gap, and those without one are counted for the caller.
-  constexpr int kMaxConsecutiveDamaged = 64;
-  for (int damaged = 0;; ++damaged) {
+  // make the gap, and those without one are counted for the caller. However
+  // many they are (a GOP may be 250 frames and more), they never end the
+  // video: each is a frame decoded, the end is the decoder's.
+  while (true) {
     if (!receive()) return false;
     const AVFrame& f = *s.frame;
     const bool errors =
@@ -294,10 +295,6 @@ bool LumaDecoder::next(cv::Mat1b* luma, bool decode,
     ++damaged_;
     if (!frame_time_s(*s.format->streams[s.stream], f)) ++damaged_untimed_;
     av_frame_unref(s.frame);
-    if (damaged >= kMaxConsecutiveDamaged) {
-      s.ended = true;
-      return false;
-    }
   }
   const AVFrame& f = *s.frame;
   // A frame of another size or format is corrupt data: the end of what

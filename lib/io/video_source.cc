@@ -318,9 +318,9 @@ std::vector<std::string> VideoSource::warnings() const {
   }
   if (damaged_frames_ > 0) {
     out.push_back(fmt::format(
-        "{}: {} of the lost frames decoded with errors (the decoder concealed "
-        "damaged data) or were predicted from such data before the next "
-        "intra frame; left out: their pixels are partly the decoder's guesses",
+        "{}: {} frames decoded with errors (the decoder concealed damaged "
+        "data) or were predicted from such data before the next intra frame; "
+        "left out: their pixels are partly the decoder's guesses",
         path_, damaged_frames_));
   }
   if (rotation_deg_ != 0 && std::isfinite(rotation_deg_)) {
