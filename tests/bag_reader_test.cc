@@ -7,10 +7,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
 
+#include "pushlab/io/bag_writer.h"
 #include "pushlab/io/input_error.h"
 #include "pushlab/io/ros_message.h"
 #include "pushlab/io/ros_msg_definition.h"
@@ -247,6 +249,85 @@ TEST(BagReader, TruncatedBagsAreReadAsFarAsTheirDataGo) {
         original.begin(), original.end());
     for (const auto& m : recovered) EXPECT_EQ(pool.count(m), 1u);
   }
+}
+
+// bz2 compresses a chunk of black frames far beyond the 1:256 a size
+// claim is otherwise held to: such a chunk must still be read whole, by
+// rosbag_storage (it once failed the decompressed-size check, and the scan
+// then cut it short, losing the messages with a warning).
+TEST(BagReader, HighlyCompressedBz2ChunksAreReadWhole) {
+  const fs::path dir = test::fresh_dir("bag-black-bz2");
+  const std::string path = (dir / "black.bag").string();
+  const RosMessageType blob{"test/Blob", "0123456789abcdef0123456789abcdef",
+                            "uint8[] data\n"};
+  const std::uint32_t n = 700 * 1024;  // zeros: a black 1000x700 frame
+  std::vector<std::uint8_t> message(4 + n, 0);
+  std::memcpy(message.data(), &n, 4);
+  {
+    BagWriter writer(path, "bz2");
+    for (int k = 0; k < 3; ++k) {
+      writer.write("/blob", blob, 1600000000'000000000LL + k * 100'000'000LL,
+                   message.data(), message.size());
+    }
+    writer.close();
+  }
+  ASSERT_LT(fs::file_size(path), 20000u);  // ~1:100 000 overall
+  BagReader reader(path);
+  EXPECT_FALSE(reader.summary().recovered);
+  EXPECT_TRUE(reader.summary().warnings.empty())
+      << reader.summary().warnings.front();
+  const auto messages = all_messages(reader);
+  ASSERT_EQ(messages.size(), 3u);
+  for (const auto& m : messages) {
+    EXPECT_EQ(std::get<2>(m).size(), message.size());
+    EXPECT_EQ(std::get<2>(m), std::string(message.begin(), message.end()));
+  }
+}
+
+// An index record whose entry count is more than its data hold:
+// rosbag_storage reads `count` entries, the extra one from the next record's
+// bytes (an offset far past its chunk). The scan reads the messages instead.
+TEST(BagReader, IndexCountPastItsDataIsReadByTheScan) {
+  std::string bytes = test::read_text(bag("example-lz4.bag"));
+  const std::string version = "#ROSBAG V2.0\n";
+  size_t at = version.size();
+  bool changed = false;
+  const auto u32 = [&](size_t p) {
+    std::uint32_t v;
+    std::memcpy(&v, bytes.data() + p, 4);
+    return v;
+  };
+  while (at + 4 < bytes.size() && !changed) {
+    const size_t header = at + 4, end = header + u32(at);
+    std::map<std::string, size_t> value_at;
+    std::string op;
+    for (size_t p = header; p < end;) {
+      const std::uint32_t len = u32(p);
+      const std::string field = bytes.substr(p + 4, len);
+      const size_t eq = field.find('=');
+      value_at[field.substr(0, eq)] = p + 4 + eq + 1;
+      if (field.substr(0, eq) == "op") op = field.substr(eq + 1);
+      p += 4 + len;
+    }
+    if (op == std::string(1, '\x04')) {
+      const std::uint32_t count = u32(value_at.at("count")) + 1;
+      std::memcpy(bytes.data() + value_at.at("count"), &count, 4);
+      changed = true;
+    }
+    at = end + 4 + u32(end);
+  }
+  ASSERT_TRUE(changed);
+  const fs::path damaged = test::fresh_dir("bag-index-count") / "damaged.bag";
+  test::write_text(damaged, bytes);
+  BagReader whole(bag("example-lz4.bag"));
+  BagReader reader(damaged.string());
+  EXPECT_TRUE(reader.summary().recovered);
+  ASSERT_EQ(reader.summary().warnings.size(), 1u);
+  EXPECT_NE(reader.summary().warnings[0].find("an entry count its data do "
+                                              "not hold"),
+            std::string::npos)
+      << reader.summary().warnings[0];
+  EXPECT_EQ(all_messages(reader).size(), all_messages(whole).size());
 }
 
 TEST(BagReader, NotABagNamesTheFileAndOffset) {

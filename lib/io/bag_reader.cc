@@ -312,8 +312,10 @@ BagReader::BagReader(const std::string& path) {
   if (scan.index_pos != 0 && scan.index_pos <= scan.bytes && scan.clean_end &&
       !index_matches_records(path, scan)) {
     storage_error =
-        "its index points at records that are not there (checked before "
-        "rosbag_storage reads it)";
+        "its index does not match its records (a position that is not a "
+        "record's, an entry count its data do not hold, or a chunk that does "
+        "not decompress to the size it claims; checked before rosbag_storage "
+        "reads it)";
   } else if (scan.index_pos != 0 && scan.index_pos <= scan.bytes &&
              scan.clean_end) {
     try {
@@ -327,7 +329,7 @@ BagReader::BagReader(const std::string& path) {
         summary_.topics.push_back(t);
       }
       impl_ = std::move(storage);
-    } catch (const rosbag::BagException& e) {
+    } catch (const std::exception& e) {  // BagException, or ros::Time's
       storage_error = e.what();
     }
   }

@@ -64,20 +64,28 @@ bool read_exact(std::ifstream& in, void* out, size_t n) {
   return static_cast<size_t>(in.gcount()) == n;
 }
 
+// The output grows as far as the data decompress, up to `expected`: a size
+// claimed by damaged data allocates nothing it does not fill.
+constexpr size_t kGrowth = 1 << 20;
+
 std::vector<std::uint8_t> decompress_bz2(const std::uint8_t* data, size_t n,
                                          size_t expected, bool* complete) {
-  std::vector<std::uint8_t> out(expected);
+  std::vector<std::uint8_t> out;
   bz_stream s{};
   BZ2_bzDecompressInit(&s, 0, 0);
   s.next_in = const_cast<char*>(reinterpret_cast<const char*>(data));
   s.avail_in = static_cast<unsigned>(n);
-  s.next_out = reinterpret_cast<char*>(out.data());
-  s.avail_out = static_cast<unsigned>(out.size());
   int rc = BZ_OK;
-  while (rc == BZ_OK && s.avail_out > 0 && s.avail_in > 0) {
+  size_t produced = 0;
+  while (rc == BZ_OK && produced < expected) {
+    out.resize(std::min(expected, produced + kGrowth));
+    s.next_out = reinterpret_cast<char*>(out.data() + produced);
+    s.avail_out = static_cast<unsigned>(out.size() - produced);
     rc = BZ2_bzDecompress(&s);
+    produced = out.size() - s.avail_out;
+    if (rc == BZ_OK && s.avail_out > 0 && s.avail_in == 0) break;  // starved
   }
-  out.resize(out.size() - s.avail_out);
+  out.resize(produced);
   BZ2_bzDecompressEnd(&s);
   *complete = rc == BZ_STREAM_END && out.size() == expected;
   return out;
@@ -85,18 +93,22 @@ std::vector<std::uint8_t> decompress_bz2(const std::uint8_t* data, size_t n,
 
 std::vector<std::uint8_t> decompress_lz4(const std::uint8_t* data, size_t n,
                                          size_t expected, bool* complete) {
-  std::vector<std::uint8_t> out(expected);
+  std::vector<std::uint8_t> out;
   roslz4_stream s{};
   roslz4_decompressStart(&s);
   s.input_next = const_cast<char*>(reinterpret_cast<const char*>(data));
   s.input_left = static_cast<int>(n);
-  s.output_next = reinterpret_cast<char*>(out.data());
-  s.output_left = static_cast<int>(out.size());
   int rc = ROSLZ4_OK;
-  while (rc == ROSLZ4_OK && s.output_left > 0 && s.input_left > 0) {
+  size_t produced = 0;
+  while (rc == ROSLZ4_OK && produced < expected) {
+    out.resize(std::min(expected, produced + kGrowth));
+    s.output_next = reinterpret_cast<char*>(out.data() + produced);
+    s.output_left = static_cast<int>(out.size() - produced);
     rc = roslz4_decompress(&s);
+    produced = out.size() - static_cast<size_t>(s.output_left);
+    if (rc == ROSLZ4_OK && s.output_left > 0 && s.input_left == 0) break;
   }
-  out.resize(out.size() - static_cast<size_t>(s.output_left));
+  out.resize(produced);
   roslz4_decompressEnd(&s);
   *complete = rc == ROSLZ4_STREAM_END && out.size() == expected;
   return out;
@@ -223,6 +235,10 @@ BagRecordScan scan_bag_records(const std::string& path) {
                !scan.chunks.empty()) {
       // Version 1: count entries of (time sec, time nsec, offset), u32 each.
       std::vector<std::uint8_t> data(data_len);
+      // rosbag_storage reads `count` entries, whatever the length says.
+      if (bag_field_u32(fields, "count") * std::uint64_t{12} != data_len) {
+        scan.chunks.back().index_count_mismatch = true;
+      }
       if (bag_field_u32(fields, "ver") == 1 &&
           read_exact(in, data.data(), data_len)) {
         auto& offsets = scan.chunks.back().index_offsets;
@@ -260,10 +276,14 @@ std::vector<std::uint8_t> read_bag_chunk(std::ifstream& in,
   in.read(reinterpret_cast<char*>(raw.data()),
           static_cast<std::streamsize>(raw.size()));
   raw.resize(static_cast<size_t>(in.gcount()));
-  // A size field is only a claim: never allocate more than the data can
-  // hold (bz2 expands at most ~1:100 in practice, lz4 ~1:255).
-  const size_t cap =
-      std::min<std::uint64_t>(chunk.uncompressed, raw.size() * 256 + 4096);
+  // A size field is only a claim, and the output grows only as far as the
+  // data decompress; past 256 MB (a chunk holds a few messages) the claim
+  // must also be one the data can hold (lz4 expands at most ~1:255; bz2 a
+  // chunk of black frames 1:10^3 and more, which 256 MB leaves room for).
+  const size_t cap = chunk.uncompressed <= (std::uint64_t{256} << 20)
+                         ? chunk.uncompressed
+                         : std::min<std::uint64_t>(chunk.uncompressed,
+                                                   raw.size() * 256 + 4096);
   if (chunk.compression == "bz2") {
     auto out = decompress_bz2(raw.data(), raw.size(), cap, complete);
     *complete = *complete && chunk.complete;
@@ -306,7 +326,10 @@ bool bag_index_matches_records(std::ifstream& in,
   const std::vector<std::uint8_t> data = read_bag_chunk(in, chunk, &complete);
   // rosbag_storage allocates the size the chunk claims: it must be what
   // the data decompress to (a damaged one asked for 256 MB: fuzzing).
-  if (!complete || data.size() != chunk.uncompressed) return false;
+  if (chunk.index_count_mismatch || !complete ||
+      data.size() != chunk.uncompressed) {
+    return false;
+  }
   std::vector<std::uint64_t> starts;
   for (const BagRecord& r : parse_bag_records(data)) {
     if (r.op == kOpMessageData) starts.push_back(r.offset);

@@ -24,6 +24,8 @@ struct BagRecordScan {
     // Where the index records (op 4) after the chunk put its messages: the
     // offsets of their records in the uncompressed bytes.
     std::vector<std::uint32_t> index_offsets;
+    // An index record whose `count` is not what its data length holds.
+    bool index_count_mismatch = false;
   };
   std::vector<Chunk> chunks;
   // Top-level connection records (the index section repeats them).
