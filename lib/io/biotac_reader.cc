@@ -31,6 +31,8 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -447,7 +449,10 @@ BiotacLog read_stream(std::istream& in, bool ros, const std::string& path,
 // One pass that keeps only what options.keep asks for. A log with a problem
 // is then read again with every row in memory, which words the problems as
 // a whole file shows them (a block written twice names the lines it
-// repeats, a CSV form lists every problem in the order of its checks).
+// repeats, a CSV form lists every problem in the order of its checks) --
+// up to kWholeRereadBytes: read whole, a file takes ~10 times its size,
+// and a long log keeps the first pass's message.
+constexpr std::uintmax_t kWholeRereadBytes = 32u << 20;
 BiotacLog read_biotac_log(const std::string& path,
                           const std::vector<std::string>& ros_fingers,
                           const std::string& push_finger,
@@ -461,6 +466,9 @@ BiotacLog read_biotac_log(const std::string& path,
   try {
     return read_stream(in, ros, path, ros_fingers, push_finger, options);
   } catch (const InputError&) {
+    std::error_code ec;
+    const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+    if (ec || bytes > kWholeRereadBytes) throw;
     BiotacReadOptions whole = options;
     whole.keep.reset();
     whole.sinks.clear();
