@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <sstream>
+#include <unordered_set>
 
 #include "pushlab/io/input_error.h"
 #include "pushlab/io/sha256.h"
@@ -139,6 +140,7 @@ RosMsgDefinition::RosMsgDefinition(const std::string& datatype,
   for (const Block& block : blocks) {
     auto spec = std::make_unique<RosMsgSpec>();
     spec->full_name = block.name;
+    std::unordered_set<std::string> names;  // a set: definitions may be long
     for (const std::string& raw : block.lines) {
       std::string line = raw;
       const std::string head = trim(line);
@@ -190,7 +192,7 @@ RosMsgDefinition::RosMsgDefinition(const std::string& datatype,
       if (!primitive_type(base, &f.type)) f.type = RosType::kMessage;
       // Fields are found by name: a second one of a name would be read as
       // the first (genmsg refuses such definitions too).
-      if (spec->field(f.name) != nullptr) {
+      if (!names.insert(f.name).second) {
         fail(block, fmt::format("field '{}' is declared twice; expected each "
                                 "field name once",
                                 f.name));
