@@ -129,6 +129,7 @@ void plot_learning_curves(const std::string& png_path, const LearnCell& c,
   fig.set_title("Learning curve: " + cell_name(c), context);
   fig.draw(0, curve_panel(c, false));
   if (both) fig.draw(1, curve_panel(c, true));
+  fig.finish();  // throws OutputError where the destructor would not
 }
 
 void plot_traces(const std::string& png_path, const LearnCell& c,
@@ -169,6 +170,7 @@ void plot_traces(const std::string& png_path, const LearnCell& c,
     p.legend = LegendPlace::kBottomRight;
     fig.draw(panel, p);
   }
+  fig.finish();  // throws OutputError where the destructor would not
 }
 
 void plot_paths(const std::string& png_path, const LearnCell& c,
@@ -201,6 +203,7 @@ void plot_paths(const std::string& png_path, const LearnCell& c,
   Figure fig(png_path, 1200, 1000);
   fig.set_title("Learned push paths: " + cell_name(c), context);
   fig.draw3d(0, p);
+  fig.finish();  // throws OutputError where the destructor would not
 }
 
 void plot_learning_speed(const std::string& png_path,
@@ -232,6 +235,7 @@ void plot_learning_speed(const std::string& png_path,
   Figure fig(png_path, 1400, 800);
   fig.set_title("Learning speed (Fig. 5.23)", context);
   fig.draw(0, p);
+  fig.finish();  // throws OutputError where the destructor would not
 }
 
 }  // namespace pushlab

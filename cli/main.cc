@@ -108,7 +108,8 @@ int main(int argc, char** argv) {
                  e.describe(option_for_field).c_str());
     return 2;
   } catch (const OutputError& e) {
-    std::fprintf(stderr, "pushlab: error: %s\n", e.what());
+    std::fprintf(stderr, "pushlab: error: %s\n",
+                 name_outputs_as_final(e.what()).c_str());
     return 2;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "pushlab: error: out of memory\n");

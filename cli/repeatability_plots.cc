@@ -174,6 +174,7 @@ void plot_repeats(const std::string& png_path, const RepeatCurves& curves,
                                        static_cast<char>('b' + a), angles[a]),
                            fmt::format("{} (deg)", angles[a]), false, a == 2));
   }
+  fig.finish();  // throws OutputError where the destructor would not
 }
 
 }  // namespace pushlab

@@ -139,6 +139,7 @@ void plot_robustness_overview(const std::string& png_path,
   att.legend = LegendPlace::kOutsideRight;
   place_on_time_axis(att, axis);
   fig.draw(rows - 1, att);
+  fig.finish();  // throws OutputError where the destructor would not
 }
 
 void plot_disturbance(const std::string& png_path, const RobustnessContext& c,
@@ -211,6 +212,7 @@ void plot_disturbance(const std::string& png_path, const RobustnessContext& c,
                                kAngleNames[a]),
                    fmt::format("{} (deg)", kAngleNames[a]), a == 2));
   }
+  fig.finish();  // throws OutputError where the destructor would not
 }
 
 }  // namespace pushlab

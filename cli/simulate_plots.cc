@@ -132,6 +132,7 @@ void plot_network_slices(const std::string& png_path,
     p.legend = LegendPlace::kNone;
     fig.draw(static_cast<int>(s), p);
   }
+  fig.finish();  // throws OutputError where the destructor would not
 }
 
 void plot_visual_cartesian(const std::string& png_path,
@@ -214,6 +215,7 @@ void plot_visual_cartesian(const std::string& png_path,
   b.color_bar = ColorBar{"R_V [rad]", map, lo, hi};
   b.legend = LegendPlace::kNone;
   fig.draw3d(1, b);
+  fig.finish();  // throws OutputError where the destructor would not
 }
 
 void plot_network_sequence(const std::string& png_path,
@@ -257,6 +259,7 @@ void plot_network_sequence(const std::string& png_path,
     p.legend = LegendPlace::kTopLeft;
     fig.draw(n, p);
   }
+  fig.finish();  // throws OutputError where the destructor would not
 }
 
 void plot_pk4_distribution(const std::string& png_path,
@@ -299,6 +302,7 @@ void plot_pk4_distribution(const std::string& png_path,
   p.series = {hist, gauss};
   p.legend = LegendPlace::kTopRight;
   fig.draw(0, p);
+  fig.finish();  // throws OutputError where the destructor would not
 }
 
 }  // namespace pushlab

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <functional>
 #include <map>
+#include <regex>
 #include <thread>
 
 #include "pushlab/io/output_apart.h"
@@ -340,6 +341,37 @@ TEST(OutputDir, FullDiskWhileImportingFramesIsExitTwoWithThePreviousIntact) {
                           ": cannot write (File too large); nothing replaced"),
             std::string::npos)
       << r.output;
+  EXPECT_EQ(test::snapshot(out), previous);
+  EXPECT_EQ(named(root, "."), std::vector<std::string>{});
+}
+
+// A figure of any command that cannot be written whole names the file as
+// OUT has it, not the staging directory it was written into (fit's
+// figures once said `.out.pushlab-new-PID/...`), and replaces nothing.
+TEST(OutputDir, FullDiskWhileFitWritesAFigureNamesTheFinalPath) {
+  const fs::path root = test::fresh_dir("output-dir-fit-full");
+  const fs::path table = root / "table";
+  ASSERT_EQ(test::run(test::pushlab() +
+                      " synth multi-distance --seed 3 "
+                      "--table-only -q -o " +
+                      test::q(table))
+                .exit_code,
+            0);
+  const fs::path out = root / "out";
+  const std::string fit = test::pushlab() + " fit " +
+                          test::q(table / "pushes.csv") + " -q -o " +
+                          test::q(out);
+  ASSERT_EQ(test::run(fit).exit_code, 0);
+  const auto previous = test::snapshot(out);
+  ASSERT_LT(previous.at("fits.csv").size(), 20480u);
+  ASSERT_GT(previous.at("distance_pk1.png").size(), 20480u);
+  const test::RunResult r = test::run("ulimit -f 40; trap '' XFSZ; " + fit);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  const std::regex message("error: " + out.string() +
+                           "/[a-z0-9_]+\\.png: cannot write \\(File too "
+                           "large\\); nothing replaced");
+  EXPECT_TRUE(std::regex_search(r.output, message)) << r.output;
+  EXPECT_EQ(r.output.find("pushlab-new"), std::string::npos) << r.output;
   EXPECT_EQ(test::snapshot(out), previous);
   EXPECT_EQ(named(root, "."), std::vector<std::string>{});
 }

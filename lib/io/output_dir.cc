@@ -10,7 +10,10 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <mutex>
 #include <system_error>
+#include <utility>
+#include <vector>
 
 namespace fs = std::filesystem;
 
@@ -93,6 +96,21 @@ void prune_empty(const fs::path& dir) {
   }
 }
 
+// Staging directory -> the directory it is named as, for every OutputDir
+// of the process (a few per command: kept to the end).
+std::vector<std::pair<std::string, std::string>>& staging_names() {
+  static std::vector<std::pair<std::string, std::string>> names;
+  return names;
+}
+std::mutex& staging_names_mutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+void remember_staging(const std::string& staged, const std::string& named) {
+  const std::lock_guard<std::mutex> lock(staging_names_mutex());
+  staging_names().emplace_back(staged, named);
+}
+
 void write_whole(const fs::path& path, const std::string& text,
                  const std::string& what) {
   std::ofstream out(path, std::ios::binary);
@@ -129,6 +147,7 @@ OutputDir::OutputDir(const fs::path& dir) : dir_(dir) {
   }
   recover(final_);
   staging_ = sibling(final_, "new", ::getpid());
+  remember_staging(staging_.string(), dir_.string());
   fs::remove_all(staging_, ec);
   fs::create_directory(staging_, ec);
   if (ec) {
@@ -219,6 +238,28 @@ void write_file_atomic(const fs::path& path, const std::string& text) {
     throw;
   }
   fs::rename(tmp, path);
+}
+
+std::string name_outputs_as_final(const std::string& message) {
+  std::string out = message;
+  bool named = false;
+  {
+    const std::lock_guard<std::mutex> lock(staging_names_mutex());
+    for (const auto& [staged, final_name] : staging_names()) {
+      for (size_t at = out.find(staged); at != std::string::npos;
+           at = out.find(staged, at + final_name.size())) {
+        out.replace(at, staged.size(), final_name);
+        named = true;
+      }
+    }
+  }
+  const std::string tail = "; nothing replaced";
+  if (!named ||
+      (out.size() >= tail.size() &&
+       out.compare(out.size() - tail.size(), tail.size(), tail) == 0)) {
+    return out;
+  }
+  return out + tail;
 }
 
 std::string OutputDir::as_final(const std::string& message) const {

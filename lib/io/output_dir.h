@@ -55,6 +55,12 @@ class OutputDir {
   bool committed_ = false;
 };
 
+// `message` with the staging directory of every OutputDir this process made
+// named as its final directory, and "; nothing replaced" where one was: for
+// an OutputError that reaches the command's end from a writer given path()
+// (a figure on a full disk), after its OutputDir is gone.
+std::string name_outputs_as_final(const std::string& message);
+
 // Writes a whole file through a temporary sibling and a rename; throws
 // OutputError, leaving `path` as it was, when the file cannot be written.
 void write_file_atomic(const std::filesystem::path& path,
