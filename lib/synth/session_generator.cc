@@ -19,6 +19,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 #include <random>
+#include <stdexcept>
 
 #include "pushlab/io/camera_model.h"
 #include "pushlab/io/csv_writer.h"
@@ -686,7 +687,10 @@ class VideoOutput {
       // Encoded here and written by OutputDir, which reports a short write
       // (cv::imwrite leaves a cut file under a full disk and says nothing).
       std::vector<std::uint8_t> png;
-      cv::imencode(".png", image, png);
+      if (!cv::imencode(".png", image, png)) {
+        throw std::runtime_error(
+            fmt::format("cannot encode frame {} as PNG", index));
+      }
       out_.write_text(fmt::format("frames/frame_{:06}.png", index),
                       std::string(png.begin(), png.end()));
     } else if (h264_) {
