@@ -251,36 +251,40 @@ TEST(BagReader, TruncatedBagsAreReadAsFarAsTheirDataGo) {
   }
 }
 
-// bz2 compresses a chunk of black frames far beyond the 1:256 a size
-// claim is otherwise held to: such a chunk must still be read whole, by
-// rosbag_storage (it once failed the decompressed-size check, and the scan
-// then cut it short, losing the messages with a warning).
-TEST(BagReader, HighlyCompressedBz2ChunksAreReadWhole) {
-  const fs::path dir = test::fresh_dir("bag-black-bz2");
-  const std::string path = (dir / "black.bag").string();
+// Chunks of black frames, compressed far beyond what a size claim is
+// otherwise held to (bz2 1:10^4 and more) or bigger than a decompression
+// step (an lz4 chunk of 2 MB: roslz4 needs room for a whole block), must
+// still be read whole, by rosbag_storage. (The bz2 one once failed the
+// decompressed-size check, and the scan then cut it short, losing the
+// messages with a warning; the lz4 one did when its output grew by 1 MB.)
+TEST(BagReader, HighlyCompressedChunksAreReadWhole) {
   const RosMessageType blob{"test/Blob", "0123456789abcdef0123456789abcdef",
                             "uint8[] data\n"};
-  const std::uint32_t n = 700 * 1024;  // zeros: a black 1000x700 frame
+  const std::uint32_t n = 2 << 20;  // zeros: a black 2048x1024 frame
   std::vector<std::uint8_t> message(4 + n, 0);
   std::memcpy(message.data(), &n, 4);
-  {
-    BagWriter writer(path, "bz2");
-    for (int k = 0; k < 3; ++k) {
-      writer.write("/blob", blob, 1600000000'000000000LL + k * 100'000'000LL,
-                   message.data(), message.size());
+  for (const std::string compression : {"bz2", "lz4"}) {
+    SCOPED_TRACE(compression);
+    const fs::path dir = test::fresh_dir("bag-black-" + compression);
+    const std::string path = (dir / "black.bag").string();
+    {
+      BagWriter writer(path, compression);
+      for (int k = 0; k < 3; ++k) {
+        writer.write("/blob", blob, 1600000000'000000000LL + k * 100'000'000LL,
+                     message.data(), message.size());
+      }
+      writer.close();
     }
-    writer.close();
-  }
-  ASSERT_LT(fs::file_size(path), 20000u);  // ~1:100 000 overall
-  BagReader reader(path);
-  EXPECT_FALSE(reader.summary().recovered);
-  EXPECT_TRUE(reader.summary().warnings.empty())
-      << reader.summary().warnings.front();
-  const auto messages = all_messages(reader);
-  ASSERT_EQ(messages.size(), 3u);
-  for (const auto& m : messages) {
-    EXPECT_EQ(std::get<2>(m).size(), message.size());
-    EXPECT_EQ(std::get<2>(m), std::string(message.begin(), message.end()));
+    ASSERT_LT(fs::file_size(path), 100000u);  // 1:60 and more overall
+    BagReader reader(path);
+    EXPECT_FALSE(reader.summary().recovered);
+    EXPECT_TRUE(reader.summary().warnings.empty())
+        << reader.summary().warnings.front();
+    const auto messages = all_messages(reader);
+    ASSERT_EQ(messages.size(), 3u);
+    for (const auto& m : messages) {
+      EXPECT_EQ(std::get<2>(m), std::string(message.begin(), message.end()));
+    }
   }
 }
 

@@ -312,10 +312,10 @@ BagReader::BagReader(const std::string& path) {
   if (scan.index_pos != 0 && scan.index_pos <= scan.bytes && scan.clean_end &&
       !index_matches_records(path, scan)) {
     storage_error =
-        "its index does not match its records (a position that is not a "
-        "record's, an entry count its data do not hold, or a chunk that does "
-        "not decompress to the size it claims; checked before rosbag_storage "
-        "reads it)";
+        "its index does not match its records (one of: a position that is "
+        "not a record's, an entry count its data do not hold, a chunk that "
+        "does not decompress to the size it claims; checked before "
+        "rosbag_storage reads it)";
   } else if (scan.index_pos != 0 && scan.index_pos <= scan.bytes &&
              scan.clean_end) {
     try {

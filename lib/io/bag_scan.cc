@@ -91,24 +91,23 @@ std::vector<std::uint8_t> decompress_bz2(const std::uint8_t* data, size_t n,
   return out;
 }
 
+// roslz4 decodes a whole block per call and needs room for all of it, so
+// the output is allocated at once; lz4 cannot expand past ~1:255, which
+// bounds `expected` (read_bag_chunk).
 std::vector<std::uint8_t> decompress_lz4(const std::uint8_t* data, size_t n,
                                          size_t expected, bool* complete) {
-  std::vector<std::uint8_t> out;
+  std::vector<std::uint8_t> out(expected);
   roslz4_stream s{};
   roslz4_decompressStart(&s);
   s.input_next = const_cast<char*>(reinterpret_cast<const char*>(data));
   s.input_left = static_cast<int>(n);
+  s.output_next = reinterpret_cast<char*>(out.data());
+  s.output_left = static_cast<int>(out.size());
   int rc = ROSLZ4_OK;
-  size_t produced = 0;
-  while (rc == ROSLZ4_OK && produced < expected) {
-    out.resize(std::min(expected, produced + kGrowth));
-    s.output_next = reinterpret_cast<char*>(out.data() + produced);
-    s.output_left = static_cast<int>(out.size() - produced);
+  while (rc == ROSLZ4_OK && s.output_left > 0 && s.input_left > 0) {
     rc = roslz4_decompress(&s);
-    produced = out.size() - static_cast<size_t>(s.output_left);
-    if (rc == ROSLZ4_OK && s.output_left > 0 && s.input_left == 0) break;
   }
-  out.resize(produced);
+  out.resize(out.size() - static_cast<size_t>(s.output_left));
   roslz4_decompressEnd(&s);
   *complete = rc == ROSLZ4_STREAM_END && out.size() == expected;
   return out;
@@ -276,21 +275,23 @@ std::vector<std::uint8_t> read_bag_chunk(std::ifstream& in,
   in.read(reinterpret_cast<char*>(raw.data()),
           static_cast<std::streamsize>(raw.size()));
   raw.resize(static_cast<size_t>(in.gcount()));
-  // A size field is only a claim, and the output grows only as far as the
-  // data decompress; past 256 MB (a chunk holds a few messages) the claim
-  // must also be one the data can hold (lz4 expands at most ~1:255; bz2 a
-  // chunk of black frames 1:10^3 and more, which 256 MB leaves room for).
-  const size_t cap = chunk.uncompressed <= (std::uint64_t{256} << 20)
-                         ? chunk.uncompressed
-                         : std::min<std::uint64_t>(chunk.uncompressed,
-                                                   raw.size() * 256 + 4096);
+  // A size field is only a claim: never allocate more than the data can
+  // hold. lz4 expands at most ~1:255. bz2 compresses a chunk of black frames
+  // 1:10^4 and more, so its output grows only as far as the data decompress,
+  // up to a claim of 256 MB (a chunk holds a few messages), beyond that
+  // held to 1:256 too.
+  const size_t by_ratio =
+      std::min<std::uint64_t>(chunk.uncompressed, raw.size() * 256 + 4096);
   if (chunk.compression == "bz2") {
+    const size_t cap = chunk.uncompressed <= (std::uint64_t{256} << 20)
+                           ? chunk.uncompressed
+                           : by_ratio;
     auto out = decompress_bz2(raw.data(), raw.size(), cap, complete);
     *complete = *complete && chunk.complete;
     return out;
   }
   if (chunk.compression == "lz4") {
-    auto out = decompress_lz4(raw.data(), raw.size(), cap, complete);
+    auto out = decompress_lz4(raw.data(), raw.size(), by_ratio, complete);
     *complete = *complete && chunk.complete;
     return out;
   }
