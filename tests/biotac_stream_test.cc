@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <random>
 #include <sstream>
 
@@ -20,6 +22,8 @@
 #include "pushlab/io/csv_reader.h"
 #include "pushlab/io/input_error.h"
 #include "pushlab/io/session.h"
+
+namespace fs = std::filesystem;
 
 namespace pushlab {
 namespace {
@@ -334,6 +338,39 @@ TEST(BiotacStream, ProblemsAreWordedAsWhenReadWhole) {
             std::string::npos)
       << whole;
   EXPECT_LT(whole.find("'abc'"), whole.find("repeat the times"));
+}
+
+// A log too long to read again whole (over 32 MB) names the first line
+// whose time does not increase, from the one pass, instead of "not a valid
+// log" or ~10 times its size in memory.
+TEST(BiotacStream, LongLogNamesItsFirstProblemFromTheOnePass) {
+  const auto dir = test_dir("biotac-stream-long-error");
+  const std::string path = (dir / "biotac.csv").string();
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << "t,ff_pdc\n";
+    // 2.6 M rows of ~13.5 bytes: 35 MB; line k + 2 holds row k.
+    for (long k = 0; k < 2600000; ++k) {
+      const long ms = k == 2000000 ? 1999998 : k;  // goes back at row 2e6
+      out << ms / 1000 << '.' << fmt::format("{:03d}", ms % 1000) << ",2000\n";
+    }
+  }
+  ASSERT_GT(fs::file_size(path), 32u << 20);
+  BiotacReadOptions o;
+  o.keep = std::vector<std::pair<double, double>>{{5, 6}};
+  try {
+    read_log(path, o);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              path +
+                  ":2000002: time 1999.998 s goes back before the "
+                  "previous sample's 1999.999 s (line 2000001); expected "
+                  "strictly increasing times (the first such line; a log "
+                  "this long is not read again whole to list every "
+                  "problem)");
+  }
+  fs::remove(path);
 }
 
 }  // namespace

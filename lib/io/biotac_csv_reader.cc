@@ -293,7 +293,7 @@ BiotacLog read_biotac_csv_stream(std::istream& in, const std::string& path,
     rows.add(t, values, line);
   }
   if (count < 2 || !rows.times_increase()) {
-    throw_in_file(path, "not a valid log");  // read whole for the message
+    rows.throw_streamed_problem(path);  // read whole, the file words more
   }
   rows.finish();
   return log;

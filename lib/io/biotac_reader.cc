@@ -322,7 +322,7 @@ BiotacLog read_ros(std::istream& in, const std::string& file,
     check_times(log.t, rows.lines(), problems);
     problems.throw_if_any();
   } else if (log.timeline.rows() < 2 || !rows.times_increase()) {
-    throw_in_file(file, "not a valid log");  // read whole for the message
+    rows.throw_streamed_problem(file);  // read whole, the file words more
   }
   if (push_pdc_column.empty()) {
     push_pdc_column = missing_pdc_column(ros_fingers, push_finger);

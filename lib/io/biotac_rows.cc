@@ -1,6 +1,10 @@
 #include "pushlab/io/biotac_rows.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
+
+#include "pushlab/io/input_error.h"
 
 namespace pushlab {
 
@@ -57,11 +61,31 @@ void BiotacRows::store(double t, const std::vector<double>& values) {
   }
 }
 
+void BiotacRows::throw_streamed_problem(const std::string& path) const {
+  if (log_.timeline.rows() < 2) {
+    throw_in_file(path, fmt::format("expected at least 2 samples, got {}",
+                                    log_.timeline.rows()));
+  }
+  throw_at_line(path, first_time_problem_line_,
+                first_time_problem_ +
+                    " (the first such line; a log this long is not read "
+                    "again whole to list every problem)");
+}
+
 void BiotacRows::add(double t, const std::vector<double>& values, long line) {
   log_.timeline.add(t);
-  if (have_last_ && !(t > last_t_)) times_increase_ = false;
+  if (have_last_ && !(t > last_t_) && times_increase_) {
+    times_increase_ = false;
+    const bool repeats = t == last_t_;
+    first_time_problem_line_ = line;
+    first_time_problem_ = fmt::format(
+        "time {} s {} the previous sample's {} s (line {}); expected strictly "
+        "increasing times",
+        t, repeats ? "repeats" : "goes back before", last_t_, last_line_);
+  }
   have_last_ = true;
   last_t_ = t;
+  last_line_ = line;
   if (keeps_all()) {
     store(t, values);
     lines_.push_back(line);

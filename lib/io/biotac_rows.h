@@ -27,6 +27,11 @@ class BiotacRows {
 
   // Every time so far was later than the one before.
   bool times_increase() const { return times_increase_; }
+  // For a log read in one pass that has fewer than 2 rows or times that do
+  // not increase: an InputError naming the first line whose time does not,
+  // as check_times words it (without the why, which needs every earlier
+  // time).
+  [[noreturn]] void throw_streamed_problem(const std::string& path) const;
   bool keeps_all() const { return !windows_; }
   const std::vector<long>& lines() const { return lines_; }
 
@@ -47,6 +52,9 @@ class BiotacRows {
   bool times_increase_ = true;
   bool have_last_ = false;
   double last_t_ = 0;
+  long last_line_ = 0;
+  long first_time_problem_line_ = 0;
+  std::string first_time_problem_;
   // The last row not kept, kept after all when the next one is.
   bool pending_ = false;
   double pending_t_ = 0;
