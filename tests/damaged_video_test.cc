@@ -299,6 +299,41 @@ TEST(DamagedVideo, TwentyKilobytesInTheMiddleOfAnH264MdatLoseFramesNotTime) {
   EXPECT_GT(compared, 75);
 }
 
+// Damage in the last GOP: the frames left out after it have no later frame
+// whose timestamp makes their gap, and no intra frame ends the damage. They
+// are still lost frames, counted and named, and the video is not called cut
+// short ("decoding stopped"): the decoder reached its end.
+TEST(DamagedVideo, DamageInTheLastGopLosesFramesToTheEnd) {
+  const auto [made, root, session] = damaged_copy("mp4", "damaged-mdat-end");
+  std::string mp4 = test::read_text(session / "video.mp4");
+  const auto [mdat, mdat_size] = mp4_box(mp4, "mdat");
+  ASSERT_GT(mdat_size, 100000u);
+  // 3 kB at 88 % of the mdat: libavcodec 5.1.9 conceals frame 184, a P-frame
+  // of the last GOP (IDR frames at 0, 60, 120, 180).
+  const size_t from = mdat + mdat_size - mdat_size * 12 / 100;
+  for (size_t k = 0; k < 3000; ++k) {
+    mp4[from + k] = static_cast<char>((k * 37 + 11) % 256);
+  }
+  test::write_text(session / "video.mp4", mp4);
+  const fs::path out = root / "damaged";
+  const test::RunResult r = test::run(test::pushlab() + " extract " +
+                                      test::q(session) + " -o " + test::q(out));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output.find("decoding stopped"), std::string::npos) << r.output;
+  const std::string video = (session / "video.mp4").string();
+  test::expect_has(r, "warning: " + video + ": frames ");
+  test::expect_has(r, "frames decoded with errors");
+  test::expect_has(r,
+                   "(no intra frame came after the damage: it runs to the "
+                   "end of the video)");
+  const auto provenance =
+      nlohmann::json::parse(test::read_text(out / "provenance.json"))["extra"];
+  const long frames = provenance["frames"], lost = provenance["frames_lost"];
+  EXPECT_GT(lost, 0);
+  EXPECT_EQ(frames + lost, test::kShortFrames);  // every frame accounted for
+  EXPECT_EQ(static_cast<long>(rows_by_frame(out / "track.csv").size()), frames);
+}
+
 // --- The rest of the catalogue: `pushlab info` (one pass over the video)
 // on a generated session with one manipulation.
 

@@ -165,6 +165,8 @@ struct LumaDecoder::State {
 
 LumaDecoder::~LumaDecoder() = default;
 
+bool LumaDecoder::damage_to_end() const { return state_->tainted; }
+
 std::unique_ptr<LumaDecoder> LumaDecoder::open(const std::string& path,
                                                int threads) {
   std::unique_ptr<LumaDecoder> d(new LumaDecoder);
@@ -278,9 +280,15 @@ bool LumaDecoder::next(cv::Mat1b* luma, bool decode,
   // after 20 kB of damage). They are left out as lost frames; their timestamps
   // make the gap, and those without one are counted for the caller. However
   // many they are (a GOP may be 250 frames and more), they never end the
-  // video: each is a frame decoded, the end is the decoder's.
+  // video: each is a frame decoded, the end is the decoder's. Those left
+  // out since the last frame returned, timed or not, are counted for the
+  // caller at the end: no later frame's timestamp makes their gap.
+  int pending = 0;
   while (true) {
-    if (!receive()) return false;
+    if (!receive()) {
+      damaged_untimed_ = pending;
+      return false;
+    }
     const AVFrame& f = *s.frame;
     const bool errors =
         f.decode_error_flags != 0 || (f.flags & AV_FRAME_FLAG_CORRUPT) != 0;
@@ -293,6 +301,7 @@ bool LumaDecoder::next(cv::Mat1b* luma, bool decode,
     }
     if (!s.tainted) break;
     ++damaged_;
+    ++pending;
     if (!frame_time_s(*s.format->streams[s.stream], f)) ++damaged_untimed_;
     av_frame_unref(s.frame);
   }

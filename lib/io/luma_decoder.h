@@ -38,6 +38,9 @@ class LumaDecoder {
   // All frames left out so far as made with errors or predicted from such
   // (next()).
   long damaged() const { return damaged_; }
+  // Whether the video ended while frames were being left out (no clean
+  // intra frame after the damage).
+  bool damage_to_end() const;
 
   // Whether the frame next() returned was predicted from other frames (a
   // P or B frame of H.264, say) rather than coded on its own.

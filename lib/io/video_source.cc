@@ -196,6 +196,9 @@ VideoSource::VideoSource(const std::string& session_dir,
       rotation_deg_ = capture_->luma->rotation_deg();
       cv::Mat1b luma;
       ok = capture_->luma->next(&luma);
+      for (int k = capture_->luma->damaged_untimed(); k > 0; --k) {
+        numbering_.skip();
+      }
       first = luma;
     } else {
       const double count = capture_->cap.get(cv::CAP_PROP_FRAME_COUNT);
@@ -209,6 +212,12 @@ VideoSource::VideoSource(const std::string& session_dir,
       } catch (const cv::Exception&) {
         ok = false;
       }
+    }
+    if (!ok && capture_->luma && capture_->luma->damaged() > 0) {
+      throw_in_file(path_, fmt::format("every one of its {} frames decoded "
+                                       "with errors (damaged data the "
+                                       "decoder concealed); none is usable",
+                                       capture_->luma->damaged()));
     }
     if (!ok) {
       throw_in_file(path_, "the video decodes no frame");
@@ -320,8 +329,11 @@ std::vector<std::string> VideoSource::warnings() const {
     out.push_back(fmt::format(
         "{}: {} frames decoded with errors (the decoder concealed damaged "
         "data) or were predicted from such data before the next intra frame; "
-        "left out: their pixels are partly the decoder's guesses",
-        path_, damaged_frames_));
+        "left out: their pixels are partly the decoder's guesses{}",
+        path_, damaged_frames_,
+        damage_to_end_ ? " (no intra frame came after the damage: it runs to "
+                         "the end of the video)"
+                       : ""));
   }
   if (rotation_deg_ != 0 && std::isfinite(rotation_deg_)) {
     out.push_back(fmt::format(
@@ -346,7 +358,10 @@ long VideoSource::frames_in_recording() const {
 void VideoSource::finish() {
   ended_ = true;
   if (capture_ && capture_->bag) bag_clock_ = capture_->bag->clock();
-  if (capture_ && capture_->luma) damaged_frames_ = capture_->luma->damaged();
+  if (capture_ && capture_->luma) {
+    damaged_frames_ = capture_->luma->damaged();
+    damage_to_end_ = capture_->luma->damage_to_end();
+  }
   capture_.reset();
   const long frames = frames_in_recording();
   if (!image_dir_ && count_hint_ && frames < *count_hint_) broke_off_ = true;

@@ -114,6 +114,7 @@ class VideoSource {
   long skipped_ = 0;
   std::optional<StreamClock> bag_clock_;
   long damaged_frames_ = 0;  // LumaDecoder::damaged at the end
+  bool damage_to_end_ = false;
   double fps_ = 30;
   double start_time_ = 0;
   int width_ = 0;
