@@ -240,42 +240,48 @@ void write_file_atomic(const fs::path& path, const std::string& text) {
   fs::rename(tmp, path);
 }
 
+namespace {
+
+// Every `staged` in `message` named as `named`; whether there was one.
+bool name_as(std::string& message, const std::string& staged,
+             const std::string& named) {
+  bool found = false;
+  for (size_t at = message.find(staged); at != std::string::npos;
+       at = message.find(staged, at + named.size())) {
+    message.replace(at, staged.size(), named);
+    found = true;
+  }
+  return found;
+}
+
+// write_text's own errors say so already.
+std::string with_nothing_replaced(const std::string& message) {
+  const std::string tail = "; nothing replaced";
+  if (message.size() >= tail.size() &&
+      message.compare(message.size() - tail.size(), tail.size(), tail) == 0) {
+    return message;
+  }
+  return message + tail;
+}
+
+}  // namespace
+
 std::string name_outputs_as_final(const std::string& message) {
   std::string out = message;
   bool named = false;
   {
     const std::lock_guard<std::mutex> lock(staging_names_mutex());
     for (const auto& [staged, final_name] : staging_names()) {
-      for (size_t at = out.find(staged); at != std::string::npos;
-           at = out.find(staged, at + final_name.size())) {
-        out.replace(at, staged.size(), final_name);
-        named = true;
-      }
+      named = name_as(out, staged, final_name) || named;
     }
   }
-  const std::string tail = "; nothing replaced";
-  if (!named ||
-      (out.size() >= tail.size() &&
-       out.compare(out.size() - tail.size(), tail.size(), tail) == 0)) {
-    return out;
-  }
-  return out + tail;
+  return named ? with_nothing_replaced(out) : out;
 }
 
 std::string OutputDir::as_final(const std::string& message) const {
   std::string out = message;
-  const std::string staged = staging_.string(), named = dir_.string();
-  for (size_t at = out.find(staged); at != std::string::npos;
-       at = out.find(staged, at + named.size())) {
-    out.replace(at, staged.size(), named);
-  }
-  // write_text's own errors say so already.
-  const std::string tail = "; nothing replaced";
-  if (out.size() >= tail.size() &&
-      out.compare(out.size() - tail.size(), tail.size(), tail) == 0) {
-    return out;
-  }
-  return out + tail;
+  name_as(out, staging_.string(), dir_.string());
+  return with_nothing_replaced(out);
 }
 
 }  // namespace pushlab
