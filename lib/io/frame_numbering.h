@@ -29,8 +29,13 @@ class FrameNumbering {
   long next(std::optional<double> seconds);
   // The next frame in order, where order is the numbering (images).
   long next_in_order() { return ++last_; }
-  // A frame known to be lost (an unreadable image): counted in a gap.
-  void skip() { add_gap(last_ + 1, 1), ++last_; }
+  // The next `count` frames known to be lost (an unreadable image, frames
+  // the decoder made with errors): counted in a gap.
+  void skip(long count = 1) {
+    if (count <= 0) return;
+    add_gap(last_ + 1, count);
+    last_ += count;
+  }
 
   const std::vector<FrameGap>& gaps() const { return gaps_; }
   long lost() const;

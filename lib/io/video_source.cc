@@ -196,9 +196,7 @@ VideoSource::VideoSource(const std::string& session_dir,
       rotation_deg_ = capture_->luma->rotation_deg();
       cv::Mat1b luma;
       ok = capture_->luma->next(&luma);
-      for (int k = capture_->luma->damaged_untimed(); k > 0; --k) {
-        numbering_.skip();
-      }
+      numbering_.skip(capture_->luma->damaged_untimed());
       first = luma;
     } else {
       const double count = capture_->cap.get(cv::CAP_PROP_FRAME_COUNT);
@@ -380,9 +378,7 @@ bool VideoSource::read_video(cv::Mat& raw, std::shared_ptr<const void>& owner,
   if (capture_->luma) {
     cv::Mat1b luma;
     ok = capture_->luma->next(&luma, options_.decode, &owner);
-    for (int k = capture_->luma->damaged_untimed(); k > 0; --k) {
-      numbering_.skip();
-    }
+    numbering_.skip(capture_->luma->damaged_untimed());
     raw = luma;
     frame.inter_coded = ok && capture_->luma->inter_coded();
   } else {
