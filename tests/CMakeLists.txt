@@ -6,7 +6,9 @@ include(GoogleTest)
 #   unit      one piece against hand-computed or closed-form values, or a
 #             command on tables and small hand-made files: seconds
 #   sessions  generates or extracts video sessions
-#   slow      sweeps over every experiment type: the Release pass only
+#   slow      sweeps over every experiment type, and session tests whose
+#             code another test runs under the sanitizers: the Release pass
+#             only
 # pushlab_test(NAME SOURCES... [LABEL tier] [UNIT f] [SESSIONS f] [SLOW f])
 # LABEL (default unit) is the tier of the tests no filter names; UNIT,
 # SESSIONS and SLOW are gtest filters ("A.*:B.c-A.d") naming the tests of

@@ -2,5 +2,7 @@
 pushlab_test(batch_test batch_test.cc LABEL sessions
   UNIT "Batch.UsageErrorsExitTwoAndShardsSplitTheSortedSessions"
   # They re-extract whole sessions in child processes; the batch process's
-  # own paths run in the other Batch tests.
-  SLOW "Batch.RerunRecomputesNothingUntilAnInputChangesOrForce:Batch.SecondRunIntoTheReportIsRefusedAndAKilledRunResumes:Batch.ThreeShardsMergeToTheSummaryOfOneRun:Batch.SessionAxisReachesTheRewardMap:Batch.GroupsPairEnhancedWithVirtualFrameSessions")
+  # own paths run in the other Batch tests. The page check's own work is
+  # Chromium's: under the sanitizers it only held a second slot waiting for
+  # the shared batch run (~2.3 min of the ASan pass).
+  SLOW "Batch.IndexHtmlLoadsInHeadlessChromium:Batch.RerunRecomputesNothingUntilAnInputChangesOrForce:Batch.SecondRunIntoTheReportIsRefusedAndAKilledRunResumes:Batch.ThreeShardsMergeToTheSummaryOfOneRun:Batch.SessionAxisReachesTheRewardMap:Batch.GroupsPairEnhancedWithVirtualFrameSessions")
