@@ -100,6 +100,11 @@ Extraction extract_session(const std::string& session_dir,
         e.track.frames_read, e.track.cpu_decode_s * per_frame,
         e.track.cpu_detection_s * per_frame,
         e.track.cpu_refinement_s * per_frame);
+    spdlog::debug(
+        "photometric refinements: {} run, {} discarded for leaving their "
+        "start's neighbourhood ({} of them stopped after the first round)",
+        e.track.refinements, e.track.refinements_left_start,
+        e.track.refinements_stopped);
   }
   e.features = compute_session_features(e.session, e.track, options);
   return e;

@@ -154,6 +154,45 @@ TEST_F(PhotometricRefinementTest, ConvergesBackToTheTruePose) {
   EXPECT_LT(cov.trace(), 1 * kDeg * kDeg);
 }
 
+// A neighbourhood of the start changes nothing for a refinement that stays
+// in it, and stops one whose first round already ends well outside: the
+// start is 1 deg (0.0175 rad) from the truth the refinement walks to.
+TEST_F(PhotometricRefinementTest,
+       FirstRoundOutsideTheStartsNeighbourhoodStops) {
+  const cv::Mat1b image = draw_tag(camera_, tag_, truth_, 2.0);
+  const PhotometricRefiner refiner(camera_, tag_, kSize);
+  const PhotometricResult free = refiner.refine(image, start_);
+  ASSERT_TRUE(free.ok);
+  ASSERT_FALSE(free.stopped_outside_start);
+
+  const StartNeighbourhood wide{0.1, 0.2 * kSize};
+  const PhotometricResult inside = refiner.refine(image, start_, {}, &wide);
+  ASSERT_TRUE(inside.ok);
+  EXPECT_FALSE(inside.stopped_outside_start);
+  EXPECT_TRUE(inside.pose.rotation == free.pose.rotation);
+  EXPECT_TRUE(inside.pose.translation == free.pose.translation);
+  EXPECT_TRUE(wide.contains(start_, inside.pose));
+
+  // 0.1 deg: 1 deg is beyond it by more than the stopping margin (0.01 rad).
+  const StartNeighbourhood narrow{0.1 * kDeg, 0.2 * kSize};
+  const PhotometricResult stopped = refiner.refine(image, start_, {}, &narrow);
+  EXPECT_FALSE(stopped.ok);
+  EXPECT_TRUE(stopped.stopped_outside_start);
+
+  // Not stopping runs it to the end: the same pose as with no
+  // neighbourhood, which the caller then finds outside it.
+  PhotometricOptions run_on;
+  run_on.stop_outside_start = false;
+  const PhotometricRefiner full(camera_, tag_, kSize, run_on);
+  const PhotometricResult ended = full.refine(image, start_, {}, &narrow);
+  ASSERT_TRUE(ended.ok);
+  EXPECT_FALSE(ended.stopped_outside_start);
+  EXPECT_TRUE(ended.pose.rotation == free.pose.rotation);
+  EXPECT_FALSE(narrow.contains(start_, ended.pose));
+  EXPECT_NEAR(angle_between(ended.pose.rotation, start_.rotation), 1 * kDeg,
+              0.1 * kDeg);
+}
+
 TEST_F(PhotometricRefinementTest, StartAtTheTruthStaysThere) {
   const cv::Mat1b image = draw_tag(camera_, tag_, truth_, 0.0);
   const PhotometricRefiner refiner(camera_, tag_, kSize);

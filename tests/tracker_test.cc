@@ -366,6 +366,43 @@ TEST(Track, SameTrackWhateverTheThreads) {
   EXPECT_EQ(a.rejected, b.rejected);
 }
 
+// Stopping a refinement whose first round already left its start's
+// neighbourhood saves its later rounds only: it would be discarded at the
+// end all the same, and every frame's pose and sd are the same bit for bit.
+TEST(Track, StoppingRefinementsThatLeaveTheirStartChangesNoPose) {
+  const auto dir = roi_session();
+  const Session session = open_session(dir.string());
+  TrackOptions stopping;
+  stopping.jobs = 2;
+  TrackOptions running = stopping;
+  running.stop_refinement_outside_start = false;
+  const Track a = track_video(session, stopping);
+  const Track b = track_video(session, running);
+  std::printf(
+      "refinements: %ld run, %ld left their start, %ld of them stopped after "
+      "the first round\n",
+      a.refinements, a.refinements_left_start, a.refinements_stopped);
+  EXPECT_GT(a.refinements_stopped, 0);
+  EXPECT_EQ(b.refinements_stopped, 0);
+  EXPECT_EQ(a.refinements, b.refinements);
+  EXPECT_EQ(a.refinements_left_start, b.refinements_left_start);
+  ASSERT_EQ(a.frames.size(), b.frames.size());
+  int detected = 0;
+  for (size_t i = 0; i < a.frames.size(); ++i) {
+    ASSERT_EQ(a.frames[i].detected, b.frames[i].detected) << "frame " << i;
+    if (!a.frames[i].detected) continue;
+    ++detected;
+    EXPECT_TRUE(a.frames[i].rotation == b.frames[i].rotation) << "frame " << i;
+    EXPECT_TRUE(a.frames[i].position_m == b.frames[i].position_m)
+        << "frame " << i;
+    EXPECT_TRUE(a.frames[i].rotation_sd_rad == b.frames[i].rotation_sd_rad)
+        << "frame " << i;
+    EXPECT_TRUE(a.frames[i].position_sd_m == b.frames[i].position_sd_m)
+        << "frame " << i;
+  }
+  EXPECT_GT(detected, 100);
+}
+
 TEST(Track, TagNeverSeenNamesIdSoughtAndIdsSeen) {
   const auto made = test::generated_session(
       "track-wrong-id",

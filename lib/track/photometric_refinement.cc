@@ -38,6 +38,24 @@ double median(std::vector<double>& values) {
 
 constexpr size_t kMinPixels = 200;
 
+// How far beyond a start's neighbourhood the first round must end for the
+// refinement to stop there. Over the ~30,000 refinements of the bench and
+// test sessions, the later rounds brought none more than 0.0053 rad back
+// toward its start, and no first round moved the translation by more than
+// 2.3 % of the tag (the neighbourhood allows 20 %).
+constexpr double kStopMarginRad = 0.01;
+constexpr double kStopMarginTranslation = 1.25;  // times the neighbourhood's
+
+// Whether the first round's perturbation (omega, dt) of the start is
+// clearly outside the neighbourhood.
+bool clearly_outside(const StartNeighbourhood& neighbourhood,
+                     const PhotometricParameters& x) {
+  const Eigen::Vector3d omega(x[kOmega], x[kOmega + 1], x[kOmega + 2]);
+  const Eigen::Vector3d dt(x[kDt], x[kDt + 1], x[kDt + 2]);
+  return omega.norm() > neighbourhood.rotation_rad + kStopMarginRad ||
+         dt.norm() > neighbourhood.translation_m * kStopMarginTranslation;
+}
+
 // The first IRLS round uses the pixels whose key has these two bits zero.
 bool in_coarse_quarter(const PixelData& pixel) {
   return (pixel.key >> 30) == 0;
@@ -278,6 +296,12 @@ std::optional<IrlsSolve::PoseCovariance> IrlsSolve::pose_covariance() const {
 
 }  // namespace
 
+bool StartNeighbourhood::contains(const TagPose& start,
+                                  const TagPose& pose) const {
+  return rotation_angle(pose.rotation, start.rotation) < rotation_rad &&
+         (pose.translation - start.translation).norm() < translation_m;
+}
+
 PhotometricRefiner::PhotometricRefiner(const CameraModel& camera,
                                        TagTemplate tag, double size_m,
                                        const PhotometricOptions& options)
@@ -289,8 +313,8 @@ PhotometricRefiner::PhotometricRefiner(const CameraModel& camera,
       cells_(cell_neighbourhoods(tag_)) {}
 
 PhotometricResult PhotometricRefiner::refine(
-    const cv::Mat1b& image, const TagPose& init,
-    std::optional<int> max_pixels) const {
+    const cv::Mat1b& image, const TagPose& init, std::optional<int> max_pixels,
+    const StartNeighbourhood* neighbourhood) const {
   const int budget = max_pixels.value_or(options_.max_pixels);
   PhotometricResult result;
   if (image.cols != camera_.width || image.rows != camera_.height) {
@@ -331,6 +355,11 @@ PhotometricResult PhotometricRefiner::refine(
   int round = 0;
   if (coarse.size() >= kMinPixels) {
     if (!solve.round(std::move(coarse), options_.max_iterations)) {
+      return result;
+    }
+    if (neighbourhood != nullptr && options_.stop_outside_start &&
+        clearly_outside(*neighbourhood, solve.x())) {
+      result.stopped_outside_start = true;
       return result;
     }
     round = 1;

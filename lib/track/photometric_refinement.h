@@ -26,6 +26,22 @@ struct PhotometricOptions {
   // the z-scores to sd ~1 on rendered sessions (against truth) and on the
   // real board sequence (rigidity), README "Precision on real images".
   double model_error_factor = 2.0;
+  // A refinement given a StartNeighbourhood stops after its first (coarse)
+  // round when that round already ends outside it (README "Speed of
+  // extract": at 640x480 half the refinements were of a planar solution
+  // that walked off to the other's minimum, to be discarded). False: every
+  // refinement runs to the end (the poses are the same; a test).
+  bool stop_outside_start = true;
+};
+
+// The poses a refinement may end at and still be about the tag pose it
+// started from; one further away has locked onto something else (an
+// occluding finger, the other planar solution's minimum), and callers
+// discard it.
+struct StartNeighbourhood {
+  double rotation_rad = 0;  // R0^T R's angle
+  double translation_m = 0;
+  bool contains(const TagPose& start, const TagPose& pose) const;
 };
 
 struct PhotometricResult {
@@ -57,6 +73,9 @@ struct PhotometricResult {
   double cost = 0;  // final robust cost per pixel
   int pixels = 0;
   int iterations = 0;  // of the last IRLS round
+  // Not ok for it: the first round already ended outside the start's
+  // neighbourhood, and the later ones were not run.
+  bool stopped_outside_start = false;
 };
 
 // Direct photometric alignment of the known tag image: the 6-DoF pose, a
@@ -71,8 +90,13 @@ class PhotometricRefiner {
                      const PhotometricOptions& options = {});
 
   // max_pixels, when given, is this frame's budget instead of the options'.
-  PhotometricResult refine(const cv::Mat1b& image, const TagPose& init,
-                           std::optional<int> max_pixels = {}) const;
+  // With a neighbourhood of init, a first round ending clearly outside it
+  // stops the refinement there (stop_outside_start): the later rounds
+  // move the pose by far less than the margin this leaves.
+  PhotometricResult refine(
+      const cv::Mat1b& image, const TagPose& init,
+      std::optional<int> max_pixels = {},
+      const StartNeighbourhood* neighbourhood = nullptr) const;
 
  private:
   CameraModel camera_;

@@ -59,23 +59,36 @@ Candidate refined_candidate(const PhotometricResult& refined) {
   return c;
 }
 
+StartNeighbourhood refinement_neighbourhood(double size_m) {
+  return {0.1, 0.2 * size_m};
+}
+
 std::vector<Candidate> solve_candidates(
     const CameraModel& camera, const cv::Mat1b& image,
     const std::vector<TagPose>& poses, bool refine_all,
     const std::array<cv::Point2d, 4>& corners, double size_m,
-    const PhotometricRefiner* refiner, std::optional<int> max_pixels) {
+    const PhotometricRefiner* refiner, std::optional<int> max_pixels,
+    RefinementCounts* counts) {
   const double size = size_m;
+  const StartNeighbourhood near = refinement_neighbourhood(size);
+  RefinementCounts counted;
   std::vector<Candidate> candidates;
   for (size_t i = 0; i < poses.size(); ++i) {
     const TagPose& pose = poses[i];
     Candidate c;
     c.pose = pose;
     if (refiner != nullptr && (i == 0 || refine_all)) {
-      const PhotometricResult r = refiner->refine(image, pose, max_pixels);
+      const PhotometricResult r =
+          refiner->refine(image, pose, max_pixels, &near);
+      ++counted.run;
       // A refinement that wanders far from the corners has locked onto
-      // something else (an occluding finger); keep the corner pose then.
-      if (r.ok && rotation_angle(r.pose.rotation, pose.rotation) < 0.1 &&
-          (r.pose.translation - pose.translation).norm() < 0.2 * size) {
+      // something else (an occluding finger, the other planar solution's
+      // minimum); keep the corner pose then.
+      if (r.stopped_outside_start) {
+        ++counted.left_start, ++counted.stopped;
+      } else if (r.ok && !near.contains(pose, r.pose)) {
+        ++counted.left_start;
+      } else if (r.ok) {
         c = refined_candidate(r);
       }
     }
@@ -83,6 +96,7 @@ std::vector<Candidate> solve_candidates(
     c.pose.reproj_px = corner_rms(camera, c.pose, corners, size);
     candidates.push_back(c);
   }
+  if (counts != nullptr) *counts += counted;
   return candidates;
 }
 

@@ -25,14 +25,31 @@ double corner_rms(const CameraModel& camera, const TagPose& pose,
 // A refinement's pose and covariances as a candidate.
 Candidate refined_candidate(const PhotometricResult& refined);
 
+// What solve_candidates's refinements did: run, of them ended outside
+// their start's neighbourhood (the candidate keeps its corner pose), and of
+// those stopped after their first round.
+struct RefinementCounts {
+  long run = 0, left_start = 0, stopped = 0;
+  RefinementCounts& operator+=(const RefinementCounts& other) {
+    run += other.run, left_start += other.left_start, stopped += other.stopped;
+    return *this;
+  }
+};
+
+// The neighbourhood of its start within which a refinement is used: 0.1
+// rad and a fifth of the tag's size.
+StartNeighbourhood refinement_neighbourhood(double size_m);
+
 // The planar solutions `poses` of one tag as candidates: the first (or all,
 // with refine_all) refined on the tag pattern when a refiner is given, on
-// max_pixels when given (PhotometricRefiner::refine).
+// max_pixels when given (PhotometricRefiner::refine); counted into counts
+// when given.
 std::vector<Candidate> solve_candidates(
     const CameraModel& camera, const cv::Mat1b& image,
     const std::vector<TagPose>& poses, bool refine_all,
     const std::array<cv::Point2d, 4>& corners, double size_m,
-    const PhotometricRefiner* refiner, std::optional<int> max_pixels = {});
+    const PhotometricRefiner* refiner, std::optional<int> max_pixels = {},
+    RefinementCounts* counts = nullptr);
 
 // Index of the candidate to keep, given the previous kept rotation.
 size_t choose_candidate(const std::vector<Candidate>& candidates,

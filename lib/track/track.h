@@ -60,6 +60,10 @@ struct Track {
   // not counted), detection (libapriltag and the planar poses) and the
   // photometric refinement. Not deterministic: for logs and benchmarks.
   double cpu_decode_s = 0, cpu_detection_s = 0, cpu_refinement_s = 0;
+  // Photometric refinements run; of them, ended outside their start's
+  // neighbourhood and discarded (refinement_neighbourhood); of those,
+  // stopped after their first round (PhotometricOptions::stop_outside_start).
+  long refinements = 0, refinements_left_start = 0, refinements_stopped = 0;
   // The error inter-frame video coding adds to a pose (sd per rotation axis,
   // rad, then per position axis, m; coding_error.h), included in every sd.
   // Zero for intra-only video; NaN when the video is inter-coded but has too

@@ -359,6 +359,8 @@ class VideoTracker {
   std::optional<Eigen::Matrix3d> previous_;
   double previous_t_ = 0;
   std::atomic<double> refinement_cpu_{0};  // refine_token runs in parallel
+  std::atomic<long> refinements_run_{0}, refinements_left_start_{0},
+      refinements_stopped_{0};
 };
 
 VideoTracker::VideoTracker(const Session& session, const TrackOptions& options,
@@ -411,6 +413,7 @@ void VideoTracker::make_stages() {
   try {
     PhotometricOptions photometric;
     photometric.max_pixels = refinement_pixels(options_, manifest_.video.fps);
+    photometric.stop_outside_start = options_.stop_refinement_outside_start;
     if (!manifest_.tag.bundle.empty()) {
       layout_ = bundle_layout(manifest_.tag);
       bundle_detection_ =
@@ -497,6 +500,7 @@ Token* VideoTracker::read_token(tbb::flow_control& control) {
 void VideoTracker::refine_token(Token& token, std::thread::id caller) {
   if (jobs_ > 1) run_in_background_once(caller);
   const double cpu = thread_cpu_seconds();
+  RefinementCounts counts;
   if (token.detected && bundle_detection_) {
     for (TagView& view : token.views) {
       view.candidates =
@@ -504,15 +508,18 @@ void VideoTracker::refine_token(Token& token, std::thread::id caller) {
                            view.poses, view.refine_all, view.detection.corners,
                            layout_[view.layout_index].size_m,
                            bundle_refiners_[view.layout_index].get(),
-                           frame_budget(view.full_budget));
+                           frame_budget(view.full_budget), &counts);
     }
   } else if (token.detected) {
     token.candidates = solve_candidates(
         session_.camera, cv::Mat1b(token.frame.image), token.poses,
         token.refine_all, token.detection.corners, manifest_.tag.size_m,
-        refiner_.get(), frame_budget(token.full_budget));
+        refiner_.get(), frame_budget(token.full_budget), &counts);
   }
   refinement_cpu_ += thread_cpu_seconds() - cpu;
+  refinements_run_ += counts.run;
+  refinements_left_start_ += counts.left_start;
+  refinements_stopped_ += counts.stopped;
   // Only poses travel further: the frame's buffer goes back to the decoder.
   token.frame.image.release();
   token.frame.pixels_owner.reset();
@@ -584,6 +591,9 @@ TrackedFrame VideoTracker::collect_bundle(const Token& token) {
 void VideoTracker::finish_counts() {
   if (reader_) track_.cpu_decode_s = reader_->decode_cpu_s();
   track_.cpu_refinement_s = refinement_cpu_.load();
+  track_.refinements = refinements_run_.load();
+  track_.refinements_left_start = refinements_left_start_.load();
+  track_.refinements_stopped = refinements_stopped_.load();
   track_.frames_read = source_.frames_read();
   track_.broke_off = source_.broke_off();
   track_.other_ids_seen = bundle_detection_ ? bundle_detection_->other_ids()

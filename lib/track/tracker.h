@@ -21,6 +21,10 @@ struct TrackOptions {
   int jump_memory_frames = 5;
   // Both planar solutions are refined when they are closer than this.
   double near_frontal_deg = 10;
+  // A refinement whose first round already ends outside its start's
+  // neighbourhood is stopped there (PhotometricOptions::stop_outside_start);
+  // false runs it to the end, to be discarded the same.
+  bool stop_refinement_outside_start = true;
   // tag.bundle: a tag whose pose residual against the fused bundle pose has
   // a chi-square (6 dof) above this is left out of that frame.
   double bundle_chi2_gate = 22.46;  // 99.9 % point
