@@ -9,8 +9,10 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
+#include <functional>
 #include <regex>
 
 #include "pushlab/io/csv_reader.h"
@@ -309,15 +311,20 @@ std::filesystem::path roi_session() {
       "--distortion on");
 }
 
+// The roi session tracked with options a, and with a changed by change.
+std::array<Track, 2> track_roi_session(
+    const TrackOptions& a, const std::function<void(TrackOptions&)>& change) {
+  const Session session = open_session(roi_session().string());
+  TrackOptions b = a;
+  change(b);
+  return {track_video(session, a), track_video(session, b)};
+}
+
 TEST(Track, WindowSearchEqualsFullFrameDetection) {
-  const auto dir = roi_session();
-  const Session session = open_session(dir.string());
   TrackOptions roi;
   roi.jobs = 2;
-  TrackOptions full = roi;
-  full.use_roi = false;
-  const Track a = track_video(session, roi);
-  const Track b = track_video(session, full);
+  const auto [a, b] =
+      track_roi_session(roi, [](TrackOptions& o) { o.use_roi = false; });
   ASSERT_EQ(a.frames.size(), b.frames.size());
   double worst = 0;
   int both = 0, only_one = 0;
@@ -339,30 +346,34 @@ TEST(Track, WindowSearchEqualsFullFrameDetection) {
   EXPECT_LE(worst, 0.05);
 }
 
+// Expects the two tracks to have the same frames, bit for bit (detection,
+// pose, sd, corner reprojection); returns how many are detected.
+int expect_same_frames(const Track& a, const Track& b) {
+  EXPECT_EQ(a.frames.size(), b.frames.size());
+  int detected = 0;
+  for (size_t i = 0; i < std::min(a.frames.size(), b.frames.size()); ++i) {
+    const TrackedFrame &fa = a.frames[i], &fb = b.frames[i];
+    EXPECT_EQ(fa.detected, fb.detected) << "frame " << i;
+    if (!fa.detected || !fb.detected) continue;
+    ++detected;
+    EXPECT_TRUE(fa.rotation == fb.rotation) << "frame " << i;
+    EXPECT_TRUE(fa.position_m == fb.position_m) << "frame " << i;
+    EXPECT_TRUE(fa.rotation_sd_rad == fb.rotation_sd_rad) << "frame " << i;
+    EXPECT_TRUE(fa.position_sd_m == fb.position_sd_m) << "frame " << i;
+    EXPECT_EQ(fa.reproj_px, fb.reproj_px) << "frame " << i;
+  }
+  return detected;
+}
+
 // Decoding ahead, windows, and a background worker change when each frame
 // is worked on, never what comes of it: one thread and three give the same
 // track, bit for bit.
 TEST(Track, SameTrackWhateverTheThreads) {
-  const auto dir = roi_session();
-  const Session session = open_session(dir.string());
   TrackOptions one;
   one.jobs = 1;
-  TrackOptions three = one;
-  three.jobs = 3;
-  const Track a = track_video(session, one);
-  const Track b = track_video(session, three);
-  ASSERT_EQ(a.frames.size(), b.frames.size());
-  int detected = 0;
-  for (size_t i = 0; i < a.frames.size(); ++i) {
-    ASSERT_EQ(a.frames[i].detected, b.frames[i].detected) << "frame " << i;
-    if (!a.frames[i].detected) continue;
-    ++detected;
-    EXPECT_TRUE(a.frames[i].rotation == b.frames[i].rotation) << "frame " << i;
-    EXPECT_TRUE(a.frames[i].position_m == b.frames[i].position_m)
-        << "frame " << i;
-    EXPECT_EQ(a.frames[i].reproj_px, b.frames[i].reproj_px) << "frame " << i;
-  }
-  EXPECT_GT(detected, 100);
+  const auto [a, b] =
+      track_roi_session(one, [](TrackOptions& o) { o.jobs = 3; });
+  EXPECT_GT(expect_same_frames(a, b), 100);
   EXPECT_EQ(a.rejected, b.rejected);
 }
 
@@ -370,14 +381,11 @@ TEST(Track, SameTrackWhateverTheThreads) {
 // neighbourhood saves its later rounds only: it would be discarded at the
 // end all the same, and every frame's pose and sd are the same bit for bit.
 TEST(Track, StoppingRefinementsThatLeaveTheirStartChangesNoPose) {
-  const auto dir = roi_session();
-  const Session session = open_session(dir.string());
   TrackOptions stopping;
   stopping.jobs = 2;
-  TrackOptions running = stopping;
-  running.stop_refinement_outside_start = false;
-  const Track a = track_video(session, stopping);
-  const Track b = track_video(session, running);
+  const auto [a, b] = track_roi_session(stopping, [](TrackOptions& o) {
+    o.stop_refinement_outside_start = false;
+  });
   std::printf(
       "refinements: %ld run, %ld left their start, %ld of them stopped after "
       "the first round\n",
@@ -386,21 +394,7 @@ TEST(Track, StoppingRefinementsThatLeaveTheirStartChangesNoPose) {
   EXPECT_EQ(b.refinements_stopped, 0);
   EXPECT_EQ(a.refinements, b.refinements);
   EXPECT_EQ(a.refinements_left_start, b.refinements_left_start);
-  ASSERT_EQ(a.frames.size(), b.frames.size());
-  int detected = 0;
-  for (size_t i = 0; i < a.frames.size(); ++i) {
-    ASSERT_EQ(a.frames[i].detected, b.frames[i].detected) << "frame " << i;
-    if (!a.frames[i].detected) continue;
-    ++detected;
-    EXPECT_TRUE(a.frames[i].rotation == b.frames[i].rotation) << "frame " << i;
-    EXPECT_TRUE(a.frames[i].position_m == b.frames[i].position_m)
-        << "frame " << i;
-    EXPECT_TRUE(a.frames[i].rotation_sd_rad == b.frames[i].rotation_sd_rad)
-        << "frame " << i;
-    EXPECT_TRUE(a.frames[i].position_sd_m == b.frames[i].position_sd_m)
-        << "frame " << i;
-  }
-  EXPECT_GT(detected, 100);
+  EXPECT_GT(expect_same_frames(a, b), 100);
 }
 
 TEST(Track, TagNeverSeenNamesIdSoughtAndIdsSeen) {
