@@ -12,3 +12,4 @@ pushlab_test(bundle_pose_test bundle_pose_test.cc)
 # bundle_pose_test and bundle_sessions_test).
 pushlab_test(real_bundle_test real_bundle_test.cc LABEL slow)
 target_link_libraries(real_bundle_test PRIVATE nlohmann_json::nlohmann_json)
+pushlab_test(ordered_pipeline_test ordered_pipeline_test.cc)

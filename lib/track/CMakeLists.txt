@@ -19,5 +19,4 @@ pushlab_library(track
 )
 target_link_libraries(pushlab_track
   PUBLIC pushlab_io pushlab_stats pushlab_tag Eigen3::Eigen opencv_core
-  PRIVATE apriltag::apriltag opencv_imgproc opencv_calib3d Ceres::ceres
-          TBB::tbb)
+  PRIVATE apriltag::apriltag opencv_imgproc opencv_calib3d Ceres::ceres)

@@ -1,11 +1,6 @@
 #include "pushlab/track/tracker.h"
 
 #include <fmt/format.h>
-#include <sys/resource.h>
-#include <sys/syscall.h>
-#include <tbb/parallel_pipeline.h>
-#include <tbb/task_arena.h>
-#include <unistd.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -17,7 +12,6 @@
 #include <opencv2/imgproc.hpp>
 #include <optional>
 #include <set>
-#include <thread>
 
 #include "pushlab/io/input_error.h"
 #include "pushlab/io/jobs.h"
@@ -28,6 +22,7 @@
 #include "pushlab/track/bundle_frame.h"
 #include "pushlab/track/coding_error.h"
 #include "pushlab/track/excursions.h"
+#include "pushlab/track/ordered_pipeline.h"
 #include "pushlab/track/photometric_refinement.h"
 #include "pushlab/track/pixel_budget.h"
 #include "pushlab/track/so3.h"
@@ -259,24 +254,6 @@ TrackedFrame to_frame(const Frame& frame, const Token& token,
   return out;
 }
 
-// One TBB worker of the process runs at the lowest priority (nice 19,
-// which it keeps: an unprivileged thread cannot raise it again; extract has
-// no later parallel stage). The arena has one thread more than there are
-// cores besides decoding: the background one takes up what the decoding
-// thread leaves idle when it is ahead, and never slows it (a third thread
-// of equal weight on 2 cores would take a third of its core). Called by
-// the refinement stage: the first worker other than the caller to get
-// there is chosen. (A tbb::task_scheduler_observer did this at arena entry,
-// but oneTBB can keep its proxy referenced past the observer: a leak.)
-void run_in_background_once(std::thread::id caller) {
-  static std::atomic<bool> chosen{false};
-  if (chosen.load(std::memory_order_relaxed) ||
-      std::this_thread::get_id() == caller || chosen.exchange(true)) {
-    return;
-  }
-  setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 19);
-}
-
 }  // namespace
 
 int refinement_pixels(const TrackOptions& options, double fps) {
@@ -311,7 +288,7 @@ class VideoTracker {
   void make_stages();
   void run_pipeline();
   // The pipeline's stages after detection (DetectionStage).
-  Token* read_token(tbb::flow_control& control);
+  std::unique_ptr<Token> read_token();
   void detect_token(Token& token) {
     if (bundle_detection_) {
       (*bundle_detection_)(token);
@@ -319,7 +296,7 @@ class VideoTracker {
       (*detection_)(token);
     }
   }
-  void refine_token(Token& token, std::thread::id caller);
+  void refine_token(Token& token);
   // The full budget for a frame the smoothing will not average; the
   // refiners' own (refinement_pixels) otherwise.
   std::optional<int> frame_budget(bool full) const {
@@ -442,47 +419,33 @@ void VideoTracker::make_stages() {
   }
 }
 
-// The calling thread and jobs - 1 TBB workers detect and refine; with the
-// decoding thread that is one thread more than cores, and one worker runs in
-// the background (run_in_background_once): decoding, the serial stage, keeps
-// its core, and that worker takes what decoding leaves idle when it is ahead.
+// The calling thread and jobs - 1 others detect and refine; with the
+// decoding thread that is one thread more than cores, and one of them runs
+// in the background (nice 19, run_ordered_pipeline): decoding, the serial
+// stage, keeps its core, and that thread takes what decoding leaves idle
+// when it is ahead.
 void VideoTracker::run_pipeline() {
-  const int workers = jobs_;
-  const size_t tokens = static_cast<size_t>(2 * workers + 2);
-  const std::thread::id caller = std::this_thread::get_id();
-  auto run = [&] {
-    tbb::parallel_pipeline(
-        tokens,
-        tbb::make_filter<void, Token*>(
-            tbb::filter_mode::serial_in_order,
-            [&](tbb::flow_control& control) { return read_token(control); }) &
-            tbb::make_filter<Token*, Token*>(tbb::filter_mode::serial_in_order,
-                                             [&](Token* token) {
-                                               const double cpu =
-                                                   thread_cpu_seconds();
-                                               detect_token(*token);
-                                               track_.cpu_detection_s +=
-                                                   thread_cpu_seconds() - cpu;
-                                               return token;
-                                             }) &
-            tbb::make_filter<Token*, Token*>(tbb::filter_mode::parallel,
-                                             [&](Token* token) {
-                                               refine_token(*token, caller);
-                                               return token;
-                                             }) &
-            tbb::make_filter<Token*, void>(
-                tbb::filter_mode::serial_in_order,
-                [&](Token* token) { collect(std::unique_ptr<Token>(token)); }));
-  };
+  const size_t tokens = static_cast<size_t>(2 * jobs_ + 2);
   try {
-    tbb::task_arena arena(workers);
-    arena.execute(run);
+    run_ordered_pipeline<Token>(
+        jobs_, tokens, /*background=*/jobs_ > 1,
+        [this]() -> std::unique_ptr<Token> {
+          std::unique_ptr<Token> token = read_token();
+          if (token) {
+            const double cpu = thread_cpu_seconds();
+            detect_token(*token);
+            track_.cpu_detection_s += thread_cpu_seconds() - cpu;
+          }
+          return token;
+        },
+        [this](Token& token) { refine_token(token); },
+        [this](std::unique_ptr<Token> token) { collect(std::move(token)); });
   } catch (const cv::Exception& e) {
     throw InputError(fmt::format("{}: {}", video_, e.what()));
   }
 }
 
-Token* VideoTracker::read_token(tbb::flow_control& control) {
+std::unique_ptr<Token> VideoTracker::read_token() {
   auto token = std::make_unique<Token>();
   const double cpu = thread_cpu_seconds();
   const bool more = !at_end_ && (reader_ ? reader_->next(token->frame)
@@ -490,15 +453,13 @@ Token* VideoTracker::read_token(tbb::flow_control& control) {
   if (!reader_) track_.cpu_decode_s += thread_cpu_seconds() - cpu;
   if (!more) {
     at_end_ = true;
-    control.stop();
     return nullptr;
   }
-  return token.release();
+  return token;
 }
 
 // Parallel: called on several threads at once.
-void VideoTracker::refine_token(Token& token, std::thread::id caller) {
-  if (jobs_ > 1) run_in_background_once(caller);
+void VideoTracker::refine_token(Token& token) {
   const double cpu = thread_cpu_seconds();
   RefinementCounts counts;
   if (token.detected && bundle_detection_) {
