@@ -29,7 +29,8 @@ struct Outcome {
 };
 
 Outcome run_items(int threads, size_t max_in_flight, int throw_at_work = -1,
-                  int throw_at_produce = -1, bool background = false) {
+                  int throw_at_produce = -1, bool background = false,
+                  int throw_at_consume = -1) {
   Outcome out;
   int next = 0;
   std::atomic<int> in_flight{0};
@@ -54,6 +55,9 @@ Outcome run_items(int threads, size_t max_in_flight, int throw_at_work = -1,
         item.squared = static_cast<long>(item.index) * item.index;
       },
       [&](std::unique_ptr<Item> item) {
+        if (item->index == throw_at_consume) {
+          throw std::runtime_error("consume");
+        }
         --in_flight;
         out.consumed.push_back(item->index);
         out.squares.push_back(item->squared);
@@ -80,20 +84,30 @@ TEST(OrderedPipeline, ConsumesInTheOrderProducedWithinTheBound) {
 }
 
 TEST(OrderedPipeline, FirstExceptionStopsTheRunAndIsRethrown) {
-  for (const int threads : {1, 3}) {
-    try {
-      run_items(threads, 4, /*throw_at_work=*/57);
-      ADD_FAILURE() << "no exception";
-    } catch (const std::runtime_error& e) {
-      EXPECT_STREQ(e.what(), "work");
-    }
-    try {
-      run_items(threads, 4, -1, /*throw_at_produce=*/120);
-      ADD_FAILURE() << "no exception";
-    } catch (const std::runtime_error& e) {
-      EXPECT_STREQ(e.what(), "produce");
+  struct Case {
+    int work, produce, consume;
+    const char* what;
+  };
+  for (const Case& c : {Case{57, -1, -1, "work"}, Case{-1, 120, -1, "produce"},
+                        Case{-1, -1, 33, "consume"}}) {
+    for (const int threads : {1, 3}) {
+      SCOPED_TRACE(testing::Message() << c.what << ", " << threads);
+      try {
+        run_items(threads, 4, c.work, c.produce, threads > 1, c.consume);
+        ADD_FAILURE() << "no exception";
+      } catch (const std::runtime_error& e) {
+        EXPECT_STREQ(e.what(), c.what);
+      }
     }
   }
+}
+
+// No thread, or no room, is taken as one.
+TEST(OrderedPipeline, ZeroThreadsOrRoomIsOne) {
+  const Outcome none = run_items(0, 0);
+  ASSERT_EQ(none.consumed.size(), 200u);
+  EXPECT_EQ(none.consumed.back(), 199);
+  EXPECT_EQ(none.most_in_flight, 1);
 }
 
 // Nothing stops a run whose producer ends at once.

@@ -4,6 +4,7 @@
 #include <sys/syscall.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <condition_variable>
 #include <cstddef>
 #include <deque>
@@ -12,7 +13,6 @@
 #include <map>
 #include <memory>
 #include <mutex>
-#include <system_error>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -35,6 +35,8 @@ void run_ordered_pipeline(
     const std::function<std::unique_ptr<Item>()>& produce,
     const std::function<void(Item&)>& work,
     const std::function<void(std::unique_ptr<Item>)>& consume) {
+  threads = std::max(threads, 1);
+  max_in_flight = std::max<size_t>(max_in_flight, 1);
   std::mutex mutex;
   std::condition_variable changed;
   bool producing = false, produced_all = false, consuming = false;
@@ -75,6 +77,7 @@ void run_ordered_pipeline(
           if (!outside(lock, [&] { consume(std::move(item)); })) break;
           ++next_consumed;
           --in_flight;
+          changed.notify_all();  // room for the producer
         }
         consuming = false;
         changed.notify_all();
@@ -108,22 +111,34 @@ void run_ordered_pipeline(
     }
     changed.notify_all();
   };
+  // What the pipeline's own bookkeeping throws (bad_alloc) stops the run
+  // like a stage's exception: nothing escapes a thread.
+  const auto guarded = [&](bool may_produce) {
+    try {
+      loop(may_produce);
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(mutex);
+      if (!error) error = std::current_exception();
+      changed.notify_all();
+    }
+  };
 
   std::vector<std::thread> others;
-  for (int k = 1; k < threads; ++k) {
-    const bool low = background && k == threads - 1;
-    try {
-      others.emplace_back([&loop, low] {
+  try {
+    others.reserve(static_cast<size_t>(threads - 1));
+    for (int k = 1; k < threads; ++k) {
+      const bool low = background && k == threads - 1;
+      others.emplace_back([&guarded, low] {
         if (low) {
           setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 19);
         }
-        loop(!low);
+        guarded(!low);
       });
-    } catch (const std::system_error&) {
-      break;  // no thread to spare: the ones running finish the run
     }
+  } catch (...) {
+    // No thread to spare: the ones running finish the run.
   }
-  loop(true);
+  guarded(true);
   for (std::thread& t : others) t.join();
   if (error) std::rethrow_exception(error);
 }

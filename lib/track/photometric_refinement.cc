@@ -52,7 +52,11 @@ bool clearly_outside(const StartNeighbourhood& neighbourhood,
                      const PhotometricParameters& x) {
   const Eigen::Vector3d omega(x[kOmega], x[kOmega + 1], x[kOmega + 2]);
   const Eigen::Vector3d dt(x[kDt], x[kDt + 1], x[kDt + 2]);
-  return omega.norm() > neighbourhood.rotation_rad + kStopMarginRad ||
+  // The angle of Exp(omega), as StartNeighbourhood::contains measures it
+  // (|omega| folded into [0, pi]).
+  const double turns = std::fmod(omega.norm(), 2 * M_PI);
+  const double angle = std::min(turns, 2 * M_PI - turns);
+  return angle > neighbourhood.rotation_rad + kStopMarginRad ||
          dt.norm() > neighbourhood.translation_m * kStopMarginTranslation;
 }
 

@@ -30,7 +30,8 @@ struct PhotometricOptions {
   // round when that round already ends outside it (README "Speed of
   // extract": at 640x480 half the refinements were of a planar solution
   // that walked off to the other's minimum, to be discarded). False: every
-  // refinement runs to the end (the poses are the same; a test).
+  // refinement runs to the end (no pose of the bench and test sessions
+  // differs; a test compares the two).
   bool stop_outside_start = true;
 };
 
