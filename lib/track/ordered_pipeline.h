@@ -45,19 +45,12 @@ void run_ordered_pipeline(
   std::map<size_t, std::unique_ptr<Item>> worked;
   std::exception_ptr error;
 
-  // Runs one stage outside the lock; false (the run stops) if it threw.
-  const auto outside = [&](std::unique_lock<std::mutex>& lock, auto&& stage) {
+  // Runs one stage outside the lock. What it throws leaves the lock
+  // released and reaches guarded() below, which stops the run.
+  const auto outside = [](std::unique_lock<std::mutex>& lock, auto&& stage) {
     lock.unlock();
-    try {
-      stage();
-    } catch (...) {
-      lock.lock();
-      if (!error) error = std::current_exception();
-      changed.notify_all();
-      return false;
-    }
+    stage();
     lock.lock();
-    return true;
   };
   // Each thread takes, in this order: the consumer's role when the next
   // item in order is worked (consuming frees room); the producer's when
@@ -74,7 +67,7 @@ void run_ordered_pipeline(
                worked.begin()->first == next_consumed) {
           std::unique_ptr<Item> item = std::move(worked.begin()->second);
           worked.erase(worked.begin());
-          if (!outside(lock, [&] { consume(std::move(item)); })) break;
+          outside(lock, [&] { consume(std::move(item)); });
           ++next_consumed;
           --in_flight;
           changed.notify_all();  // room for the producer
@@ -86,9 +79,8 @@ void run_ordered_pipeline(
                  to_work.size() < static_cast<size_t>(threads)) {
         producing = true;
         std::unique_ptr<Item> item;
-        const bool ok = outside(lock, [&] { item = produce(); });
+        outside(lock, [&] { item = produce(); });
         producing = false;
-        if (!ok) break;
         if (item) {
           to_work.emplace_back(next_produced++, std::move(item));
           ++in_flight;
@@ -100,7 +92,7 @@ void run_ordered_pipeline(
         std::pair<size_t, std::unique_ptr<Item>> next =
             std::move(to_work.front());
         to_work.pop_front();
-        if (!outside(lock, [&] { work(*next.second); })) break;
+        outside(lock, [&] { work(*next.second); });
         worked.emplace(next.first, std::move(next.second));
         changed.notify_all();
       } else if (produced_all && in_flight == 0) {
@@ -111,8 +103,9 @@ void run_ordered_pipeline(
     }
     changed.notify_all();
   };
-  // What the pipeline's own bookkeeping throws (bad_alloc) stops the run
-  // like a stage's exception: nothing escapes a thread.
+  // The first exception, a stage's or the bookkeeping's own (bad_alloc),
+  // stops the run: every loop sees it and returns; nothing escapes a
+  // thread.
   const auto guarded = [&](bool may_produce) {
     try {
       loop(may_produce);
