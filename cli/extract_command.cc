@@ -105,6 +105,12 @@ Extraction extract_session(const std::string& session_dir,
         "start's neighbourhood ({} of them stopped after the first round)",
         e.track.refinements, e.track.refinements_left_start,
         e.track.refinements_stopped);
+    if (e.session.camera.line_delay_s > 0) {
+      spdlog::debug(
+          "rolling shutter (line delay {} s): {} refined frames moved to the "
+          "time the principal row is read",
+          e.session.camera.line_delay_s, e.track.rolling_shutter_frames);
+    }
   }
   e.features = compute_session_features(e.session, e.track, options);
   return e;

@@ -74,6 +74,26 @@ std::string camera_error(const std::string& name, const std::string& text) {
   return "accepted";
 }
 
+// A rolling shutter's line delay (optional) survives both forms; without
+// it the camera is a global shutter (0).
+TEST(IoCamera, LineDelayIsReadInBothForms) {
+  const auto dir = test_dir("camera-line-delay");
+  CameraModel c = testing::test_camera();
+  EXPECT_EQ(read_camera_model((write_camera_model((dir / "gs.yaml").string(), c,
+                                                  CameraFileForm::kRos),
+                               dir / "gs.yaml")
+                                  .string())
+                .line_delay_s,
+            0);
+  c.line_delay_s = 6.9e-5;
+  write_camera_model((dir / "cv.yaml").string(), c, CameraFileForm::kOpenCv);
+  write_camera_model((dir / "ros.yaml").string(), c, CameraFileForm::kRos);
+  EXPECT_DOUBLE_EQ(read_camera_model((dir / "cv.yaml").string()).line_delay_s,
+                   6.9e-5);
+  EXPECT_DOUBLE_EQ(read_camera_model((dir / "ros.yaml").string()).line_delay_s,
+                   6.9e-5);
+}
+
 TEST(IoCamera, RejectsBadCalibrationsNamingTheKey) {
   const std::string ros_k =
       "camera_matrix:\n  rows: 3\n  cols: 3\n"
@@ -96,6 +116,13 @@ TEST(IoCamera, RejectsBadCalibrationsNamingTheKey) {
        "  cols: 3\n  data: [500, 0, 320, 0, 500, 240, 0, 0]\n" +
            ros_d,
        "key 'camera_matrix.data': expected rows x cols = 3x3 values, got 8"},
+      {"image_width: 640\nimage_height: 480\n" + ros_k + ros_d +
+           "line_delay_s: -1e-5\n",
+       "key 'line_delay_s': expected the time between two rows' readings in "
+       "seconds, >= 0 and under 1 s over the 480 rows, got -1e-05"},
+      {"image_width: 640\nimage_height: 480\n" + ros_k + ros_d +
+           "line_delay_s: 0.01\n",
+       "under 1 s over the 480 rows, got 0.01"},
       {"image_width: 640\nimage_height: 480\n" + ros_k +
            "distortion_model: equidistant\n",
        "key 'distortion_model': expected plumb_bob or rational_polynomial, "

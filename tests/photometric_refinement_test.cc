@@ -8,7 +8,10 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdio>
 #include <opencv2/imgproc.hpp>
+
+#include "pushlab/track/rolling_shutter.h"
 
 namespace pushlab {
 namespace {
@@ -232,6 +235,63 @@ TEST_F(PhotometricRefinementTest, FarStartIsNotOk) {
         << angle_between(result.pose.rotation, truth_.rotation) / kDeg
         << " deg presented as good";
   }
+}
+
+}  // namespace
+}  // namespace pushlab
+
+namespace pushlab {
+namespace {
+
+// A rolling shutter: row r of the image is drawn at the pose the tag has
+// when that row is read, (r - cy) line delays after the principal row,
+// moving at v (m/s, camera frame); bands of 2 rows share a pose. The
+// refinement's shear sensitivity, given the tag's image velocity, moves its
+// pose to the principal row's time (the truth): without it the shear
+// passes for a tilt.
+TEST_F(PhotometricRefinementTest, RollingShutterShearIsUndoneByTheSensitivity) {
+  CameraModel camera = camera_;
+  camera.line_delay_s = 1 / (30.0 * camera.height);
+  const Eigen::Vector3d velocity(0.06, 0.025, 0);  // ~1 px of shear
+  cv::Mat1b image = draw_tag(camera, tag_, truth_, 0);
+  for (int band = 150; band < 290; band += 2) {  // the tag: rows 172-268
+    TagPose pose = truth_;
+    pose.translation +=
+        velocity * ((band + 0.5 - camera.cy()) * camera.line_delay_s);
+    const cv::Mat1b drawn = draw_tag(camera, tag_, pose, 0);
+    drawn.rowRange(band, band + 2).copyTo(image.rowRange(band, band + 2));
+  }
+  const PhotometricRefiner refiner(camera, tag_, kSize);
+  const PhotometricResult r = refiner.refine(image, start_);
+  ASSERT_TRUE(r.ok);
+  // d(x/z)/dt, the tag centre's image velocity.
+  const Eigen::Vector3d& t = truth_.translation;
+  const Eigen::Vector2d image_velocity(
+      (velocity.x() * t.z() - t.x() * velocity.z()) / (t.z() * t.z()),
+      (velocity.y() * t.z() - t.y() * velocity.z()) / (t.z() * t.z()));
+  Eigen::Matrix3d rotation = r.pose.rotation;
+  Eigen::Vector3d position = r.pose.translation;
+  move_to_principal_row(rotation, position, r.shear_sensitivity,
+                        image_velocity * camera.line_delay_s,
+                        Eigen::Vector3d::Zero());
+  const double before = angle_between(r.pose.rotation, truth_.rotation);
+  const double after = angle_between(rotation, truth_.rotation);
+  const double moved_before = (r.pose.translation - t).norm();
+  const double moved_after = (position - t).norm();
+  std::printf("rotation error %.4f -> %.4f deg, position %.4f -> %.4f mm\n",
+              before / kDeg, after / kDeg, moved_before * 1e3,
+              moved_after * 1e3);
+  EXPECT_GT(before, 0.3 * kDeg);  // the shear matters
+  // First order in the shear: ~3 % of it is left at this speed (at twice
+  // it ~7 %).
+  EXPECT_LT(after, 0.1 * before);
+  EXPECT_LT(after, 0.1 * kDeg);
+  EXPECT_LT(moved_after, 0.1 * moved_before);
+  // Without a line delay there is no sensitivity.
+  EXPECT_EQ(PhotometricRefiner(camera_, tag_, kSize)
+                .refine(image, start_)
+                .shear_sensitivity.norm(),
+            0);
 }
 
 }  // namespace

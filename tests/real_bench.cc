@@ -3,7 +3,9 @@
 // board over the frames (rigidity), pooled; per pair with --pairs. The
 // dt-apriltags rotation set: each neighbour pair's turn against the nominal
 // 10 deg. Modes: corners alone (libapriltag + IPPE), the refined per-frame
-// track, and extract's track (smoothed, with extract's pixel budget). Tag
+// track, and extract's track (smoothed, with extract's pixel budget), each
+// with the rolling-shutter correction (line delay 1 / (30 fps x 480 rows),
+// real_rigidity.h) and without it (-gs, a global shutter assumed). Tag
 // bundles: two disjoint bundles of the board against each other (the layout
 // calibrated from the frames), beside the best single pair.
 #include <fmt/format.h>
@@ -22,11 +24,14 @@ namespace {
 struct Mode {
   const char* name;
   bool refine, smooth;
+  bool global_shutter = false;  // no rolling-shutter correction
 };
 
 constexpr Mode kModes[] = {{"corners", false, false},
                            {"refined", true, false},
-                           {"extract", true, true}};
+                           {"extract", true, true},
+                           {"refined-gs", true, false, true},
+                           {"extract-gs", true, true, true}};
 
 TrackOptions mode_options(const Mode& mode) {
   TrackOptions options;
@@ -42,15 +47,15 @@ void print_board(const std::filesystem::path& dir, const std::vector<int>& ids,
       "visp-rbt-a, tags {}: relative pose deviation over the frames, every "
       "pair pooled\n",
       fmt::join(ids, " "));
-  fmt::print("{:8s} {:>9s} {:>8s} {:>8s} {:>8s} {:>8s} {:>7s} {:>7s}\n", "mode",
-             "detected", "rot p50", "rot p95", "mm p50", "mm p95", "z rot",
-             "z mm");
+  fmt::print("{:10s} {:>9s} {:>8s} {:>8s} {:>8s} {:>8s} {:>7s} {:>7s}\n",
+             "mode", "detected", "rot p50", "rot p95", "mm p50", "mm p95",
+             "z rot", "z mm");
   for (const Mode& mode : kModes) {
     const test::BoardTracks board =
-        test::track_board(dir, ids, mode_options(mode));
+        test::track_board(dir, ids, mode_options(mode), mode.global_shutter);
     const test::RigidityStats s = test::board_rigidity(board, ids);
     fmt::print(
-        "{:8s} {:>4}/{:<4} {:8.3f} {:8.3f} {:8.2f} {:8.2f} {:7.2f} {:7.2f}\n",
+        "{:10s} {:>4}/{:<4} {:8.3f} {:8.3f} {:8.2f} {:8.2f} {:7.2f} {:7.2f}\n",
         mode.name, s.detected, s.frames, s.rotation_p50_deg, s.rotation_p95_deg,
         s.translation_p50_mm, s.translation_p95_mm, s.z_rotation_sd,
         s.z_translation_sd);

@@ -47,6 +47,28 @@ TEST(RealImages, BoardRigidityMeetsThePrecisionTargets) {
   // The sd the track reports says what the deviations are.
   EXPECT_GE(refined.z_rotation_sd, 0.8);
   EXPECT_LE(refined.z_rotation_sd, 1.25);
+  EXPECT_GE(refined.z_translation_sd, 0.8);
+  EXPECT_LE(refined.z_translation_sd, 1.25);
+}
+
+// The hand-held camera's rolling shutter shears the moving tags: the
+// deviations grew with the camera's speed (still frames: position z-score
+// sd 0.95, frames moving 7-20 mm/frame: 1.99). Moving each pose to the
+// principal row's time takes the p95 down by a third or more.
+TEST(RealImages, RollingShutterCorrectionReducesTheDeviations) {
+  const auto dir = test::real_data("visp-rbt-a");
+  const test::RigidityStats corrected = test::board_rigidity(
+      test::track_board(dir, board_ids(), per_frame(true)), board_ids());
+  const test::RigidityStats global = test::board_rigidity(
+      test::track_board(dir, board_ids(), per_frame(true), true), board_ids());
+  std::printf(
+      "global shutter assumed: rot p95 %.3f deg, mm p95 %.2f, z sd "
+      "%.2f / %.2f\n",
+      global.rotation_p95_deg, global.translation_p95_mm, global.z_rotation_sd,
+      global.z_translation_sd);
+  EXPECT_LT(corrected.rotation_p95_deg, 0.75 * global.rotation_p95_deg);
+  EXPECT_LT(corrected.translation_p95_mm, 0.75 * global.translation_p95_mm);
+  EXPECT_LT(corrected.z_translation_sd, global.z_translation_sd - 0.2);
 }
 
 // extract's own track (smoothed, at 30 fps): the smoothing cannot average a

@@ -23,8 +23,13 @@
 
 namespace pushlab::test {
 
-// The ViSP camera file of visp-rbt-a (no distortion).
-inline CameraModel visp_camera(const std::filesystem::path& cam_json) {
+// The ViSP camera file of visp-rbt-a (no distortion). Its RealSense colour
+// sensor has a rolling shutter of unknown line delay: taken as a sensor that
+// reads its rows evenly over the frame period, 1 / (30 fps x 480 rows), not
+// fitted to the sequence (scripts/bench-real sweeps it); global_shutter
+// leaves it out.
+inline CameraModel visp_camera(const std::filesystem::path& cam_json,
+                               bool global_shutter = false) {
   std::ifstream in(cam_json);
   const nlohmann::json j = nlohmann::json::parse(in);
   CameraModel camera;
@@ -33,6 +38,7 @@ inline CameraModel visp_camera(const std::filesystem::path& cam_json) {
   camera.camera_matrix =
       cv::Matx33d(j.at("px").get<double>(), 0, j.at("u0").get<double>(), 0,
                   j.at("py").get<double>(), j.at("v0").get<double>(), 0, 0, 1);
+  if (!global_shutter) camera.line_delay_s = 1 / (30.0 * camera.height);
   return camera;
 }
 
@@ -174,8 +180,9 @@ using BoardTracks = std::map<int, Track>;
 
 inline BoardTracks track_board(const std::filesystem::path& dir,
                                const std::vector<int>& ids,
-                               const TrackOptions& options) {
-  const CameraModel camera = visp_camera(dir / "cam.json");
+                               const TrackOptions& options,
+                               bool global_shutter = false) {
+  const CameraModel camera = visp_camera(dir / "cam.json", global_shutter);
   BoardTracks tracks;
   for (int id : ids) {
     tracks[id] = track_video(

@@ -13,6 +13,9 @@ struct CameraModel {
   int height = 0;
   cv::Matx33d camera_matrix = cv::Matx33d::eye();
   std::vector<double> distortion;  // N in {0, 4, 5, 8, 12, 14}
+  // Rolling shutter: the time between the reading of two consecutive rows
+  // (s); 0 for a global shutter or when not known.
+  double line_delay_s = 0;
 
   double fx() const { return camera_matrix(0, 0); }
   double fy() const { return camera_matrix(1, 1); }

@@ -73,6 +73,14 @@ void validate_camera_model(const std::string& file, const CameraModel& c) {
       throw_at_key(file, "distortion_coefficients", "expected finite numbers");
     }
   }
+  // A sensor reads its whole frame well within a second.
+  if (!(c.line_delay_s >= 0) || !(c.line_delay_s * c.height < 1)) {
+    throw_at_key(file, "line_delay_s",
+                 fmt::format("expected the time between two rows' readings "
+                             "in seconds, >= 0 and under 1 s over the {} "
+                             "rows, got {}",
+                             c.height, c.line_delay_s));
+  }
 }
 
 namespace {
@@ -161,6 +169,13 @@ CameraModel read_opencv_form(const std::string& path) {
       d = d.reshape(1, 1);
       c.distortion.assign(d.begin<double>(), d.end<double>());
     }
+    const cv::FileNode delay = fs["line_delay_s"];
+    if (!delay.empty() && !delay.isNone()) {
+      if (!delay.isReal() && !delay.isInt()) {
+        throw_at_key(path, "line_delay_s", "expected a number of seconds");
+      }
+      c.line_delay_s = static_cast<double>(delay);
+    }
   } catch (const cv::Exception& e) {
     throw_in_file(
         path, fmt::format("not a valid OpenCV FileStorage YAML: {}", e.err));
@@ -239,6 +254,9 @@ class RosCameraParser : public YamlReader {
       fail("distortion_coefficients", root_["distortion_coefficients"],
            fmt::format("expected {} coefficients for {}, got {}", expected,
                        model, c.distortion.size()));
+    }
+    if (const YAML::Node delay = root_["line_delay_s"]) {
+      c.line_delay_s = number(delay, "line_delay_s");
     }
     return c;
   }

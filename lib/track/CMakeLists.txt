@@ -9,6 +9,7 @@ pushlab_library(track
   photometric_refinement.cc
   photometric_scan.cc
   pixel_budget.cc
+  rolling_shutter.cc
   so3.cc
   tag_detector.cc
   tag_candidates.cc

@@ -122,11 +122,13 @@ HomographyJet homography_jet(const FrameContext& context,
   return homography;
 }
 
-// The unweighted residual of one pixel and its gradient in all parameters.
+// The unweighted residual of one pixel and its gradient in all parameters;
+// with ray_gradient, also in the pixel's ray (x, y).
 inline double pixel_linearization(const FrameContext& c, const PixelData& px,
                                   const NormalCdfTable& cdf,
                                   const PhotometricParameters& x,
-                                  const HomographyJet& homography, double* g) {
+                                  const HomographyJet& homography, double* g,
+                                  Eigen::Vector2d* ray_gradient = nullptr) {
   const double* photo = x.data() + kPhoto;
   const double* sigma = x.data() + kSigma;
   const double* h = homography.h;
@@ -152,6 +154,10 @@ inline double pixel_linearization(const FrameContext& c, const PixelData& px,
     g[k] = a * (hd[0][k] * u + hd[1][k] * v + hd[2][k]) +
            b * (hd[3][k] * u + hd[4][k] * v + hd[5][k]) +
            e * (hd[6][k] * u + hd[7][k] * v + hd[8][k]);
+  }
+  if (ray_gradient != nullptr) {
+    *ray_gradient = {a * h[0] + b * h[3] + e * h[6],
+                     a * h[1] + b * h[4] + e * h[7]};
   }
   g[6] = -1, g[7] = -tv, g[8] = -xn * tv, g[9] = -yn * tv;
   g[10] = -gain * t.value * (1 - t.value);
@@ -185,6 +191,18 @@ void PixelModel::evaluate(const PhotometricParameters& x) {
         pixel_linearization(context_, pixels_[i], cdf_, x, homography, row);
     row += kPhotometricParameters;
   }
+}
+
+std::vector<Eigen::Vector2d> PixelModel::ray_gradients(
+    const PhotometricParameters& x) const {
+  const HomographyJet homography = homography_jet(context_, x);
+  std::vector<Eigen::Vector2d> out(pixels_.size());
+  double row[kPhotometricParameters];
+  for (size_t i = 0; i < pixels_.size(); ++i) {
+    pixel_linearization(context_, pixels_[i], cdf_, x, homography, row,
+                        &out[i]);
+  }
+  return out;
 }
 
 PixelModel::NormalEquations PixelModel::normal_equations(

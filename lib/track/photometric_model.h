@@ -70,6 +70,12 @@ class PixelModel {
   // From the latest evaluate(); weights per pixel.
   NormalEquations normal_equations(const std::vector<double>& weights) const;
 
+  // d residual / d (ray_x, ray_y) of every pixel at x: how the residual
+  // changes when the pixel's ray moves in the image (a rolling shutter
+  // shifts each row by its capture time times the tag's image velocity).
+  std::vector<Eigen::Vector2d> ray_gradients(
+      const PhotometricParameters& x) const;
+
   const std::vector<double>& residuals() const { return residuals_; }
   const std::vector<double>& rows() const { return rows_; }
   // Keeps the latest evaluation aside (before trying a step) and brings it

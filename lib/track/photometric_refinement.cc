@@ -169,6 +169,9 @@ class IrlsSolve {
     double inflation = 1;
   };
   std::optional<PoseCovariance> pose_covariance() const;
+  // d (omega, dt) / d s at the solution, s the ray shift per image row
+  // (PhotometricResult::shear_sensitivity); fy in pixels.
+  Eigen::Matrix<double, 6, 2> shear_sensitivity(double fy) const;
 
   const PhotometricParameters& x() const { return x_; }
   double sigma() const { return std::sqrt(x_[kSigma] * x_[kSigma + 1]); }
@@ -298,6 +301,27 @@ std::optional<IrlsSolve::PoseCovariance> IrlsSolve::pose_covariance() const {
   return out;
 }
 
+// The pixel at image row cy + rho is read rho line delays after the row
+// through the principal point, when the tag has moved by rho s: it shows
+// the template at ray - rho s. The solution's first-order change with s is
+// -H^-1 J^T W dr/ds (the normal equations differentiated), of which the pose
+// rows are kept.
+Eigen::Matrix<double, 6, 2> IrlsSolve::shear_sensitivity(double fy) const {
+  const std::vector<Eigen::Vector2d> ray = model_->ray_gradients(x_);
+  const std::vector<double>& rows = model_->rows();
+  Eigen::Matrix<double, kP, 2> cross = Eigen::Matrix<double, kP, 2>::Zero();
+  for (size_t i = 0; i < pixels_.size(); ++i) {
+    const double rho = fy * pixels_[i].v;  // rows from the principal point
+    const Eigen::Vector2d dr_ds = -rho * ray[i];
+    const Eigen::Map<const Vector13> j(rows.data() + kP * i);
+    cross += weights_[i] * j * dr_ds.transpose();
+  }
+  const Matrix13 information = model_->normal_equations(weights_).information;
+  const Eigen::Matrix<double, kP, 2> d =
+      -Eigen::MatrixXd(information).ldlt().solve(Eigen::MatrixXd(cross));
+  return d.topRows<6>();
+}
+
 }  // namespace
 
 bool StartNeighbourhood::contains(const TagPose& start,
@@ -392,6 +416,9 @@ PhotometricResult PhotometricRefiner::refine(
   result.model_covariance = cov->model;
   result.inflation = cov->inflation;
   result.pose_covariance = cov->model * cov->inflation;
+  if (camera_.line_delay_s > 0) {
+    result.shear_sensitivity = solve.shear_sensitivity(camera_.fy());
+  }
   result.residual_sd = solve.residual_sd();
   result.blur_px = solve.sigma() * cell_px;
   result.cost = solve.robust_cost() / static_cast<double>(solve.pixel_count());

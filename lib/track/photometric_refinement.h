@@ -69,6 +69,15 @@ struct PhotometricResult {
   Eigen::Matrix3d rotation_covariance() const {
     return pose_covariance.topLeftCorner<3, 3>();
   }
+  // With a rolling shutter (camera line_delay_s > 0): how the pose
+  // perturbation (omega, dt) changes with s, the image shift per pixel row
+  // of the tag (normalised image units per row: its image velocity times
+  // the line delay). The rows below the principal point are read later, so
+  // the image is sheared; pose + shear_sensitivity s is the pose at the
+  // time the row through the principal point is read (first order in s).
+  // Zero without a line delay.
+  Eigen::Matrix<double, 6, 2> shear_sensitivity =
+      Eigen::Matrix<double, 6, 2>::Zero();
   double residual_sd = 0;  // robust (MAD) residual scatter, grey levels
   double blur_px = 0;
   double cost = 0;  // final robust cost per pixel

@@ -54,6 +54,7 @@ Candidate refined_candidate(const PhotometricResult& refined) {
   c.covariance = refined.pose_covariance;
   c.model_covariance = refined.model_covariance;
   c.inflation = refined.inflation;
+  c.shear_sensitivity = refined.shear_sensitivity;
   c.cost = refined.cost;
   c.refined = true;
   return c;

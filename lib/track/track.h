@@ -51,6 +51,8 @@ struct Track {
   long rejected = 0;  // object-id detections rejected (margin or jump)
   // tag.bundle: tags left out of a frame's fused pose as outliers.
   long bundle_tags_dropped = 0;
+  // Frames moved to the principal row's time (camera line_delay_s).
+  long rolling_shutter_frames = 0;
   // The session's median of the refinement's sandwich inflation (the
   // refined frames' covariance is it times their model covariance); 0
   // when no frame was refined.

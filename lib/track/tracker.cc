@@ -25,6 +25,7 @@
 #include "pushlab/track/ordered_pipeline.h"
 #include "pushlab/track/photometric_refinement.h"
 #include "pushlab/track/pixel_budget.h"
+#include "pushlab/track/rolling_shutter.h"
 #include "pushlab/track/so3.h"
 #include "pushlab/track/tag_candidates.h"
 #include "pushlab/track/tag_detector.h"
@@ -236,6 +237,7 @@ struct AlternatePose {
   double reproj_px = 0;
   Eigen::Vector3d rotation_sd_rad, position_sd_m;
   bool refined = false;
+  std::optional<Eigen::Matrix<double, 6, 2>> shear_sensitivity;
 };
 
 TrackedFrame to_frame(const Frame& frame, const Token& token,
@@ -307,6 +309,12 @@ class VideoTracker {
   void finish_counts();
   void check_detected() const;
   void apply_session_inflation();
+  void correct_shear();
+  // A rolling shutter of known line delay: refined single-tag poses are
+  // moved to the principal row's time (a bundle's fused pose is not).
+  bool rolling_shutter() const {
+    return session_.camera.line_delay_s > 0 && !bundle_detection_;
+  }
   void smooth(std::vector<TrackedFrame>& measured);
 
   const Session& session_;
@@ -332,6 +340,9 @@ class VideoTracker {
   // Per frame, the sandwich inflation of its kept solution when refined
   // (its sd then the model's), NaN otherwise: for the session's inflation.
   std::vector<double> kept_inflation_;
+  // Per frame with rolling_shutter(): the kept refinement's sensitivity
+  // to the shear (none for a corner pose or an undetected frame).
+  std::vector<std::optional<Eigen::Matrix<double, 6, 2>>> shear_sensitivity_;
   bool at_end_ = false;
   std::optional<Eigen::Matrix3d> previous_;
   double previous_t_ = 0;
@@ -491,6 +502,7 @@ void VideoTracker::collect(std::unique_ptr<Token> token) {
   f.frame = token->frame.index;
   f.t = token->frame.t;
   double inflation = NAN;
+  std::optional<Eigen::Matrix<double, 6, 2>> shear;
   if (bundle_detection_) {
     f = collect_bundle(*token);
   } else if (token->detected && !token->candidates.empty()) {
@@ -502,6 +514,7 @@ void VideoTracker::collect(std::unique_ptr<Token> token) {
     if (chosen.refined) {
       set_sd(f, chosen.pose.rotation, chosen.model_covariance, offset_);
       inflation = chosen.inflation;
+      if (rolling_shutter()) shear = chosen.shear_sensitivity;
     }
     if (token->candidates.size() > 1) {
       const Candidate& other = token->candidates[1 - k];
@@ -511,7 +524,10 @@ void VideoTracker::collect(std::unique_ptr<Token> token) {
           {track_.frames.size(), other.pose.rotation,
            other.pose.translation + other.pose.rotation * offset_,
            other.pose.reproj_px, sd.rotation_sd_rad, sd.position_sd_m,
-           other.refined});
+           other.refined,
+           other.refined && rolling_shutter()
+               ? std::optional(other.shear_sensitivity)
+               : std::nullopt});
     }
     previous_ = f.rotation;
     previous_t_ = f.t;
@@ -519,6 +535,7 @@ void VideoTracker::collect(std::unique_ptr<Token> token) {
   f.inter_coded = token->frame.inter_coded;
   track_.frames.push_back(f);
   kept_inflation_.push_back(inflation);
+  if (rolling_shutter()) shear_sensitivity_.push_back(shear);
   if (progress_) {
     progress_(static_cast<long>(track_.frames.size()), track_.frames_expected);
   }
@@ -654,11 +671,33 @@ void VideoTracker::apply_session_inflation() {
   track_.refinement_inflation = session;
 }
 
+// Every refined pose, and its alternate, moved to the time the principal
+// row is read, by the tag's image velocity from the measured track (taken
+// before any pose moves).
+void VideoTracker::correct_shear() {
+  if (!rolling_shutter()) return;
+  const double delay = session_.camera.line_delay_s;
+  const double gap = options_.smoothing.max_gap_s;
+  for (AlternatePose& alt : alternates_) {
+    if (!alt.shear_sensitivity) continue;
+    const std::optional<Eigen::Vector2d> v =
+        tag_image_velocity(track_.frames, alt.index, offset_, gap);
+    if (v) {
+      move_to_principal_row(alt.rotation, alt.position_m,
+                            *alt.shear_sensitivity, *v * delay, offset_);
+    }
+  }
+  track_.rolling_shutter_frames = correct_rolling_shutter(
+      track_.frames, shear_sensitivity_, offset_, delay, gap);
+  shear_sensitivity_ = {};
+}
+
 Track VideoTracker::run() {
   run_pipeline();
   finish_counts();
   check_detected();
   apply_session_inflation();
+  correct_shear();
   // Before smoothing, which would keep an excursion as a segment of its own.
   track_.rejected += reject_excursions(track_.frames, options_.smoothing);
   // The intra frames' jumps on the measured frames (the smoothing would

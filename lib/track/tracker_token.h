@@ -27,6 +27,9 @@ struct Candidate {
   Eigen::Matrix<double, 6, 6> model_covariance =
       Eigen::Matrix<double, 6, 6>::Identity();
   double inflation = 1;
+  // Refined with a rolling shutter only (PhotometricResult).
+  Eigen::Matrix<double, 6, 2> shear_sensitivity =
+      Eigen::Matrix<double, 6, 2>::Zero();
   double cost = 0;  // photometric cost per pixel (refined only)
   bool refined = false;
 };

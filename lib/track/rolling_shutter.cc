@@ -1,0 +1,81 @@
+#include "pushlab/track/rolling_shutter.h"
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+namespace pushlab {
+namespace {
+
+// The tag centre's ray (x/z, y/z) of a tracked frame.
+Eigen::Vector2d centre_ray(const TrackedFrame& f,
+                           const Eigen::Vector3d& offset) {
+  const Eigen::Vector3d c = f.position_m - f.rotation * offset;
+  return {c.x() / c.z(), c.y() / c.z()};
+}
+
+}  // namespace
+
+std::optional<Eigen::Vector2d> tag_image_velocity(
+    const std::vector<TrackedFrame>& frames, size_t i,
+    const Eigen::Vector3d& object_offset_m, double max_gap_s) {
+  const TrackedFrame& f = frames[i];
+  const auto neighbour = [&](long j) -> const TrackedFrame* {
+    if (j < 0 || j >= static_cast<long>(frames.size())) return nullptr;
+    const TrackedFrame& n = frames[static_cast<size_t>(j)];
+    if (!n.detected || !(std::abs(n.t - f.t) <= max_gap_s) || n.t == f.t) {
+      return nullptr;
+    }
+    return &n;
+  };
+  const long k = static_cast<long>(i);
+  const TrackedFrame* before = neighbour(k - 1);
+  const TrackedFrame* after = neighbour(k + 1);
+  if (before == nullptr && after == nullptr) return std::nullopt;
+  const TrackedFrame& a = before != nullptr ? *before : f;
+  const TrackedFrame& b = after != nullptr ? *after : f;
+  return (centre_ray(b, object_offset_m) - centre_ray(a, object_offset_m)) /
+         (b.t - a.t);
+}
+
+void move_to_principal_row(Eigen::Matrix3d& rotation,
+                           Eigen::Vector3d& position_m,
+                           const Eigen::Matrix<double, 6, 2>& sensitivity,
+                           const Eigen::Vector2d& shift,
+                           const Eigen::Vector3d& object_offset_m) {
+  const Eigen::Matrix<double, 6, 1> d = sensitivity * shift;
+  if (!d.allFinite()) return;
+  const Eigen::Vector3d centre = position_m - rotation * object_offset_m;
+  const Eigen::Vector3d omega = d.head<3>();
+  if (omega.norm() > 0) {
+    rotation =
+        rotation *
+        Eigen::AngleAxisd(omega.norm(), omega.normalized()).toRotationMatrix();
+  }
+  position_m = centre + d.tail<3>() + rotation * object_offset_m;
+}
+
+long correct_rolling_shutter(
+    std::vector<TrackedFrame>& frames,
+    const std::vector<std::optional<Eigen::Matrix<double, 6, 2>>>&
+        sensitivities,
+    const Eigen::Vector3d& object_offset_m, double line_delay_s,
+    double max_gap_s) {
+  if (!(line_delay_s > 0)) return 0;
+  std::vector<std::optional<Eigen::Vector2d>> velocity(frames.size());
+  for (size_t i = 0; i < frames.size(); ++i) {
+    if (frames[i].detected && i < sensitivities.size() && sensitivities[i]) {
+      velocity[i] = tag_image_velocity(frames, i, object_offset_m, max_gap_s);
+    }
+  }
+  long moved = 0;
+  for (size_t i = 0; i < frames.size(); ++i) {
+    if (!velocity[i]) continue;
+    TrackedFrame& f = frames[i];
+    move_to_principal_row(f.rotation, f.position_m, *sensitivities[i],
+                          *velocity[i] * line_delay_s, object_offset_m);
+    ++moved;
+  }
+  return moved;
+}
+
+}  // namespace pushlab

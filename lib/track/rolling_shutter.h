@@ -1,0 +1,47 @@
+#pragma once
+
+// A rolling shutter reads the rows of a frame one after the other, so a
+// moving tag is imaged sheared: each row where it was when that row was
+// read. The photometric refinement gives each pose's first-order change
+// with the shear (PhotometricResult::shear_sensitivity); once the track is
+// known, the tag's image velocity gives the shear and the pose is moved to
+// the time the row through the principal point is read (docs/methods.md,
+// "Rolling shutter").
+
+#include <Eigen/Core>
+#include <optional>
+#include <vector>
+
+#include "pushlab/track/track.h"
+
+namespace pushlab {
+
+// The tag centre's image velocity at frame i (normalised image units per
+// second), from its detected neighbours in the track: the central
+// difference when both are there, else the one-sided; none without a
+// neighbour within max_gap_s.
+std::optional<Eigen::Vector2d> tag_image_velocity(
+    const std::vector<TrackedFrame>& frames, size_t i,
+    const Eigen::Vector3d& object_offset_m, double max_gap_s);
+
+// Moves one pose (object rotation, object position) by the shear its
+// refinement saw: shift = image velocity * line delay.
+void move_to_principal_row(Eigen::Matrix3d& rotation,
+                           Eigen::Vector3d& position_m,
+                           const Eigen::Matrix<double, 6, 2>& sensitivity,
+                           const Eigen::Vector2d& shift,
+                           const Eigen::Vector3d& object_offset_m);
+
+// Moves every frame that has a sensitivity to the time its principal row
+// is read: (omega, dt) = sensitivity * velocity * line_delay_s, the
+// rotation R Exp(omega) in the object frame and the tag centre t + dt. The
+// velocities are all taken before any frame moves. Returns the frames
+// moved.
+long correct_rolling_shutter(
+    std::vector<TrackedFrame>& frames,
+    const std::vector<std::optional<Eigen::Matrix<double, 6, 2>>>&
+        sensitivities,
+    const Eigen::Vector3d& object_offset_m, double line_delay_s,
+    double max_gap_s);
+
+}  // namespace pushlab
