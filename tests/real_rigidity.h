@@ -307,7 +307,11 @@ inline PairDeviations best_pair(const RigidityStats& stats) {
 }
 
 // visp-rbt-a's board: every tag tracked alone (7 and 11 are never seen
-// whole) and the layout calibrated from those tracks in tag 0's frame.
+// whole) and the layout calibrated from those tracks in tag 0's frame. A
+// bundle's fused pose is not corrected for the rolling shutter, so the
+// board's tracks, single and bundled, all take the camera as a global
+// shutter: a corrected single tag is the pose at another time than an
+// uncorrected bundle's.
 struct VispBoard {
   std::filesystem::path dir;
   CameraModel camera;
@@ -317,8 +321,9 @@ struct VispBoard {
 
   VispBoard(const std::filesystem::path& data, const TrackOptions& options)
       : dir(data),
-        camera(visp_camera(data / "cam.json")),
-        singles(track_board(data, {0, 1, 2, 3, 4, 5, 6, 8, 9, 10}, options)),
+        camera(visp_camera(data / "cam.json", true)),
+        singles(
+            track_board(data, {0, 1, 2, 3, 4, 5, 6, 8, 9, 10}, options, true)),
         layout(calibrate_layout(singles, 0, kSize)) {}
 
   // The bundle of `ids` (calibrated layout) through `frames`.
