@@ -92,6 +92,7 @@ int run_synth(SynthArgs& a) {
   }
   provenance.set_option("distractor", o.distractor);
   provenance.set_option("background", a.background);
+  if (o.line_delay_s > 0) provenance.set_option("line_delay_s", o.line_delay_s);
   provenance.set_option("pushes", o.max_pushes);
   provenance.set_option(
       "group", o.group ? nlohmann::json(*o.group) : nlohmann::json(nullptr));
@@ -217,6 +218,12 @@ std::function<int()> setup_synth_command(CLI::App& sub) {
                  "textured (a hand far behind) or plain (one grey: a scene "
                  "that decodes fast, with --noise 0 and --no-distractor)")
       ->check(CLI::IsMember({"textured", "plain"}))
+      ->capture_default_str();
+  sub.add_option("--line-delay", a->synth.line_delay_s,
+                 "a rolling shutter: seconds between the readings of two "
+                 "rows (each row drawn where the object is when it is read; "
+                 "camera.yaml gets line_delay_s); 0 = a global shutter. "
+                 "1/(fps x height) reads the rows over the whole frame period")
       ->capture_default_str();
   add_common_options(sub, a->common);
   return [a] { return run_synth(*a); };

@@ -3,6 +3,7 @@
 pushlab_test(photometric_refinement_test photometric_refinement_test.cc)
 pushlab_test(pixel_budget_test pixel_budget_test.cc)
 pushlab_test(rolling_shutter_test rolling_shutter_test.cc)
+pushlab_test(rolling_shutter_track_test rolling_shutter_track_test.cc)
 pushlab_test(provenance_test provenance_test.cc)
 target_compile_definitions(provenance_test PRIVATE
   PUSHLAB_TEST_VERSION="${PROJECT_VERSION}"

@@ -146,6 +146,15 @@ void check_synth_options(const SynthOptions& options) {
   if (options.group && options.group->empty()) {
     throw SettingError::of("group", "expected a non-empty name");
   }
+  if (!(options.line_delay_s >= 0 &&
+        options.line_delay_s * options.height * options.fps <= 1)) {
+    throw SettingError::of(
+        "line_delay",
+        fmt::format("expected 0 or more seconds, the whole frame read within "
+                    "one frame period (<= {:.3g} s at {}x{}, {} fps), got {}",
+                    1 / (options.height * options.fps), options.width,
+                    options.height, options.fps, options.line_delay_s));
+  }
   if (options.bundle < 0 || options.bundle > 4) {
     throw SettingError::of(
         "bundle", fmt::format("expected 0..4 tags, got {}", options.bundle));
@@ -204,6 +213,7 @@ CameraModel make_camera(const SynthOptions& options, std::mt19937_64& rng) {
   } else {
     camera.distortion = {0, 0, 0, 0, 0};
   }
+  camera.line_delay_s = options.line_delay_s;
   return camera;
 }
 
@@ -294,6 +304,7 @@ struct FrameJob {
   long index = 0;
   TagScene scene;
   Photometry photometry;
+  std::optional<RowBands> bands;  // a rolling shutter
   RenderedFrame frame;
 };
 
@@ -487,6 +498,12 @@ class SceneMaker {
   FrameJob operator()(long index) const;
 
  private:
+  // The planes of the scene (object tag and face, distractor, bundle) with
+  // the object at this pose.
+  TagScene planar_scene(double t, const Eigen::Matrix3d& r,
+                        const Eigen::Vector3d& position) const;
+  // Per band of rows, the planes where they are when the band is read.
+  RowBands row_bands(double t) const;
   // A point of the box face below the tag, in tag coordinates (x, y).
   cv::Point2d face_point(const Eigen::Vector3d& tag_centre,
                          const Eigen::Matrix3d& rotation, double x,
@@ -515,25 +532,46 @@ class SceneMaker {
   const std::vector<SessionManifest::BundleTag> bundle_;
 };
 
+TagScene SceneMaker::planar_scene(double t, const Eigen::Matrix3d& r,
+                                  const Eigen::Vector3d& position) const {
+  TagScene scene;
+  const Eigen::Vector3d tag_centre = position - r * offset_;
+  const Eigen::AngleAxisd aa(r);
+  scene.object_tag.family = "tag36h11";
+  scene.object_tag.id = options_.tag_id;
+  scene.object_tag.size_m = options_.tag_size_m;
+  scene.object_tag.rvec = to_cv(aa.axis() * aa.angle());
+  scene.object_tag.tvec = to_cv(tag_centre);
+  scene.face.size_m = {0.14, 0.05};
+  scene.texture_seed = constants_.texture_seed;
+  if (options_.plain_background) scene.background_texture_amplitude = 0;
+  if (options_.distractor) scene.distractors.push_back(constants_.distractor);
+  if (!bundle_.empty()) place_bundle(t, tag_centre, r, scene);
+  return scene;
+}
+
+RowBands SceneMaker::row_bands(double t) const {
+  RowBands bands;
+  const int rows = bands.rows_per_band;
+  for (int j0 = 0; j0 < camera_.height; j0 += rows) {
+    const double row = j0 + 0.5 * (std::min(rows, camera_.height - j0) - 1);
+    const double tb = t + (row - camera_.cy()) * options_.line_delay_s;
+    Eigen::Matrix3d r;
+    Eigen::Vector3d position;
+    timeline_.object_pose(tb, r, position);
+    bands.scenes.push_back(planar_scene(tb, r, position));
+  }
+  return bands;
+}
+
 FrameJob SceneMaker::operator()(long index) const {
   FrameJob job;
   job.index = index;
   const double t = frame_t_[index];
   const Eigen::Matrix3d& r = poses_.rotation[index];
   const Eigen::Vector3d tag_centre = poses_.position[index] - r * offset_;
-  const Eigen::AngleAxisd aa(r);
-  job.scene.object_tag.family = "tag36h11";
-  job.scene.object_tag.id = options_.tag_id;
-  job.scene.object_tag.size_m = options_.tag_size_m;
-  job.scene.object_tag.rvec = to_cv(aa.axis() * aa.angle());
-  job.scene.object_tag.tvec = to_cv(tag_centre);
-  job.scene.face.size_m = {0.14, 0.05};
-  job.scene.texture_seed = constants_.texture_seed;
-  if (options_.plain_background) job.scene.background_texture_amplitude = 0;
-  if (options_.distractor) {
-    job.scene.distractors.push_back(constants_.distractor);
-  }
-  if (!bundle_.empty()) place_bundle(t, tag_centre, r, job.scene);
+  job.scene = planar_scene(t, r, poses_.position[index]);
+  if (options_.line_delay_s > 0) job.bands = row_bands(t);
   const cv::Point2d centre = face_point(tag_centre, r, 0, 0);
   add_fingers(t, tag_centre, r, centre, job.scene);
   add_occlusions(t, tag_centre, centre, job.scene);
@@ -758,7 +796,8 @@ FrameVisibility render_video(const SynthOptions& options,
                     noise_seed ^ (0x9E3779B97F4A7C15ULL *
                                   static_cast<uint64_t>(job->index + 1)));
                 job->frame =
-                    renderer.render(job->scene, job->photometry, frame_rng);
+                    renderer.render(job->scene, job->photometry, frame_rng,
+                                    job->bands ? &*job->bands : nullptr);
                 return job;
               }) &
           tbb::make_filter<std::shared_ptr<FrameJob>, void>(

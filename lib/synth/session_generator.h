@@ -52,6 +52,10 @@ struct SynthOptions {
   // An untextured background: the simpler scene of scripts/bench-extract,
   // which decodes faster and shows what tracking costs beside decoding.
   bool plain_background = false;
+  // > 0: a rolling shutter, rows read this many seconds apart (the row
+  // through the principal point at the frame's time); camera.yaml gets it
+  // as line_delay_s.
+  double line_delay_s = 0;
   int max_pushes = 0;  // > 0: only the protocol's first N pushes
   // session.yaml group; unset: generated-<manipulation> for the compared
   // experiments (enhanced, virtual-frame), none for the others.

@@ -693,18 +693,34 @@ TagRenderer::TagRenderer(const CameraModel& camera, int supersampling)
 }
 
 cv::Mat1f TagRenderer::render_albedo(const TagScene& scene, cv::Mat1f* tag_mask,
-                                     cv::Mat1f* occluder_cover) const {
+                                     cv::Mat1f* occluder_cover,
+                                     const RowBands* bands) const {
   const int width = camera_.width, height = camera_.height;
-  const SceneContext ctx = make_scene_context(camera_, max_ray_radius_, scene);
   cv::Mat1f albedo(height, width);
   cv::Mat1f mask(height, width);
   const CornerRays grid{rays_.data(), grid_width_};
   const Supersampling ss(supersampling_);
-  tbb::parallel_for(tbb::blocked_range<int>(0, height, 8),
-                    [&](const tbb::blocked_range<int>& range) {
-                      render_rows(ctx, grid, ss, range.begin(), range.end(),
-                                  albedo, mask);
-                    });
+  if (bands != nullptr) {
+    const int rows = std::max(1, bands->rows_per_band);
+    const int count = (height + rows - 1) / rows;
+    if (static_cast<int>(bands->scenes.size()) < count) {
+      throw std::invalid_argument("RowBands: fewer scenes than bands of rows");
+    }
+    tbb::parallel_for(0, count, [&](int k) {
+      const SceneContext ctx =
+          make_scene_context(camera_, max_ray_radius_, bands->scenes[k]);
+      render_rows(ctx, grid, ss, k * rows, std::min(height, (k + 1) * rows),
+                  albedo, mask);
+    });
+  } else {
+    const SceneContext ctx =
+        make_scene_context(camera_, max_ray_radius_, scene);
+    tbb::parallel_for(tbb::blocked_range<int>(0, height, 8),
+                      [&](const tbb::blocked_range<int>& range) {
+                        render_rows(ctx, grid, ss, range.begin(), range.end(),
+                                    albedo, mask);
+                      });
+  }
 
   // Occluders (fingers) are in front of everything.
   cv::Mat1f cover;
@@ -722,12 +738,13 @@ cv::Mat1f TagRenderer::render_albedo(const TagScene& scene, cv::Mat1f* tag_mask,
 
 RenderedFrame TagRenderer::render(const TagScene& scene,
                                   const Photometry& photometry,
-                                  std::mt19937_64& rng) const {
+                                  std::mt19937_64& rng,
+                                  const RowBands* bands) const {
   const uint64_t noise_seed = rng();
   RenderedFrame frame;
 
   cv::Mat1f mask, cover;
-  const cv::Mat1f albedo = render_albedo(scene, &mask, &cover);
+  const cv::Mat1f albedo = render_albedo(scene, &mask, &cover, bands);
   const double tag_area = cv::sum(mask)[0];
   frame.occluded_fraction =
       tag_area > 0 ? std::clamp(mask.dot(cover) / tag_area, 0.0, 1.0) : 0.0;

@@ -73,6 +73,14 @@ struct Photometry {
   double noise_sigma = 0;          // additive Gaussian noise, grey levels
 };
 
+// A rolling shutter: rows [k rows_per_band, (k + 1) rows_per_band) see the
+// planes (tags, object face) of scenes[k], each placed where they are when
+// those rows are read; occluders come from the frame's own scene.
+struct RowBands {
+  int rows_per_band = 4;
+  std::vector<TagScene> scenes;  // ceil(height / rows_per_band)
+};
+
 struct RenderedFrame {
   cv::Mat1b image;
   // Fraction of the object tag's detected quad area (in the image) covered
@@ -102,15 +110,18 @@ class TagRenderer {
   explicit TagRenderer(const CameraModel& camera, int supersampling = 8);
 
   // Draws one 64-bit value from rng (the noise seed of this frame).
+  // With bands, the planes of each band of rows from its scene.
   RenderedFrame render(const TagScene& scene, const Photometry& photometry,
-                       std::mt19937_64& rng) const;
+                       std::mt19937_64& rng,
+                       const RowBands* bands = nullptr) const;
 
   // Scene albedo (occluders included) before lighting, blur and noise.
   // If given, tag_mask receives the per-pixel area coverage of the object
   // tag's detected quad (ignoring what hides it) and occluder_cover that of
   // the occluders.
   cv::Mat1f render_albedo(const TagScene& scene, cv::Mat1f* tag_mask = nullptr,
-                          cv::Mat1f* occluder_cover = nullptr) const;
+                          cv::Mat1f* occluder_cover = nullptr,
+                          const RowBands* bands = nullptr) const;
 
   const CameraModel& camera() const { return camera_; }
   // Largest reprojection error of the precomputed pixel-corner rays, px.
