@@ -8,6 +8,8 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "pushlab/track/so3.h"
+
 namespace pushlab {
 namespace {
 
@@ -67,6 +69,59 @@ TEST(BundlePose, TwoTagsGiveTheInformationWeightedMean) {
 
 // Tags at known layout poses seen without error give the bundle pose
 // exactly, from any tag; the covariance of two equal tags a distance apart
+// A rolling shutter's shear moves each tag's perturbation by G_k s: for two
+// tags at the origin the fused change is the information-weighted mean of
+// the G_k, and it is what refusing the moved measurements gives.
+TEST(BundlePose, ShearSensitivityIsTheInformationWeightedMean) {
+  const std::vector<BundleTagLayout> layout{at_origin(1), at_origin(2)};
+  const double v1 = 1e-4, v2 = 3e-4, w1 = 4e-6, w2 = 1e-6;
+  std::vector<TagMeasurement> m(2);
+  m[0].layout_index = 0;
+  m[0].pose.rotation = rot_z(0.02);
+  m[0].pose.translation = Eigen::Vector3d(0.01, 0.02, 0.30);
+  m[0].covariance = diagonal(v1, w1);
+  m[1].layout_index = 1;
+  m[1].pose.rotation = rot_z(-0.01);
+  m[1].pose.translation = Eigen::Vector3d(0.012, 0.017, 0.31);
+  m[1].covariance = diagonal(v2, w2);
+  for (int r = 0; r < 6; ++r) {
+    for (int c = 0; c < 2; ++c) {
+      m[0].shear_sensitivity(r, c) = 10 * (r + 1) + c;
+      m[1].shear_sensitivity(r, c) = -5 * (r + 1) + 3 * c;
+    }
+  }
+  const BundleFit fit = fuse_bundle(layout, m);
+  ASSERT_TRUE(fit.ok);
+  for (int r = 0; r < 6; ++r) {
+    const double a = r < 3 ? 1 / v1 : 1 / w1, b = r < 3 ? 1 / v2 : 1 / w2;
+    for (int c = 0; c < 2; ++c) {
+      const double mean = (a * m[0].shear_sensitivity(r, c) +
+                           b * m[1].shear_sensitivity(r, c)) /
+                          (a + b);
+      EXPECT_NEAR(fit.shear_sensitivity(r, c), mean, 1e-6 * std::abs(mean))
+          << r << "," << c;
+    }
+  }
+  // Finite difference: move both measurements by G_k s and fuse again.
+  const Eigen::Vector2d s(1e-6, -2e-6);
+  std::vector<TagMeasurement> moved = m;
+  for (TagMeasurement& k : moved) {
+    const Eigen::Matrix<double, 6, 1> d = k.shear_sensitivity * s;
+    k.pose.rotation = k.pose.rotation * exp_rotation(d.head<3>());
+    k.pose.translation += d.tail<3>();
+  }
+  const BundleFit refit = fuse_bundle(layout, moved);
+  ASSERT_TRUE(refit.ok);
+  Eigen::Matrix<double, 6, 1> change;
+  change.head<3>() =
+      log_rotation(fit.pose.rotation.transpose() * refit.pose.rotation);
+  change.tail<3>() = refit.pose.translation - fit.pose.translation;
+  const Eigen::Matrix<double, 6, 1> predicted = fit.shear_sensitivity * s;
+  // First order: a residual rotation of ~0.015 rad bends log's Jacobian by
+  // about as much (0.3 % here).
+  EXPECT_LT((change - predicted).norm(), 1e-2 * predicted.norm());
+}
+
 // is tighter in rotation about the axes the baseline spans.
 TEST(BundlePose, ExactMeasurementsRecoverTheBundlePose) {
   BundleTagLayout a{0, 0.02, Eigen::Matrix3d::Identity(),

@@ -137,7 +137,8 @@ void print_rotation_set(const std::filesystem::path& dir) {
       "\ndt-apriltags rotation set: neighbour turns against the nominal 10 "
       "deg (set by hand)\n");
   for (const Mode& mode : kModes) {
-    if (mode.smooth) continue;  // one image per pose: nothing to smooth
+    // One image per pose: nothing to smooth, no motion to shear it.
+    if (mode.smooth || mode.global_shutter) continue;
     const auto poses =
         test::track_rotation_set(dir, scratch, mode_options(mode));
     const test::TurnErrors e = test::rotation_set_turn_errors(poses);

@@ -307,11 +307,9 @@ inline PairDeviations best_pair(const RigidityStats& stats) {
 }
 
 // visp-rbt-a's board: every tag tracked alone (7 and 11 are never seen
-// whole) and the layout calibrated from those tracks in tag 0's frame. A
-// bundle's fused pose is not corrected for the rolling shutter, so the
-// board's tracks, single and bundled, all take the camera as a global
-// shutter: a corrected single tag is the pose at another time than an
-// uncorrected bundle's.
+// whole) and the layout calibrated from those tracks in tag 0's frame;
+// single tags and bundles alike corrected for the rolling shutter, or with
+// global_shutter neither.
 struct VispBoard {
   std::filesystem::path dir;
   CameraModel camera;
@@ -319,11 +317,12 @@ struct VispBoard {
   std::vector<SessionManifest::BundleTag> layout;
   static constexpr double kSize = 0.0955;
 
-  VispBoard(const std::filesystem::path& data, const TrackOptions& options)
+  VispBoard(const std::filesystem::path& data, const TrackOptions& options,
+            bool global_shutter = false)
       : dir(data),
-        camera(visp_camera(data / "cam.json", true)),
-        singles(
-            track_board(data, {0, 1, 2, 3, 4, 5, 6, 8, 9, 10}, options, true)),
+        camera(visp_camera(data / "cam.json", global_shutter)),
+        singles(track_board(data, {0, 1, 2, 3, 4, 5, 6, 8, 9, 10}, options,
+                            global_shutter)),
         layout(calibrate_layout(singles, 0, kSize)) {}
 
   // The bundle of `ids` (calibrated layout) through `frames`.

@@ -56,7 +56,8 @@ BundleFrame fuse_views(const std::vector<TagView>& views,
       k = choose_candidate(view.candidates, nullptr);
     }
     measurements.push_back({view.layout_index, view.candidates[k].pose,
-                            view.candidates[k].covariance});
+                            view.candidates[k].covariance,
+                            view.candidates[k].shear_sensitivity});
     measured_views.push_back(&view);
   }
   if (measurements.empty()) return out;
@@ -67,6 +68,7 @@ BundleFrame fuse_views(const std::vector<TagView>& views,
   out.dropped = robust.dropped;
   out.fused.pose = robust.fit.pose;
   out.fused.covariance = robust.fit.covariance;
+  out.fused.shear_sensitivity = robust.fit.shear_sensitivity;
   double sum = 0;
   for (size_t i : robust.kept) {
     const TagView& view = *measured_views[i];

@@ -74,6 +74,8 @@ BundleFit fuse_bundle(const std::vector<BundleTagLayout>& layout,
     weights.push_back(m.covariance.inverse());
   }
   Matrix6d information = Matrix6d::Zero();
+  // Sum of J^T W G over the tags at the final pose.
+  Eigen::Matrix<double, 6, 2> shear = Eigen::Matrix<double, 6, 2>::Zero();
   for (int it = 0; it <= iterations; ++it) {
     // Perturbing the bundle by R Exp(delta), t + tau: the tag's rotation
     // residual moves by -R_k^T delta, its translation residual by
@@ -90,6 +92,10 @@ BundleFit fuse_bundle(const std::vector<BundleTagLayout>& layout,
           residual(fit.pose, tag, measurements[i].pose);
       information += j.transpose() * weights[i] * j;
       gradient += j.transpose() * weights[i] * r;
+      if (it == iterations) {
+        // A tag's perturbation moves its residual by itself (first order).
+        shear += j.transpose() * weights[i] * measurements[i].shear_sensitivity;
+      }
     }
     if (it == iterations) break;  // the information at the final pose
     const Eigen::Matrix<double, 6, 1> step =
@@ -101,6 +107,9 @@ BundleFit fuse_bundle(const std::vector<BundleTagLayout>& layout,
   }
   fit.covariance = information.inverse();
   if (!fit.covariance.allFinite()) return fit;
+  // At the fit sum J^T W r = 0; with the residuals moved by G s the fused
+  // perturbation moves by -H^-1 sum J^T W G s.
+  fit.shear_sensitivity = -fit.covariance * shear;
   for (size_t i = 0; i < measurements.size(); ++i) {
     const Eigen::Matrix<double, 6, 1> r = residual(
         fit.pose, layout[measurements[i].layout_index], measurements[i].pose);

@@ -28,6 +28,10 @@ struct TagMeasurement {
   size_t layout_index = 0;  // into the layout
   TagPose pose;
   Matrix6d covariance = Matrix6d::Identity();
+  // The perturbation's change with a rolling shutter's shear
+  // (PhotometricResult::shear_sensitivity); zero for a corner pose.
+  Eigen::Matrix<double, 6, 2> shear_sensitivity =
+      Eigen::Matrix<double, 6, 2>::Zero();
 };
 
 struct BundleFit {
@@ -37,6 +41,10 @@ struct BundleFit {
   Matrix6d covariance = Matrix6d::Identity();
   // Per measurement: its squared Mahalanobis residual at the fit.
   std::vector<double> chi2;
+  // The fused perturbation's change with the shear, from the tags' (the
+  // fit's normal equations differentiated).
+  Eigen::Matrix<double, 6, 2> shear_sensitivity =
+      Eigen::Matrix<double, 6, 2>::Zero();
 };
 
 // The bundle pose that best explains the tags' measured poses: Gauss-Newton

@@ -305,16 +305,16 @@ class VideoTracker {
     return full ? std::optional<int>(options_.max_pixels) : std::nullopt;
   }
   void collect(std::unique_ptr<Token> token);
-  TrackedFrame collect_bundle(const Token& token);
+  // The fused frame; with rolling_shutter(), shear gets its sensitivity.
+  TrackedFrame collect_bundle(
+      const Token& token, std::optional<Eigen::Matrix<double, 6, 2>>* shear);
   void finish_counts();
   void check_detected() const;
   void apply_session_inflation();
   void correct_shear();
-  // A rolling shutter of known line delay: refined single-tag poses are
-  // moved to the principal row's time (a bundle's fused pose is not).
-  bool rolling_shutter() const {
-    return session_.camera.line_delay_s > 0 && !bundle_detection_;
-  }
+  // A rolling shutter of known line delay: refined poses (a bundle's from
+  // its tags') are moved to the principal row's time.
+  bool rolling_shutter() const { return session_.camera.line_delay_s > 0; }
   void smooth(std::vector<TrackedFrame>& measured);
 
   const Session& session_;
@@ -504,7 +504,7 @@ void VideoTracker::collect(std::unique_ptr<Token> token) {
   double inflation = NAN;
   std::optional<Eigen::Matrix<double, 6, 2>> shear;
   if (bundle_detection_) {
-    f = collect_bundle(*token);
+    f = collect_bundle(*token, &shear);
   } else if (token->detected && !token->candidates.empty()) {
     const bool recent = previous_ && f.t - previous_t_ < 0.5;
     const size_t k =
@@ -543,7 +543,8 @@ void VideoTracker::collect(std::unique_ptr<Token> token) {
 
 // The bundle pose fused from the frame's tags (bundle_frame.h); the frame
 // is undetected when no bundle tag is seen.
-TrackedFrame VideoTracker::collect_bundle(const Token& token) {
+TrackedFrame VideoTracker::collect_bundle(
+    const Token& token, std::optional<Eigen::Matrix<double, 6, 2>>* shear) {
   TrackedFrame f;
   f.frame = token.frame.index;
   f.t = token.frame.t;
@@ -561,6 +562,7 @@ TrackedFrame VideoTracker::collect_bundle(const Token& token) {
   f.reproj_px = fused.reproj_px;
   f.margin = fused.margin;
   set_sd(f, fused.fused, offset_);
+  if (rolling_shutter()) *shear = fused.fused.shear_sensitivity;
   previous_ = f.rotation;
   previous_t_ = f.t;
   return f;
