@@ -271,9 +271,10 @@ TEST_F(PhotometricRefinementTest, RollingShutterShearIsUndoneByTheSensitivity) {
       (velocity.y() * t.z() - t.y() * velocity.z()) / (t.z() * t.z()));
   Eigen::Matrix3d rotation = r.pose.rotation;
   Eigen::Vector3d position = r.pose.translation;
-  move_to_principal_row(rotation, position, r.shear_sensitivity,
-                        image_velocity * camera.line_delay_s,
-                        Eigen::Vector3d::Zero());
+  move_to_principal_row(
+      rotation, position,
+      r.shear_sensitivity * (image_velocity * camera.line_delay_s),
+      Eigen::Vector3d::Zero());
   const double before = angle_between(r.pose.rotation, truth_.rotation);
   const double after = angle_between(rotation, truth_.rotation);
   const double moved_before = (r.pose.translation - t).norm();

@@ -41,8 +41,10 @@ TEST(RollingShutter, PoseMovesBySensitivityTimesShift) {
   Eigen::Matrix<double, 6, 2> g = Eigen::Matrix<double, 6, 2>::Zero();
   g(2, 0) = 100;
   g(4, 0) = -2;
-  const std::vector<std::optional<Eigen::Matrix<double, 6, 2>>> sensitivity = {
-      std::nullopt, g, std::nullopt};
+  ShearCorrection correction;
+  correction.sensitivity = g;
+  const std::vector<std::optional<ShearCorrection>> sensitivity = {
+      std::nullopt, correction, std::nullopt};
   const double delay = 5e-5;
   EXPECT_EQ(correct_rolling_shutter(frames, sensitivity,
                                     Eigen::Vector3d::Zero(), delay, 0.2),
@@ -60,6 +62,22 @@ TEST(RollingShutter, PoseMovesBySensitivityTimesShift) {
   correct_rolling_shutter(offset, sensitivity, Eigen::Vector3d(0.1, 0, 0),
                           delay, 0.2);
   EXPECT_NEAR(offset[1].position_m.y(), -2e-5 + 1e-4, 1e-9);
+  // A refinement that modelled a shear of 0.4e-5 about the tag's centre row
+  // is moved by the rest, G (1e-5 - 0.4e-5), and its offset (t_x 3e-6
+  // here); without a velocity (a lone frame) by its offset alone.
+  ShearCorrection modelled = correction;
+  modelled.applied = {0.4e-5, 0};
+  modelled.offset << 0, 0, 0, 3e-6, 0, 0;
+  std::vector<TrackedFrame> part = {at(0, 0), at(0.1, 0.02), at(0.2, 0.04),
+                                    at(5, 0.5)};
+  correct_rolling_shutter(part,
+                          {std::nullopt, modelled, std::nullopt, modelled},
+                          Eigen::Vector3d::Zero(), delay, 0.2);
+  EXPECT_NEAR(Eigen::AngleAxisd(part[1].rotation).angle(), 6e-4, 1e-12);
+  EXPECT_NEAR(part[1].position_m.y(), -1.2e-5, 1e-15);
+  EXPECT_NEAR(part[1].position_m.x(), 0.02 + 3e-6, 1e-15);
+  EXPECT_NEAR(Eigen::AngleAxisd(part[3].rotation).angle(), 0, 1e-15);
+  EXPECT_NEAR(part[3].position_m.x(), 0.5 + 3e-6, 1e-15);
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 // The tracker on frames drawn with a rolling shutter (lib/synth's renderer,
 // each band of 4 rows where the tag is when it is read): with the camera's
-// line delay the poses are those of truth at the principal row's time,
-// without it the shear passes for a tilt.
+// line delay the poses are those of truth at the principal row's time, as
+// precise as on frames drawn without a shear; without it the shear passes
+// for a tilt.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -130,8 +131,12 @@ TEST(RollingShutterTrack, LineDelayBringsThePosesToTheTruth) {
       global.rotation_deg, corrected.rotation_deg, unsheared.rotation_deg,
       global.position_mm, corrected.position_mm, unsheared.position_mm);
   EXPECT_GT(global.rotation_deg, 0.3);  // the shear matters
-  EXPECT_LT(corrected.rotation_deg, 0.2 * global.rotation_deg);
-  EXPECT_LT(corrected.position_mm, 0.25 * global.position_mm);
+  // The refinement models the shear the corners' motion predicts, and the
+  // track's central difference corrects the rest: as precise as without
+  // a shear (first order alone left 7 % of it, 0.21 deg).
+  EXPECT_LT(corrected.rotation_deg, 0.05 * global.rotation_deg);
+  EXPECT_LT(corrected.rotation_deg, 1.5 * unsheared.rotation_deg);
+  EXPECT_LT(corrected.position_mm, 1.5 * unsheared.position_mm);
 }
 
 }  // namespace

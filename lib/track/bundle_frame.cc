@@ -57,7 +57,7 @@ BundleFrame fuse_views(const std::vector<TagView>& views,
     }
     measurements.push_back({view.layout_index, view.candidates[k].pose,
                             view.candidates[k].covariance,
-                            view.candidates[k].shear_sensitivity});
+                            view.candidates[k].shear.sensitivity});
     measured_views.push_back(&view);
   }
   if (measurements.empty()) return out;
@@ -68,7 +68,7 @@ BundleFrame fuse_views(const std::vector<TagView>& views,
   out.dropped = robust.dropped;
   out.fused.pose = robust.fit.pose;
   out.fused.covariance = robust.fit.covariance;
-  out.fused.shear_sensitivity = robust.fit.shear_sensitivity;
+  out.fused.shear.sensitivity = robust.fit.shear_sensitivity;
   double sum = 0;
   for (size_t i : robust.kept) {
     const TagView& view = *measured_views[i];

@@ -170,8 +170,10 @@ class IrlsSolve {
   };
   std::optional<PoseCovariance> pose_covariance() const;
   // d (omega, dt) / d s at the solution, s the ray shift per image row
-  // (PhotometricResult::shear_sensitivity); fy in pixels.
-  Eigen::Matrix<double, 6, 2> shear_sensitivity(double fy) const;
+  // (PhotometricResult::shear_sensitivity); fy in pixels. With uniform,
+  // of a shift of every ray by s instead (shift_sensitivity).
+  Eigen::Matrix<double, 6, 2> shear_sensitivity(double fy,
+                                                bool uniform = false) const;
 
   const PhotometricParameters& x() const { return x_; }
   double sigma() const { return std::sqrt(x_[kSigma] * x_[kSigma + 1]); }
@@ -306,12 +308,14 @@ std::optional<IrlsSolve::PoseCovariance> IrlsSolve::pose_covariance() const {
 // the template at ray - rho s. The solution's first-order change with s is
 // -H^-1 J^T W dr/ds (the normal equations differentiated), of which the pose
 // rows are kept.
-Eigen::Matrix<double, 6, 2> IrlsSolve::shear_sensitivity(double fy) const {
+Eigen::Matrix<double, 6, 2> IrlsSolve::shear_sensitivity(double fy,
+                                                         bool uniform) const {
   const std::vector<Eigen::Vector2d> ray = model_->ray_gradients(x_);
   const std::vector<double>& rows = model_->rows();
   Eigen::Matrix<double, kP, 2> cross = Eigen::Matrix<double, kP, 2>::Zero();
   for (size_t i = 0; i < pixels_.size(); ++i) {
-    const double rho = fy * pixels_[i].v;  // rows from the principal point
+    // Rows from the principal point.
+    const double rho = uniform ? 1.0 : fy * pixels_[i].v;
     const Eigen::Vector2d dr_ds = -rho * ray[i];
     const Eigen::Map<const Vector13> j(rows.data() + kP * i);
     cross += weights_[i] * j * dr_ds.transpose();
@@ -342,7 +346,8 @@ PhotometricRefiner::PhotometricRefiner(const CameraModel& camera,
 
 PhotometricResult PhotometricRefiner::refine(
     const cv::Mat1b& image, const TagPose& init, std::optional<int> max_pixels,
-    const StartNeighbourhood* neighbourhood) const {
+    const StartNeighbourhood* neighbourhood,
+    const Eigen::Vector2d* shear) const {
   const int budget = max_pixels.value_or(options_.max_pixels);
   PhotometricResult result;
   if (image.cols != camera_.width || image.rows != camera_.height) {
@@ -364,6 +369,22 @@ PhotometricResult PhotometricRefiner::refine(
     return result;
   }
   subsample(pixels, budget);
+  // A shear predicted for this frame is modelled about the tag's own centre
+  // row, rho_c: the rows from it are read (rho - rho_c) line delays from
+  // the centre's, so the pixel shows the template at ray - (rho - rho_c) s.
+  // (About the principal row the model would move by rho_c s, pixels for a
+  // tag far from it, away from where the start put the edges.)
+  Eigen::Vector2d applied = Eigen::Vector2d::Zero();
+  double centre_rows = 0;
+  if (shear != nullptr && camera_.line_delay_s > 0 && shear->allFinite()) {
+    applied = *shear;
+    centre_rows = camera_.fy() * init.translation.y() / init.translation.z();
+    for (PixelData& p : pixels) {
+      const double rho = camera_.fy() * p.v - centre_rows;
+      p.u -= applied.x() * rho;
+      p.v -= applied.y() * rho;
+    }
+  }
   const double black_level =
       histogram_median(samples.black, samples.black_count);
   const double white_level =
@@ -385,8 +406,10 @@ PhotometricResult PhotometricRefiner::refine(
     if (!solve.round(std::move(coarse), options_.max_iterations)) {
       return result;
     }
+    // Not with a modelled shear, which moves the pose from the start by
+    // what only the finished refinement says (tag_candidates.cc).
     if (neighbourhood != nullptr && options_.stop_outside_start &&
-        clearly_outside(*neighbourhood, solve.x())) {
+        applied.isZero() && clearly_outside(*neighbourhood, solve.x())) {
       result.stopped_outside_start = true;
       return result;
     }
@@ -418,6 +441,11 @@ PhotometricResult PhotometricRefiner::refine(
   result.pose_covariance = cov->model * cov->inflation;
   if (camera_.line_delay_s > 0) {
     result.shear_sensitivity = solve.shear_sensitivity(camera_.fy());
+    result.applied_shear = applied;
+    // The model's shear is about the centre row, not the principal row:
+    // what is left to the principal row's time is a shift by rho_c s.
+    result.applied_offset =
+        solve.shear_sensitivity(camera_.fy(), true) * (centre_rows * applied);
   }
   result.residual_sd = solve.residual_sd();
   result.blur_px = solve.sigma() * cell_px;

@@ -78,6 +78,13 @@ struct PhotometricResult {
   // Zero without a line delay.
   Eigen::Matrix<double, 6, 2> shear_sensitivity =
       Eigen::Matrix<double, 6, 2>::Zero();
+  // Given a shear to refine with: it (modelled about the tag's centre row),
+  // and the pose change the rows between that and the principal row add.
+  // The pose at the principal row's time for a true shear s is then pose +
+  // shear_sensitivity (s - applied_shear) + applied_offset.
+  Eigen::Vector2d applied_shear = Eigen::Vector2d::Zero();
+  Eigen::Matrix<double, 6, 1> applied_offset =
+      Eigen::Matrix<double, 6, 1>::Zero();
   double residual_sd = 0;  // robust (MAD) residual scatter, grey levels
   double blur_px = 0;
   double cost = 0;  // final robust cost per pixel
@@ -103,10 +110,12 @@ class PhotometricRefiner {
   // With a neighbourhood of init, a first round ending clearly outside it
   // stops the refinement there (stop_outside_start): the later rounds
   // move the pose by far less than the margin this leaves.
-  PhotometricResult refine(
-      const cv::Mat1b& image, const TagPose& init,
-      std::optional<int> max_pixels = {},
-      const StartNeighbourhood* neighbourhood = nullptr) const;
+  // With shear (and a camera line delay) the image is modelled as sheared
+  // by it about the tag's centre row (PhotometricResult::applied_shear).
+  PhotometricResult refine(const cv::Mat1b& image, const TagPose& init,
+                           std::optional<int> max_pixels = {},
+                           const StartNeighbourhood* neighbourhood = nullptr,
+                           const Eigen::Vector2d* shear = nullptr) const;
 
  private:
   CameraModel camera_;

@@ -39,10 +39,8 @@ std::optional<Eigen::Vector2d> tag_image_velocity(
 
 void move_to_principal_row(Eigen::Matrix3d& rotation,
                            Eigen::Vector3d& position_m,
-                           const Eigen::Matrix<double, 6, 2>& sensitivity,
-                           const Eigen::Vector2d& shift,
+                           const Eigen::Matrix<double, 6, 1>& d,
                            const Eigen::Vector3d& object_offset_m) {
-  const Eigen::Matrix<double, 6, 1> d = sensitivity * shift;
   if (!d.allFinite()) return;
   const Eigen::Vector3d centre = position_m - rotation * object_offset_m;
   const Eigen::Vector3d omega = d.head<3>();
@@ -56,23 +54,27 @@ void move_to_principal_row(Eigen::Matrix3d& rotation,
 
 long correct_rolling_shutter(
     std::vector<TrackedFrame>& frames,
-    const std::vector<std::optional<Eigen::Matrix<double, 6, 2>>>&
-        sensitivities,
+    const std::vector<std::optional<ShearCorrection>>& corrections,
     const Eigen::Vector3d& object_offset_m, double line_delay_s,
     double max_gap_s) {
   if (!(line_delay_s > 0)) return 0;
   std::vector<std::optional<Eigen::Vector2d>> velocity(frames.size());
   for (size_t i = 0; i < frames.size(); ++i) {
-    if (frames[i].detected && i < sensitivities.size() && sensitivities[i]) {
+    if (frames[i].detected && i < corrections.size() && corrections[i]) {
       velocity[i] = tag_image_velocity(frames, i, object_offset_m, max_gap_s);
     }
   }
   long moved = 0;
   for (size_t i = 0; i < frames.size(); ++i) {
-    if (!velocity[i]) continue;
+    if (!frames[i].detected || i >= corrections.size() || !corrections[i]) {
+      continue;
+    }
+    const ShearCorrection& c = *corrections[i];
+    const Eigen::Vector2d s =
+        velocity[i] ? Eigen::Vector2d(*velocity[i] * line_delay_s) : c.applied;
     TrackedFrame& f = frames[i];
-    move_to_principal_row(f.rotation, f.position_m, *sensitivities[i],
-                          *velocity[i] * line_delay_s, object_offset_m);
+    move_to_principal_row(f.rotation, f.position_m, c.change(s),
+                          object_offset_m);
     ++moved;
   }
   return moved;

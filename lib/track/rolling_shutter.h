@@ -24,23 +24,33 @@ std::optional<Eigen::Vector2d> tag_image_velocity(
     const std::vector<TrackedFrame>& frames, size_t i,
     const Eigen::Vector3d& object_offset_m, double max_gap_s);
 
+// What moves a refined pose to the principal row's time for a true shear
+// s: sensitivity (s - applied) + offset (PhotometricResult).
+struct ShearCorrection {
+  Eigen::Matrix<double, 6, 2> sensitivity = Eigen::Matrix<double, 6, 2>::Zero();
+  Eigen::Vector2d applied = Eigen::Vector2d::Zero();
+  Eigen::Matrix<double, 6, 1> offset = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Matrix<double, 6, 1> change(const Eigen::Vector2d& s) const {
+    return sensitivity * (s - applied) + offset;
+  }
+};
+
 // Moves one pose (object rotation, object position) by the shear its
 // refinement saw: shift = image velocity * line delay.
 void move_to_principal_row(Eigen::Matrix3d& rotation,
                            Eigen::Vector3d& position_m,
-                           const Eigen::Matrix<double, 6, 2>& sensitivity,
-                           const Eigen::Vector2d& shift,
+                           const Eigen::Matrix<double, 6, 1>& change,
                            const Eigen::Vector3d& object_offset_m);
 
-// Moves every frame that has a sensitivity to the time its principal row
-// is read: (omega, dt) = sensitivity * velocity * line_delay_s, the
-// rotation R Exp(omega) in the object frame and the tag centre t + dt. The
-// velocities are all taken before any frame moves. Returns the frames
-// moved.
+// Moves every frame that has a correction to the time its principal row is
+// read: (omega, dt) = correction.change(velocity * line_delay_s), the
+// rotation R Exp(omega) in the object frame and the tag centre t + dt; a
+// frame without a velocity by change(applied), the shear its refinement
+// modelled. The velocities are all taken before any frame moves. Returns the
+// frames moved.
 long correct_rolling_shutter(
     std::vector<TrackedFrame>& frames,
-    const std::vector<std::optional<Eigen::Matrix<double, 6, 2>>>&
-        sensitivities,
+    const std::vector<std::optional<ShearCorrection>>& corrections,
     const Eigen::Vector3d& object_offset_m, double line_delay_s,
     double max_gap_s);
 

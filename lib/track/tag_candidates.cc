@@ -5,6 +5,8 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 
+#include "pushlab/track/rolling_shutter.h"
+
 namespace pushlab {
 
 Eigen::Matrix<double, 6, 6> corner_covariance(const CameraModel& camera,
@@ -54,7 +56,8 @@ Candidate refined_candidate(const PhotometricResult& refined) {
   c.covariance = refined.pose_covariance;
   c.model_covariance = refined.model_covariance;
   c.inflation = refined.inflation;
-  c.shear_sensitivity = refined.shear_sensitivity;
+  c.shear = {refined.shear_sensitivity, refined.applied_shear,
+             refined.applied_offset};
   c.cost = refined.cost;
   c.refined = true;
   return c;
@@ -69,7 +72,7 @@ std::vector<Candidate> solve_candidates(
     const std::vector<TagPose>& poses, bool refine_all,
     const std::array<cv::Point2d, 4>& corners, double size_m,
     const PhotometricRefiner* refiner, std::optional<int> max_pixels,
-    RefinementCounts* counts) {
+    RefinementCounts* counts, const Eigen::Vector2d& shear) {
   const double size = size_m;
   const StartNeighbourhood near = refinement_neighbourhood(size);
   RefinementCounts counted;
@@ -80,14 +83,22 @@ std::vector<Candidate> solve_candidates(
     c.pose = pose;
     if (refiner != nullptr && (i == 0 || refine_all)) {
       const PhotometricResult r =
-          refiner->refine(image, pose, max_pixels, &near);
+          refiner->refine(image, pose, max_pixels, &near, &shear);
       ++counted.run;
       // A refinement that wanders far from the corners has locked onto
       // something else (an occluding finger, the other planar solution's
       // minimum); keep the corner pose then.
+      // A modelled shear moves the pose away from the corners' (fitted to
+      // the sheared image) by up to degrees: the neighbourhood is of the
+      // pose the model without it would have given, to first order.
+      TagPose unsheared = r.pose;
+      move_to_principal_row(
+          unsheared.rotation, unsheared.translation,
+          r.applied_offset - r.shear_sensitivity * r.applied_shear,
+          Eigen::Vector3d::Zero());
       if (r.stopped_outside_start) {
         ++counted.left_start, ++counted.stopped;
-      } else if (r.ok && !near.contains(pose, r.pose)) {
+      } else if (r.ok && !near.contains(pose, unsheared)) {
         ++counted.left_start;
       } else if (r.ok) {
         c = refined_candidate(r);

@@ -49,7 +49,8 @@ std::vector<Candidate> solve_candidates(
     const std::vector<TagPose>& poses, bool refine_all,
     const std::array<cv::Point2d, 4>& corners, double size_m,
     const PhotometricRefiner* refiner, std::optional<int> max_pixels = {},
-    RefinementCounts* counts = nullptr);
+    RefinementCounts* counts = nullptr,
+    const Eigen::Vector2d& shear = Eigen::Vector2d::Zero());
 
 // Index of the candidate to keep, given the previous kept rotation.
 size_t choose_candidate(const std::vector<Candidate>& candidates,

@@ -101,6 +101,14 @@ class DetectionStage {
       have_last_ = true;
       last_frame_ = index;
       last_corners_ = found->corners;
+      if (recent && dt > 0 && camera_.line_delay_s > 0) {
+        // The centre's image velocity since the previous frame (pixels to
+        // normalised units by the focal lengths) times the line delay.
+        const cv::Point2d v =
+            (centroid(last_corners_) - centroid(previous_corners_)) / dt;
+        token.shear = Eigen::Vector2d(v.x / camera_.fx(), v.y / camera_.fy()) *
+                      camera_.line_delay_s;
+      }
       solve_planar(token);
       if (token.detected) {
         // Followed as the smoothing follows: within its max_gap_s.
@@ -237,7 +245,7 @@ struct AlternatePose {
   double reproj_px = 0;
   Eigen::Vector3d rotation_sd_rad, position_sd_m;
   bool refined = false;
-  std::optional<Eigen::Matrix<double, 6, 2>> shear_sensitivity;
+  std::optional<ShearCorrection> shear;
 };
 
 TrackedFrame to_frame(const Frame& frame, const Token& token,
@@ -305,9 +313,9 @@ class VideoTracker {
     return full ? std::optional<int>(options_.max_pixels) : std::nullopt;
   }
   void collect(std::unique_ptr<Token> token);
-  // The fused frame; with rolling_shutter(), shear gets its sensitivity.
-  TrackedFrame collect_bundle(
-      const Token& token, std::optional<Eigen::Matrix<double, 6, 2>>* shear);
+  // The fused frame; with rolling_shutter(), shear gets its correction.
+  TrackedFrame collect_bundle(const Token& token,
+                              std::optional<ShearCorrection>* shear);
   void finish_counts();
   void check_detected() const;
   void apply_session_inflation();
@@ -342,7 +350,7 @@ class VideoTracker {
   std::vector<double> kept_inflation_;
   // Per frame with rolling_shutter(): the kept refinement's sensitivity
   // to the shear (none for a corner pose or an undetected frame).
-  std::vector<std::optional<Eigen::Matrix<double, 6, 2>>> shear_sensitivity_;
+  std::vector<std::optional<ShearCorrection>> shear_corrections_;
   bool at_end_ = false;
   std::optional<Eigen::Matrix3d> previous_;
   double previous_t_ = 0;
@@ -486,7 +494,7 @@ void VideoTracker::refine_token(Token& token) {
     token.candidates = solve_candidates(
         session_.camera, cv::Mat1b(token.frame.image), token.poses,
         token.refine_all, token.detection.corners, manifest_.tag.size_m,
-        refiner_.get(), frame_budget(token.full_budget), &counts);
+        refiner_.get(), frame_budget(token.full_budget), &counts, token.shear);
   }
   refinement_cpu_ += thread_cpu_seconds() - cpu;
   refinements_run_ += counts.run;
@@ -502,7 +510,7 @@ void VideoTracker::collect(std::unique_ptr<Token> token) {
   f.frame = token->frame.index;
   f.t = token->frame.t;
   double inflation = NAN;
-  std::optional<Eigen::Matrix<double, 6, 2>> shear;
+  std::optional<ShearCorrection> shear;
   if (bundle_detection_) {
     f = collect_bundle(*token, &shear);
   } else if (token->detected && !token->candidates.empty()) {
@@ -514,7 +522,7 @@ void VideoTracker::collect(std::unique_ptr<Token> token) {
     if (chosen.refined) {
       set_sd(f, chosen.pose.rotation, chosen.model_covariance, offset_);
       inflation = chosen.inflation;
-      if (rolling_shutter()) shear = chosen.shear_sensitivity;
+      if (rolling_shutter()) shear = chosen.shear;
     }
     if (token->candidates.size() > 1) {
       const Candidate& other = token->candidates[1 - k];
@@ -525,9 +533,8 @@ void VideoTracker::collect(std::unique_ptr<Token> token) {
            other.pose.translation + other.pose.rotation * offset_,
            other.pose.reproj_px, sd.rotation_sd_rad, sd.position_sd_m,
            other.refined,
-           other.refined && rolling_shutter()
-               ? std::optional(other.shear_sensitivity)
-               : std::nullopt});
+           other.refined && rolling_shutter() ? std::optional(other.shear)
+                                              : std::nullopt});
     }
     previous_ = f.rotation;
     previous_t_ = f.t;
@@ -535,7 +542,7 @@ void VideoTracker::collect(std::unique_ptr<Token> token) {
   f.inter_coded = token->frame.inter_coded;
   track_.frames.push_back(f);
   kept_inflation_.push_back(inflation);
-  if (rolling_shutter()) shear_sensitivity_.push_back(shear);
+  if (rolling_shutter()) shear_corrections_.push_back(shear);
   if (progress_) {
     progress_(static_cast<long>(track_.frames.size()), track_.frames_expected);
   }
@@ -544,7 +551,7 @@ void VideoTracker::collect(std::unique_ptr<Token> token) {
 // The bundle pose fused from the frame's tags (bundle_frame.h); the frame
 // is undetected when no bundle tag is seen.
 TrackedFrame VideoTracker::collect_bundle(
-    const Token& token, std::optional<Eigen::Matrix<double, 6, 2>>* shear) {
+    const Token& token, std::optional<ShearCorrection>* shear) {
   TrackedFrame f;
   f.frame = token.frame.index;
   f.t = token.frame.t;
@@ -562,7 +569,7 @@ TrackedFrame VideoTracker::collect_bundle(
   f.reproj_px = fused.reproj_px;
   f.margin = fused.margin;
   set_sd(f, fused.fused, offset_);
-  if (rolling_shutter()) *shear = fused.fused.shear_sensitivity;
+  if (rolling_shutter()) *shear = fused.fused.shear;
   previous_ = f.rotation;
   previous_t_ = f.t;
   return f;
@@ -681,17 +688,17 @@ void VideoTracker::correct_shear() {
   const double delay = session_.camera.line_delay_s;
   const double gap = options_.smoothing.max_gap_s;
   for (AlternatePose& alt : alternates_) {
-    if (!alt.shear_sensitivity) continue;
+    if (!alt.shear) continue;
     const std::optional<Eigen::Vector2d> v =
         tag_image_velocity(track_.frames, alt.index, offset_, gap);
-    if (v) {
-      move_to_principal_row(alt.rotation, alt.position_m,
-                            *alt.shear_sensitivity, *v * delay, offset_);
-    }
+    move_to_principal_row(
+        alt.rotation, alt.position_m,
+        alt.shear->change(v ? Eigen::Vector2d(*v * delay) : alt.shear->applied),
+        offset_);
   }
   track_.rolling_shutter_frames = correct_rolling_shutter(
-      track_.frames, shear_sensitivity_, offset_, delay, gap);
-  shear_sensitivity_ = {};
+      track_.frames, shear_corrections_, offset_, delay, gap);
+  shear_corrections_ = {};
 }
 
 Track VideoTracker::run() {

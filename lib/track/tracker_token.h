@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "pushlab/io/video_source.h"
+#include "pushlab/track/rolling_shutter.h"
 #include "pushlab/track/tag_detector.h"
 #include "pushlab/track/tag_pose.h"
 
@@ -28,8 +29,7 @@ struct Candidate {
       Eigen::Matrix<double, 6, 6>::Identity();
   double inflation = 1;
   // Refined with a rolling shutter only (PhotometricResult).
-  Eigen::Matrix<double, 6, 2> shear_sensitivity =
-      Eigen::Matrix<double, 6, 2>::Zero();
+  ShearCorrection shear;
   double cost = 0;  // photometric cost per pixel (refined only)
   bool refined = false;
 };
@@ -55,6 +55,9 @@ struct Token {
   // Refined on the full pixel budget: the smoothing will not average this
   // frame over a half window (pixel_budget.h).
   bool full_budget = false;
+  // A rolling shutter: the shear the tag's motion since the previous frame
+  // predicts (normalised image units per row), which the refinement models.
+  Eigen::Vector2d shear = Eigen::Vector2d::Zero();
   std::vector<Candidate> candidates;
   // tag.bundle sessions: every bundle tag seen, instead of the fields above.
   std::vector<TagView> views;
