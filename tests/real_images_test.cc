@@ -54,7 +54,8 @@ TEST(RealImages, BoardRigidityMeetsThePrecisionTargets) {
 // The hand-held camera's rolling shutter shears the moving tags: the
 // deviations grew with the camera's speed (still frames: position z-score
 // sd 0.95, frames moving 7-20 mm/frame: 1.99). Moving each pose to the
-// principal row's time takes the p95 down by a third or more.
+// principal row's time takes the p95 down by a third or more (1.15 to 0.67
+// deg, 6.2 to 3.3 mm).
 TEST(RealImages, RollingShutterCorrectionReducesTheDeviations) {
   const auto dir = test::real_data("visp-rbt-a");
   const test::RigidityStats corrected = test::board_rigidity(
@@ -87,6 +88,11 @@ TEST(RealImages, ExtractsTrackMeetsThePrecisionTargets) {
   EXPECT_LE(extract.rotation_p50_deg, 0.35);
   EXPECT_LE(extract.rotation_p95_deg, 1.5);
   EXPECT_LE(extract.translation_p95_mm, 8.0);
+  // The smoothed track's sd say what its deviations are too.
+  EXPECT_GE(extract.z_rotation_sd, 0.8);
+  EXPECT_LE(extract.z_rotation_sd, 1.25);
+  EXPECT_GE(extract.z_translation_sd, 0.8);
+  EXPECT_LE(extract.z_translation_sd, 1.25);
 }
 
 // Every frame where libapriltag alone (full frame) finds a tag of the board
