@@ -706,9 +706,12 @@ Track VideoTracker::run() {
   finish_counts();
   check_detected();
   apply_session_inflation();
-  correct_shear();
-  // Before smoothing, which would keep an excursion as a segment of its own.
+  // Before smoothing, which would keep an excursion as a segment of its own;
+  // before the rolling-shutter correction, whose velocities would take an
+  // excursion for a neighbour, and which must not decide what is one (a
+  // line delay a fifth off turned a fast frame of visp-rbt-a into one).
   track_.rejected += reject_excursions(track_.frames, options_.smoothing);
+  correct_shear();
   // The intra frames' jumps on the measured frames (the smoothing would
   // hide them), whether the object moved on the smoothed ones.
   std::vector<TrackedFrame> measured = track_.frames;
