@@ -105,7 +105,7 @@ Extraction extract_session(const std::string& session_dir,
         "start's neighbourhood ({} of them stopped after the first round)",
         e.track.refinements, e.track.refinements_left_start,
         e.track.refinements_stopped);
-    if (e.session.camera.line_delay_s > 0) {
+    if (e.session.camera.line_delay_s != 0) {
       spdlog::debug(
           "rolling shutter (line delay {} s): {} refined frames moved to the "
           "time the principal row is read",

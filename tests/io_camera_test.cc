@@ -85,13 +85,16 @@ TEST(IoCamera, LineDelayIsReadInBothForms) {
                                   .string())
                 .line_delay_s,
             0);
-  c.line_delay_s = 6.9e-5;
-  write_camera_model((dir / "cv.yaml").string(), c, CameraFileForm::kOpenCv);
-  write_camera_model((dir / "ros.yaml").string(), c, CameraFileForm::kRos);
-  EXPECT_DOUBLE_EQ(read_camera_model((dir / "cv.yaml").string()).line_delay_s,
-                   6.9e-5);
-  EXPECT_DOUBLE_EQ(read_camera_model((dir / "ros.yaml").string()).line_delay_s,
-                   6.9e-5);
+  // Negative: the rows are read from the bottom up.
+  for (const double delay : {6.9e-5, -3e-5}) {
+    c.line_delay_s = delay;
+    write_camera_model((dir / "cv.yaml").string(), c, CameraFileForm::kOpenCv);
+    write_camera_model((dir / "ros.yaml").string(), c, CameraFileForm::kRos);
+    EXPECT_DOUBLE_EQ(read_camera_model((dir / "cv.yaml").string()).line_delay_s,
+                     delay);
+    EXPECT_DOUBLE_EQ(
+        read_camera_model((dir / "ros.yaml").string()).line_delay_s, delay);
+  }
 }
 
 TEST(IoCamera, RejectsBadCalibrationsNamingTheKey) {
@@ -117,12 +120,13 @@ TEST(IoCamera, RejectsBadCalibrationsNamingTheKey) {
            ros_d,
        "key 'camera_matrix.data': expected rows x cols = 3x3 values, got 8"},
       {"image_width: 640\nimage_height: 480\n" + ros_k + ros_d +
-           "line_delay_s: -1e-5\n",
+           "line_delay_s: -0.01\n",
        "key 'line_delay_s': expected the time between two rows' readings in "
-       "seconds, >= 0 and under 1 s over the 480 rows, got -1e-05"},
+       "seconds (negative: read bottom to top), under 1 s over the 480 rows, "
+       "got -0.01"},
       {"image_width: 640\nimage_height: 480\n" + ros_k + ros_d +
-           "line_delay_s: 0.01\n",
-       "under 1 s over the 480 rows, got 0.01"},
+           "line_delay_s: .nan\n",
+       "key 'line_delay_s': expected a finite number (line 12)"},
       {"image_width: 640\nimage_height: 480\n" + ros_k +
            "distortion_model: equidistant\n",
        "key 'distortion_model': expected plumb_bob or rational_polynomial, "

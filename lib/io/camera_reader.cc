@@ -73,12 +73,13 @@ void validate_camera_model(const std::string& file, const CameraModel& c) {
       throw_at_key(file, "distortion_coefficients", "expected finite numbers");
     }
   }
-  // A sensor reads its whole frame well within a second.
-  if (!(c.line_delay_s >= 0) || !(c.line_delay_s * c.height < 1)) {
+  // A sensor reads its whole frame well within a second; negative: its
+  // rows are read from the bottom up (a camera mounted upside down).
+  if (!(std::abs(c.line_delay_s) * c.height < 1)) {
     throw_at_key(file, "line_delay_s",
                  fmt::format("expected the time between two rows' readings "
-                             "in seconds, >= 0 and under 1 s over the {} "
-                             "rows, got {}",
+                             "in seconds (negative: read bottom to top), "
+                             "under 1 s over the {} rows, got {}",
                              c.height, c.line_delay_s));
   }
 }
@@ -172,7 +173,9 @@ CameraModel read_opencv_form(const std::string& path) {
     const cv::FileNode delay = fs["line_delay_s"];
     if (!delay.empty() && !delay.isNone()) {
       if (!delay.isReal() && !delay.isInt()) {
-        throw_at_key(path, "line_delay_s", "expected a number of seconds");
+        throw_at_key(path, "line_delay_s",
+                     "expected a number of seconds between two rows' "
+                     "readings");
       }
       c.line_delay_s = static_cast<double>(delay);
     }

@@ -31,7 +31,7 @@ std::string opencv_text(const CameraModel& camera) {
     d.at<double>(0, static_cast<int>(i)) = camera.distortion[i];
   }
   fs << "distortion_coefficients" << d;
-  if (camera.line_delay_s > 0) fs << "line_delay_s" << camera.line_delay_s;
+  if (camera.line_delay_s != 0) fs << "line_delay_s" << camera.line_delay_s;
   return fs.releaseAndGetString();
 }
 
@@ -75,7 +75,7 @@ std::string ros_text(const CameraModel& camera) {
   emit_matrix(out, "projection_matrix", 3, 4,
               {k(0, 0), k(0, 1), k(0, 2), 0, k(1, 0), k(1, 1), k(1, 2), 0,
                k(2, 0), k(2, 1), k(2, 2), 0});
-  if (camera.line_delay_s > 0) {
+  if (camera.line_delay_s != 0) {
     out << YAML::Key << "line_delay_s" << YAML::Value
         << number_text(camera.line_delay_s);
   }

@@ -40,6 +40,7 @@ BundleFrame fuse_views(const std::vector<TagView>& views,
       reference_rotation(views, layout, previous);
   std::vector<TagMeasurement> measurements;
   std::vector<const TagView*> measured_views;
+  std::vector<size_t> chosen;  // per measurement, its view's candidate
   for (const TagView& view : views) {
     if (view.candidates.empty()) continue;
     size_t k = 0;
@@ -59,6 +60,7 @@ BundleFrame fuse_views(const std::vector<TagView>& views,
                             view.candidates[k].covariance,
                             view.candidates[k].shear.sensitivity});
     measured_views.push_back(&view);
+    chosen.push_back(k);
   }
   if (measurements.empty()) return out;
   const RobustBundleFit robust =
@@ -73,6 +75,7 @@ BundleFrame fuse_views(const std::vector<TagView>& views,
   for (size_t i : robust.kept) {
     const TagView& view = *measured_views[i];
     const BundleTagLayout& tag = layout[view.layout_index];
+    out.refined = out.refined || view.candidates[chosen[i]].refined;
     TagPose pose;
     pose.rotation = out.fused.pose.rotation * tag.rotation;
     pose.translation =

@@ -17,6 +17,7 @@ struct BundleFrame {
   double reproj_px = 0;  // RMS over the corners of the tags used
   double margin = 0;     // the largest decision margin of the tags used
   long dropped = 0;      // tags left out as outliers (chi-square)
+  bool refined = false;  // some tag used was refined (not corners alone)
 };
 
 // Per tag, the planar solution agreeing with the reference rotation (the

@@ -376,7 +376,7 @@ PhotometricResult PhotometricRefiner::refine(
   // tag far from it, away from where the start put the edges.)
   Eigen::Vector2d applied = Eigen::Vector2d::Zero();
   double centre_rows = 0;
-  if (shear != nullptr && camera_.line_delay_s > 0 && shear->allFinite()) {
+  if (shear != nullptr && camera_.line_delay_s != 0 && shear->allFinite()) {
     applied = *shear;
     centre_rows = camera_.fy() * init.translation.y() / init.translation.z();
     for (PixelData& p : pixels) {
@@ -439,7 +439,7 @@ PhotometricResult PhotometricRefiner::refine(
   result.model_covariance = cov->model;
   result.inflation = cov->inflation;
   result.pose_covariance = cov->model * cov->inflation;
-  if (camera_.line_delay_s > 0) {
+  if (camera_.line_delay_s != 0) {
     result.shear_sensitivity = solve.shear_sensitivity(camera_.fy());
     result.applied_shear = applied;
     // The model's shear is about the centre row, not the principal row:

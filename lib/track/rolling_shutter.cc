@@ -37,11 +37,11 @@ std::optional<Eigen::Vector2d> tag_image_velocity(
          (b.t - a.t);
 }
 
-void move_to_principal_row(Eigen::Matrix3d& rotation,
+bool move_to_principal_row(Eigen::Matrix3d& rotation,
                            Eigen::Vector3d& position_m,
                            const Eigen::Matrix<double, 6, 1>& d,
                            const Eigen::Vector3d& object_offset_m) {
-  if (!d.allFinite()) return;
+  if (!d.allFinite()) return false;
   const Eigen::Vector3d centre = position_m - rotation * object_offset_m;
   const Eigen::Vector3d omega = d.head<3>();
   if (omega.norm() > 0) {
@@ -50,6 +50,7 @@ void move_to_principal_row(Eigen::Matrix3d& rotation,
         Eigen::AngleAxisd(omega.norm(), omega.normalized()).toRotationMatrix();
   }
   position_m = centre + d.tail<3>() + rotation * object_offset_m;
+  return true;
 }
 
 long correct_rolling_shutter(
@@ -57,7 +58,7 @@ long correct_rolling_shutter(
     const std::vector<std::optional<ShearCorrection>>& corrections,
     const Eigen::Vector3d& object_offset_m, double line_delay_s,
     double max_gap_s) {
-  if (!(line_delay_s > 0)) return 0;
+  if (!(line_delay_s != 0)) return 0;
   std::vector<std::optional<Eigen::Vector2d>> velocity(frames.size());
   for (size_t i = 0; i < frames.size(); ++i) {
     if (frames[i].detected && i < corrections.size() && corrections[i]) {
@@ -73,9 +74,8 @@ long correct_rolling_shutter(
     const Eigen::Vector2d s =
         velocity[i] ? Eigen::Vector2d(*velocity[i] * line_delay_s) : c.applied;
     TrackedFrame& f = frames[i];
-    move_to_principal_row(f.rotation, f.position_m, c.change(s),
-                          object_offset_m);
-    ++moved;
+    moved += move_to_principal_row(f.rotation, f.position_m, c.change(s),
+                                   object_offset_m);
   }
   return moved;
 }

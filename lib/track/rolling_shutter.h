@@ -35,9 +35,10 @@ struct ShearCorrection {
   }
 };
 
-// Moves one pose (object rotation, object position) by the shear its
-// refinement saw: shift = image velocity * line delay.
-void move_to_principal_row(Eigen::Matrix3d& rotation,
+// Moves one pose (object rotation, object position) by the change its
+// refinement's shear correction gives; false (and the pose left) when the
+// change is not finite.
+bool move_to_principal_row(Eigen::Matrix3d& rotation,
                            Eigen::Vector3d& position_m,
                            const Eigen::Matrix<double, 6, 1>& change,
                            const Eigen::Vector3d& object_offset_m);

@@ -101,7 +101,7 @@ class DetectionStage {
       have_last_ = true;
       last_frame_ = index;
       last_corners_ = found->corners;
-      if (recent && dt > 0 && camera_.line_delay_s > 0) {
+      if (recent && dt > 0 && camera_.line_delay_s != 0) {
         // The centre's image velocity since the previous frame (pixels to
         // normalised units by the focal lengths) times the line delay.
         const cv::Point2d v =
@@ -245,7 +245,6 @@ struct AlternatePose {
   double reproj_px = 0;
   Eigen::Vector3d rotation_sd_rad, position_sd_m;
   bool refined = false;
-  std::optional<ShearCorrection> shear;
 };
 
 TrackedFrame to_frame(const Frame& frame, const Token& token,
@@ -322,7 +321,7 @@ class VideoTracker {
   void correct_shear();
   // A rolling shutter of known line delay: refined poses (a bundle's from
   // its tags') are moved to the principal row's time.
-  bool rolling_shutter() const { return session_.camera.line_delay_s > 0; }
+  bool rolling_shutter() const { return session_.camera.line_delay_s != 0; }
   void smooth(std::vector<TrackedFrame>& measured);
 
   const Session& session_;
@@ -345,6 +344,10 @@ class VideoTracker {
   // The alternative planar solutions, in frame order, of the frames that
   // have one.
   std::vector<AlternatePose> alternates_;
+  // With rolling_shutter() only, per alternate: its refinement's shear
+  // correction (kept apart: ~180 bytes a frame that global-shutter
+  // sessions do not need).
+  std::vector<std::optional<ShearCorrection>> alternate_shear_;
   // Per frame, the sandwich inflation of its kept solution when refined
   // (its sd then the model's), NaN otherwise: for the session's inflation.
   std::vector<double> kept_inflation_;
@@ -532,9 +535,11 @@ void VideoTracker::collect(std::unique_ptr<Token> token) {
           {track_.frames.size(), other.pose.rotation,
            other.pose.translation + other.pose.rotation * offset_,
            other.pose.reproj_px, sd.rotation_sd_rad, sd.position_sd_m,
-           other.refined,
-           other.refined && rolling_shutter() ? std::optional(other.shear)
-                                              : std::nullopt});
+           other.refined});
+      if (rolling_shutter()) {
+        alternate_shear_.push_back(other.refined ? std::optional(other.shear)
+                                                 : std::nullopt);
+      }
     }
     previous_ = f.rotation;
     previous_t_ = f.t;
@@ -569,7 +574,7 @@ TrackedFrame VideoTracker::collect_bundle(
   f.reproj_px = fused.reproj_px;
   f.margin = fused.margin;
   set_sd(f, fused.fused, offset_);
-  if (rolling_shutter()) *shear = fused.fused.shear;
+  if (rolling_shutter() && fused.refined) *shear = fused.fused.shear;
   previous_ = f.rotation;
   previous_t_ = f.t;
   return f;
@@ -687,15 +692,18 @@ void VideoTracker::correct_shear() {
   if (!rolling_shutter()) return;
   const double delay = session_.camera.line_delay_s;
   const double gap = options_.smoothing.max_gap_s;
-  for (AlternatePose& alt : alternates_) {
-    if (!alt.shear) continue;
+  for (size_t k = 0; k < alternate_shear_.size(); ++k) {
+    if (!alternate_shear_[k]) continue;
+    AlternatePose& alt = alternates_[k];
+    const ShearCorrection& c = *alternate_shear_[k];
     const std::optional<Eigen::Vector2d> v =
         tag_image_velocity(track_.frames, alt.index, offset_, gap);
-    move_to_principal_row(
-        alt.rotation, alt.position_m,
-        alt.shear->change(v ? Eigen::Vector2d(*v * delay) : alt.shear->applied),
-        offset_);
+    move_to_principal_row(alt.rotation, alt.position_m,
+                          c.change(v ? Eigen::Vector2d(*v * delay) : c.applied),
+                          offset_);
   }
+  alternate_shear_ = {};
+
   track_.rolling_shutter_frames = correct_rolling_shutter(
       track_.frames, shear_corrections_, offset_, delay, gap);
   shear_corrections_ = {};
