@@ -273,7 +273,7 @@ TEST_F(PhotometricRefinementTest, RollingShutterShearIsUndoneByTheSensitivity) {
   Eigen::Vector3d position = r.pose.translation;
   move_to_principal_row(
       rotation, position,
-      r.shear_sensitivity * (image_velocity * camera.line_delay_s),
+      r.shear.sensitivity * (image_velocity * camera.line_delay_s),
       Eigen::Vector3d::Zero());
   const double before = angle_between(r.pose.rotation, truth_.rotation);
   const double after = angle_between(rotation, truth_.rotation);
@@ -291,7 +291,7 @@ TEST_F(PhotometricRefinementTest, RollingShutterShearIsUndoneByTheSensitivity) {
   // Without a line delay there is no sensitivity.
   EXPECT_EQ(PhotometricRefiner(camera_, tag_, kSize)
                 .refine(image, start_)
-                .shear_sensitivity.norm(),
+                .shear.sensitivity.norm(),
             0);
 }
 

@@ -170,10 +170,9 @@ class IrlsSolve {
   };
   std::optional<PoseCovariance> pose_covariance() const;
   // d (omega, dt) / d s at the solution, s the ray shift per image row
-  // (PhotometricResult::shear_sensitivity); fy in pixels. With uniform,
-  // of a shift of every ray by s instead (shift_sensitivity).
-  Eigen::Matrix<double, 6, 2> shear_sensitivity(double fy,
-                                                bool uniform = false) const;
+  // (PhotometricResult::shear); fy in pixels. Columns 0-1: a shear about
+  // the principal row; 2-3: a shift of every ray by s.
+  Eigen::Matrix<double, 6, 4> shear_sensitivity(double fy) const;
 
   const PhotometricParameters& x() const { return x_; }
   double sigma() const { return std::sqrt(x_[kSigma] * x_[kSigma + 1]); }
@@ -305,23 +304,22 @@ std::optional<IrlsSolve::PoseCovariance> IrlsSolve::pose_covariance() const {
 
 // The pixel at image row cy + rho is read rho line delays after the row
 // through the principal point, when the tag has moved by rho s: it shows
-// the template at ray - rho s. The solution's first-order change with s is
-// -H^-1 J^T W dr/ds (the normal equations differentiated), of which the pose
-// rows are kept.
-Eigen::Matrix<double, 6, 2> IrlsSolve::shear_sensitivity(double fy,
-                                                         bool uniform) const {
+// the template at ray - rho s (a uniform shift: ray - s). The solution's
+// first-order change with s is -H^-1 J^T W dr/ds (the normal equations
+// differentiated), of which the pose rows are kept.
+Eigen::Matrix<double, 6, 4> IrlsSolve::shear_sensitivity(double fy) const {
   const std::vector<Eigen::Vector2d> ray = model_->ray_gradients(x_);
   const std::vector<double>& rows = model_->rows();
-  Eigen::Matrix<double, kP, 2> cross = Eigen::Matrix<double, kP, 2>::Zero();
+  Eigen::Matrix<double, kP, 4> cross = Eigen::Matrix<double, kP, 4>::Zero();
   for (size_t i = 0; i < pixels_.size(); ++i) {
-    // Rows from the principal point.
-    const double rho = uniform ? 1.0 : fy * pixels_[i].v;
-    const Eigen::Vector2d dr_ds = -rho * ray[i];
+    const double rho = fy * pixels_[i].v;  // rows from the principal point
     const Eigen::Map<const Vector13> j(rows.data() + kP * i);
-    cross += weights_[i] * j * dr_ds.transpose();
+    const Vector13 wj = weights_[i] * j;
+    cross.leftCols<2>() += wj * (-rho * ray[i]).transpose();
+    cross.rightCols<2>() += wj * (-ray[i]).transpose();
   }
   const Matrix13 information = model_->normal_equations(weights_).information;
-  const Eigen::Matrix<double, kP, 2> d =
+  const Eigen::Matrix<double, kP, 4> d =
       -Eigen::MatrixXd(information).ldlt().solve(Eigen::MatrixXd(cross));
   return d.topRows<6>();
 }
@@ -440,12 +438,12 @@ PhotometricResult PhotometricRefiner::refine(
   result.inflation = cov->inflation;
   result.pose_covariance = cov->model * cov->inflation;
   if (camera_.line_delay_s != 0) {
-    result.shear_sensitivity = solve.shear_sensitivity(camera_.fy());
-    result.applied_shear = applied;
+    const Eigen::Matrix<double, 6, 4> g = solve.shear_sensitivity(camera_.fy());
+    result.shear.sensitivity = g.leftCols<2>();
+    result.shear.applied = applied;
     // The model's shear is about the centre row, not the principal row:
     // what is left to the principal row's time is a shift by rho_c s.
-    result.applied_offset =
-        solve.shear_sensitivity(camera_.fy(), true) * (centre_rows * applied);
+    result.shear.offset = g.rightCols<2>() * (centre_rows * applied);
   }
   result.residual_sd = solve.residual_sd();
   result.blur_px = solve.sigma() * cell_px;

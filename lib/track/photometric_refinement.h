@@ -7,6 +7,7 @@
 
 #include "pushlab/io/camera_model.h"
 #include "pushlab/track/photometric_scan.h"
+#include "pushlab/track/rolling_shutter.h"
 #include "pushlab/track/tag_family.h"
 #include "pushlab/track/tag_pose.h"
 
@@ -69,22 +70,16 @@ struct PhotometricResult {
   Eigen::Matrix3d rotation_covariance() const {
     return pose_covariance.topLeftCorner<3, 3>();
   }
-  // With a rolling shutter (camera line_delay_s > 0): how the pose
-  // perturbation (omega, dt) changes with s, the image shift per pixel row
-  // of the tag (normalised image units per row: its image velocity times
-  // the line delay). The rows below the principal point are read later, so
-  // the image is sheared; pose + shear_sensitivity s is the pose at the
-  // time the row through the principal point is read (first order in s).
-  // Zero without a line delay.
-  Eigen::Matrix<double, 6, 2> shear_sensitivity =
-      Eigen::Matrix<double, 6, 2>::Zero();
-  // Given a shear to refine with: it (modelled about the tag's centre row),
-  // and the pose change the rows between that and the principal row add.
-  // The pose at the principal row's time for a true shear s is then pose +
-  // shear_sensitivity (s - applied_shear) + applied_offset.
-  Eigen::Vector2d applied_shear = Eigen::Vector2d::Zero();
-  Eigen::Matrix<double, 6, 1> applied_offset =
-      Eigen::Matrix<double, 6, 1>::Zero();
+  // With a rolling shutter (camera line_delay_s != 0), what moves the pose
+  // perturbation (omega, dt) to the time the row through the principal
+  // point is read for a true shear s (the image shift per pixel row:
+  // normalised image units per row, the tag's image velocity times the
+  // line delay), first order in s: shear.change(s). sensitivity is the
+  // change with a shear about the principal row; applied the shear the
+  // refinement modelled (about the tag's centre row), and offset the
+  // change the rows between that and the principal row add. Zero without a
+  // line delay.
+  ShearCorrection shear;
   double residual_sd = 0;  // robust (MAD) residual scatter, grey levels
   double blur_px = 0;
   double cost = 0;  // final robust cost per pixel
@@ -111,7 +106,7 @@ class PhotometricRefiner {
   // stops the refinement there (stop_outside_start): the later rounds
   // move the pose by far less than the margin this leaves.
   // With shear (and a camera line delay) the image is modelled as sheared
-  // by it about the tag's centre row (PhotometricResult::applied_shear).
+  // by it about the tag's centre row (PhotometricResult::shear).
   PhotometricResult refine(const cv::Mat1b& image, const TagPose& init,
                            std::optional<int> max_pixels = {},
                            const StartNeighbourhood* neighbourhood = nullptr,

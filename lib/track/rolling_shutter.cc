@@ -37,6 +37,15 @@ std::optional<Eigen::Vector2d> tag_image_velocity(
          (b.t - a.t);
 }
 
+Eigen::Vector2d frame_shear(const std::vector<TrackedFrame>& frames, size_t i,
+                            const ShearCorrection& correction,
+                            const Eigen::Vector3d& object_offset_m,
+                            double line_delay_s, double max_gap_s) {
+  const std::optional<Eigen::Vector2d> v =
+      tag_image_velocity(frames, i, object_offset_m, max_gap_s);
+  return v ? Eigen::Vector2d(*v * line_delay_s) : correction.applied;
+}
+
 bool move_to_principal_row(Eigen::Matrix3d& rotation,
                            Eigen::Vector3d& position_m,
                            const Eigen::Matrix<double, 6, 1>& d,
@@ -59,22 +68,20 @@ long correct_rolling_shutter(
     const Eigen::Vector3d& object_offset_m, double line_delay_s,
     double max_gap_s) {
   if (!(line_delay_s != 0)) return 0;
-  std::vector<std::optional<Eigen::Vector2d>> velocity(frames.size());
+  // Every frame's shear before any frame moves.
+  std::vector<std::optional<Eigen::Vector2d>> shear(frames.size());
   for (size_t i = 0; i < frames.size(); ++i) {
     if (frames[i].detected && i < corrections.size() && corrections[i]) {
-      velocity[i] = tag_image_velocity(frames, i, object_offset_m, max_gap_s);
+      shear[i] = frame_shear(frames, i, *corrections[i], object_offset_m,
+                             line_delay_s, max_gap_s);
     }
   }
   long moved = 0;
   for (size_t i = 0; i < frames.size(); ++i) {
-    if (!frames[i].detected || i >= corrections.size() || !corrections[i]) {
-      continue;
-    }
-    const ShearCorrection& c = *corrections[i];
-    const Eigen::Vector2d s =
-        velocity[i] ? Eigen::Vector2d(*velocity[i] * line_delay_s) : c.applied;
+    if (!shear[i]) continue;
     TrackedFrame& f = frames[i];
-    moved += move_to_principal_row(f.rotation, f.position_m, c.change(s),
+    moved += move_to_principal_row(f.rotation, f.position_m,
+                                   corrections[i]->change(*shear[i]),
                                    object_offset_m);
   }
   return moved;

@@ -3,7 +3,7 @@
 // A rolling shutter reads the rows of a frame one after the other, so a
 // moving tag is imaged sheared: each row where it was when that row was
 // read. The photometric refinement gives each pose's first-order change
-// with the shear (PhotometricResult::shear_sensitivity); once the track is
+// with the shear (PhotometricResult::shear); once the track is
 // known, the tag's image velocity gives the shear and the pose is moved to
 // the time the row through the principal point is read (docs/methods.md,
 // "Rolling shutter").
@@ -34,6 +34,13 @@ struct ShearCorrection {
     return sensitivity * (s - applied) + offset;
   }
 };
+
+// The shear to move frame i's pose by: the tag's image velocity there times
+// the line delay, or without a velocity the shear its refinement modelled.
+Eigen::Vector2d frame_shear(const std::vector<TrackedFrame>& frames, size_t i,
+                            const ShearCorrection& correction,
+                            const Eigen::Vector3d& object_offset_m,
+                            double line_delay_s, double max_gap_s);
 
 // Moves one pose (object rotation, object position) by the change its
 // refinement's shear correction gives; false (and the pose left) when the

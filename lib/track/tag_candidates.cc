@@ -56,8 +56,7 @@ Candidate refined_candidate(const PhotometricResult& refined) {
   c.covariance = refined.pose_covariance;
   c.model_covariance = refined.model_covariance;
   c.inflation = refined.inflation;
-  c.shear = {refined.shear_sensitivity, refined.applied_shear,
-             refined.applied_offset};
+  c.shear = refined.shear;
   c.cost = refined.cost;
   c.refined = true;
   return c;
@@ -92,10 +91,11 @@ std::vector<Candidate> solve_candidates(
       // the sheared image) by up to degrees: the neighbourhood is of the
       // pose the model without it would have given, to first order.
       TagPose unsheared = r.pose;
-      move_to_principal_row(
-          unsheared.rotation, unsheared.translation,
-          r.applied_offset - r.shear_sensitivity * r.applied_shear,
-          Eigen::Vector3d::Zero());
+      if (!r.shear.applied.isZero()) {
+        move_to_principal_row(unsheared.rotation, unsheared.translation,
+                              r.shear.change(Eigen::Vector2d::Zero()),
+                              Eigen::Vector3d::Zero());
+      }
       if (r.stopped_outside_start) {
         ++counted.left_start, ++counted.stopped;
       } else if (r.ok && !near.contains(pose, unsheared)) {

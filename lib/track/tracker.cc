@@ -696,11 +696,10 @@ void VideoTracker::correct_shear() {
     if (!alternate_shear_[k]) continue;
     AlternatePose& alt = alternates_[k];
     const ShearCorrection& c = *alternate_shear_[k];
-    const std::optional<Eigen::Vector2d> v =
-        tag_image_velocity(track_.frames, alt.index, offset_, gap);
-    move_to_principal_row(alt.rotation, alt.position_m,
-                          c.change(v ? Eigen::Vector2d(*v * delay) : c.applied),
-                          offset_);
+    move_to_principal_row(
+        alt.rotation, alt.position_m,
+        c.change(frame_shear(track_.frames, alt.index, c, offset_, delay, gap)),
+        offset_);
   }
   alternate_shear_ = {};
 
