@@ -1,11 +1,12 @@
 // Not a test: the tracker's precision on real images (scripts/bench-real).
 // visp-rbt-a: the relative pose of every pair of tags 2-6 of one rigid
-// board over the frames (rigidity), pooled; per pair with --pairs. The
-// dt-apriltags rotation set: each neighbour pair's turn against the nominal
-// 10 deg. Modes: corners alone (libapriltag + IPPE), the refined per-frame
-// track, and extract's track (smoothed, with extract's pixel budget), each
-// with the rolling-shutter correction (line delay 1 / (30 fps x 480 rows),
-// real_rigidity.h) and without it (-gs, a global shutter assumed). Tag
+// board over the frames (rigidity), pooled; per pair with --pairs, by the
+// camera's speed with --speed. The dt-apriltags rotation set: each
+// neighbour pair's turn against the nominal 10 deg. Modes: corners alone
+// (libapriltag + IPPE), the refined per-frame track, and extract's track
+// (smoothed, with extract's pixel budget), each with the rolling-shutter
+// correction (line delay 1 / (30 fps x 480 rows), real_rigidity.h) and
+// without it (-gs, a global shutter assumed). Tag
 // bundles: two disjoint bundles of the board against each other (the layout
 // calibrated from the frames), beside the best single pair.
 #include <fmt/format.h>
@@ -42,7 +43,7 @@ TrackOptions mode_options(const Mode& mode) {
 }
 
 void print_board(const std::filesystem::path& dir, const std::vector<int>& ids,
-                 bool pairs) {
+                 bool pairs, bool speed) {
   fmt::print(
       "visp-rbt-a, tags {}: relative pose deviation over the frames, every "
       "pair pooled\n",
@@ -59,6 +60,38 @@ void print_board(const std::filesystem::path& dir, const std::vector<int>& ids,
         mode.name, s.detected, s.frames, s.rotation_p50_deg, s.rotation_p95_deg,
         s.translation_p50_mm, s.translation_p95_mm, s.z_rotation_sd,
         s.z_translation_sd);
+    if (speed) {
+      // The board's speed at each frame: the first tag's centre, mm per
+      // frame (central difference).
+      const auto& f0 = board.at(ids[0]).frames;
+      auto mm_per_frame = [&](long k) -> double {
+        if (k < 1 || k + 1 >= static_cast<long>(f0.size()) ||
+            !f0[k - 1].detected || !f0[k + 1].detected) {
+          return NAN;
+        }
+        return 500 * (f0[k + 1].position_m - f0[k - 1].position_m).norm();
+      };
+      const double edges[] = {0, 3, 10, 1e9};
+      for (int b = 0; b < 3; ++b) {
+        std::vector<double> zr, zt;
+        for (const test::PairDeviations& d : s.pairs) {
+          for (size_t k = 0; k < d.frame.size(); ++k) {
+            const double v = mm_per_frame(d.frame[k]);
+            if (!(v >= edges[b] && v < edges[b + 1])) continue;
+            for (int a = 0; a < 3; ++a) zr.push_back(d.z[3 * k + a]);
+            if (d.z_translation.size() == d.z.size()) {
+              for (int a = 0; a < 3; ++a)
+                zt.push_back(d.z_translation[3 * k + a]);
+            }
+          }
+        }
+        fmt::print(
+            "    speed {:g}-{:g} mm/frame: {} values, z sd rot {:.2f} mm "
+            "{:.2f}\n",
+            edges[b], edges[b + 1], zr.size(), test::sd_of(zr),
+            test::sd_of(zt));
+      }
+    }
     if (!pairs) continue;
     for (const test::PairDeviations& d : s.pairs) {
       fmt::print(
@@ -159,11 +192,13 @@ void print_rotation_set(const std::filesystem::path& dir) {
 
 int main(int argc, char** argv) {
   using namespace pushlab;
-  bool pairs = false;
+  bool pairs = false, speed = false;
   std::vector<int> ids = {2, 3, 4, 5, 6};
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--pairs") == 0) {
       pairs = true;
+    } else if (std::strcmp(argv[i], "--speed") == 0) {
+      speed = true;
     } else if (std::strcmp(argv[i], "--ids") == 0 && i + 1 < argc) {
       ids.clear();
       std::stringstream list(argv[++i]);
@@ -175,11 +210,12 @@ int main(int argc, char** argv) {
         return 2;
       }
     } else {
-      fmt::print(stderr, "usage: real_bench [--pairs] [--ids 2,3,4,5,6]\n");
+      fmt::print(stderr,
+                 "usage: real_bench [--pairs] [--speed] [--ids 2,3,4,5,6]\n");
       return 2;
     }
   }
-  print_board(test::real_data("visp-rbt-a"), ids, pairs);
+  print_board(test::real_data("visp-rbt-a"), ids, pairs, speed);
   print_bundles(test::real_data("visp-rbt-a"));
   print_rotation_set(test::real_data("dt-apriltags-rotation"));
   return 0;

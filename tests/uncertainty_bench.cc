@@ -4,7 +4,8 @@
 // the z-scores of every clearly visible frame's pose against
 // truth/poses.csv and of every push's V_r, rot_deg, delta_deg, trans_mm
 // against truth/pushes.csv, for the smoothed track (what extract writes)
-// and for the refined frames unsmoothed (the per-frame covariance alone).
+// and for the refined frames unsmoothed (the per-frame covariance alone);
+// then both split into still frames (by the truth) and moving ones.
 //   uncertainty_bench SESSION_DIR...
 #include <cstdio>
 
@@ -63,7 +64,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: uncertainty_bench SESSION_DIR...\n");
     return 2;
   }
-  test::Calibration smoothed, raw;
+  test::Calibration smoothed, raw, still[2], moving[2];
   for (int a = 1; a < argc; ++a) {
     const Session session = open_session(argv[a]);
     const Truth truth = read_truth(argv[a]);
@@ -75,11 +76,33 @@ int main(int argc, char** argv) {
       test::Calibration& c = smooth ? smoothed : raw;
       test::add_frame_errors(c, track, truth.rotation, truth.position,
                              [&](size_t i) { return truth.clear[i]; });
+      // Split by the true motion: still where the object moves less than
+      // 0.001 deg and 1 um from the frame before to the frame after.
+      auto is_still = [&](size_t i) {
+        if (i == 0 || i + 1 >= truth.rotation.size()) return false;
+        const double turn =
+            Eigen::AngleAxisd(truth.rotation[i - 1].transpose() *
+                              truth.rotation[i + 1])
+                .angle();
+        const double move =
+            (truth.position[i + 1] - truth.position[i - 1]).norm();
+        return turn < 1e-3 * M_PI / 180 && move < 1e-6;
+      };
+      test::add_frame_errors(
+          still[smooth], track, truth.rotation, truth.position,
+          [&](size_t i) { return truth.clear[i] && is_still(i); });
+      test::add_frame_errors(
+          moving[smooth], track, truth.rotation, truth.position,
+          [&](size_t i) { return truth.clear[i] && !is_still(i); });
       test::add_push_errors(c, compute_session_features(session, track),
                             truth.pushes);
     }
   }
   test::print_calibration("smoothed (track.csv, pushes.csv)", smoothed);
   test::print_calibration("refined frames, unsmoothed", raw);
+  test::print_calibration("smoothed, still frames", still[1]);
+  test::print_calibration("smoothed, moving frames", moving[1]);
+  test::print_calibration("unsmoothed, still frames", still[0]);
+  test::print_calibration("unsmoothed, moving frames", moving[0]);
   return 0;
 }

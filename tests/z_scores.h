@@ -78,6 +78,7 @@ inline void add_push_errors(Calibration& c, const SessionFeatures& measured,
 
 inline void print_calibration(const std::string& title, const Calibration& c) {
   auto line = [](const std::string& name, const ZScores& z) {
+    if (z.z.empty()) return;  // e.g. pushes, for a split by frames
     std::printf("  %-6s n %5zu  mean %+.2f  sd %.2f\n", name.c_str(),
                 z.z.size(), z.mean(), z.sd());
   };
