@@ -181,5 +181,87 @@ TEST(PoseUncertainty, StillTrackKeepsItsSdAtASegmentsEnd) {
   }
 }
 
+// A still track of n frames at 30 fps with a constant sd: position x
+// measured with error shared[i] * common + (1 - shared[i]) * own draw.
+std::vector<TrackedFrame> still_track(size_t n, double sd,
+                                      const std::vector<double>& shared,
+                                      std::mt19937_64& rng) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const double common = normal(rng);
+  std::vector<TrackedFrame> frames(n);
+  for (size_t i = 0; i < n; ++i) {
+    TrackedFrame& f = frames[i];
+    f.frame = static_cast<long>(i);
+    f.t = static_cast<double>(i) / 30;
+    f.detected = true;
+    f.rotation_sd_rad = Eigen::Vector3d::Constant(1e-3);
+    f.position_sd_m = Eigen::Vector3d::Constant(sd);
+    const double w = shared[i];
+    f.position_m = Eigen::Vector3d(0, 0, 0.3);
+    f.position_m.x() += sd * (w * common + std::sqrt(1 - w * w) * normal(rng));
+  }
+  return frames;
+}
+
+// Fewer than 20 residuals cannot tell shared errors from independent ones:
+// the smoothing then takes them as shared and keeps the sd (with a constant
+// sd, the fit's weights summing to 1 give exactly the measurement's).
+// Treating them as independent understated the sd of a hand-held camera's
+// short segments (visp-rbt-a, README "Precision on real images").
+TEST(PoseUncertainty, TooShortATrackToCalibrateKeepsItsSd) {
+  std::mt19937_64 rng(3);
+  std::vector<TrackedFrame> frames =
+      still_track(12, 2e-5, std::vector<double>(12, 0.0), rng);
+  smooth_track(frames);
+  for (const TrackedFrame& f : frames) {
+    EXPECT_NEAR(f.position_sd_m.x(), 2e-5, 1e-12) << f.frame;
+    EXPECT_NEAR(f.rotation_sd_rad.x(), 1e-3, 1e-12) << f.frame;
+    EXPECT_DOUBLE_EQ(f.smoothing.shared[3], 1.0) << f.frame;
+  }
+}
+
+// Each smoothed frame reads the residuals around it: in a track whose first
+// half has wholly shared errors and whose second half independent ones, the
+// first half keeps the measurement's sd and the second half's sd is
+// averaged down with its errors. One ratio for the whole track (its median,
+// ~0 here) gave both halves the measurement's sd. The reading is shrunk by
+// its own noise toward the track's ratio, so the second half's sd stays a
+// little conservative (z-score sd 0.79).
+TEST(PoseUncertainty, EachFrameReadsItsOwnResiduals) {
+  std::mt19937_64 rng(11);
+  const size_t n = 400;
+  std::vector<double> shared(n, 1.0);
+  for (size_t i = n / 2; i < n; ++i) shared[i] = 0.0;
+  test::ZScores z_shared, z_independent;
+  double sd_shared = 0, sd_independent = 0, count = 0;
+  for (int draw = 0; draw < 40; ++draw) {
+    std::vector<TrackedFrame> frames = still_track(n, 2e-5, shared, rng);
+    smooth_track(frames);
+    // Away from the halves' border and the ends, by a window and more.
+    for (size_t i = 20; i < n - 20; ++i) {
+      if (i > n / 2 - 20 && i < n / 2 + 20) continue;
+      const TrackedFrame& f = frames[i];
+      (i < n / 2 ? z_shared : z_independent)
+          .add(f.position_m.x(), f.position_sd_m.x());
+      if (draw == 0) {
+        (i < n / 2 ? sd_shared : sd_independent) += f.position_sd_m.x();
+        count += i < n / 2;
+      }
+    }
+  }
+  sd_shared /= count;
+  sd_independent /= count;
+  std::printf(
+      "shared half: sd %.3g, z sd %.2f; independent half: sd %.3g, "
+      "z sd %.2f\n",
+      sd_shared, z_shared.sd(), sd_independent, z_independent.sd());
+  EXPECT_NEAR(sd_shared, 2e-5, 0.1 * 2e-5);
+  EXPECT_GE(z_shared.sd(), 0.8);
+  EXPECT_LE(z_shared.sd(), 1.25);
+  EXPECT_LT(sd_independent, 0.8 * sd_shared);
+  EXPECT_GE(z_independent.sd(), 0.75);
+  EXPECT_LE(z_independent.sd(), 1.25);
+}
+
 }  // namespace
 }  // namespace pushlab

@@ -1,6 +1,9 @@
 pushlab_test(tracker_test tracker_test.cc LABEL sessions SLOW "Track.AccuracyAgainstTruth")
 pushlab_test(excursions_test excursions_test.cc)
 pushlab_test(coding_error_test coding_error_test.cc)
+# The tracker's sd against a rendered 30 fps session's truth: an accuracy
+# figure, the Release pass only.
+pushlab_test(track_uncertainty_test track_uncertainty_test.cc LABEL slow)
 # Monte Carlo on generated sessions' true tracks (sessions tier).
 pushlab_test(pose_uncertainty_test pose_uncertainty_test.cc SESSIONS "PoseUncertainty.*FrameErrors")
 

@@ -24,8 +24,9 @@ long segment_lag(const TrackedFrame& a, const TrackedFrame& b) {
 // Per axis, the correlation of two smoothed frames' errors, with the
 // kernel's autocovariance computed once per segment. A measurement error
 // part shared by frames whose windows overlap (correlation rho, SmoothingKernel
-// ::shared) is shared by two smoothed frames in proportion o to the overlap
-// of their windows: corr = (rho o + (1 - rho) R_k) / (rho + (1 - rho) R_0).
+// ::shared, per frame) is shared by two smoothed frames in proportion o to the
+// overlap of their windows: corr = (rho o + (1 - rho) R_k) / (rho + (1 - rho)
+// R_0).
 class CorrelationCache {
  public:
   explicit CorrelationCache(int first) : first_(first) {}
@@ -45,7 +46,10 @@ class CorrelationCache {
     const double overlap = std::max(0.0, 1 - lag / (2 * half));
     Eigen::Vector3d out;
     for (int c = 0; c < 3; ++c) {
-      const double rho = k.shared[first_ + c];
+      // Each smoothed frame has its own rho (temporal_smoothing.h): the
+      // pair's is their mean.
+      const double rho =
+          0.5 * (k.shared[first_ + c] + b.smoothing.shared[first_ + c]);
       out[c] = (rho * overlap + (1 - rho) * r_lag) / (rho + (1 - rho) * r[0]);
     }
     return out;

@@ -38,6 +38,18 @@ double median(std::vector<double>& values) {
 
 constexpr size_t kMinPixels = 200;
 
+// The covariance's scale over the residual-based s^2 H^-1 of n pixels:
+// model_error_factor^2 at model_error_pixels, and (n / model_error_pixels)
+// ^(1/4) times that otherwise. With half the pixels the errors grow by ~10 %
+// (visp-rbt-a and rendered sessions alike) where the clustered covariance
+// grows by ~20 %: the part of the error fixed by the view does not average
+// down over more pixels (docs/methods.md section 9, "Its covariance").
+double model_error_scale(const PhotometricOptions& o, size_t n) {
+  const double k2 = o.model_error_factor * o.model_error_factor;
+  if (!(o.model_error_pixels > 0) || n == 0) return k2;
+  return k2 * std::pow(static_cast<double>(n) / o.model_error_pixels, 0.25);
+}
+
 // How far beyond a start's neighbourhood the first round must end for the
 // refinement to stop there. Over the ~30,000 refinements of the bench and
 // test sessions, the later rounds brought none more than 0.0053 rad back
@@ -285,7 +297,7 @@ std::optional<IrlsSolve::PoseCovariance> IrlsSolve::pose_covariance() const {
   const Eigen::MatrixXd inverse = ldlt.solve(Eigen::MatrixXd::Identity(kP, kP));
   const Eigen::MatrixXd sandwich =
       inverse * clustered_score_covariance(jacobian) * inverse;
-  const double k2 = options_.model_error_factor * options_.model_error_factor;
+  const double k2 = model_error_scale(options_, pixels_.size());
   const double s2 = residual_sd_ * residual_sd_;
   PoseCovariance out;
   out.model = k2 * s2 * inverse.topLeftCorner<6, 6>();

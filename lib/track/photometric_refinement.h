@@ -27,6 +27,11 @@ struct PhotometricOptions {
   // the z-scores to sd ~1 on rendered sessions (against truth) and on the
   // real board sequence (rigidity), README "Precision on real images".
   double model_error_factor = 2.0;
+  // ... measured with this many pixels. Part of the error is fixed by the
+  // view, and more pixels do not average it down: with n pixels the factor
+  // squared is model_error_factor^2 (n / model_error_pixels)^(1/4)
+  // (docs/methods.md section 9, "Its covariance"). 0: the same whatever n.
+  double model_error_pixels = 2000;
   // A refinement given a StartNeighbourhood stops after its first (coarse)
   // round when that round already ends outside it (README "Speed of
   // extract": at 640x480 half the refinements were of a planar solution

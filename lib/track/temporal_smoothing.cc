@@ -220,18 +220,26 @@ void smooth_segment(const std::vector<TrackedFrame>& measured,
   }
 }
 
-// Per coordinate, the fit's squared bias at frame idx[a]: the kernel-
-// weighted mean of the normalised squared residuals around it beyond what
-// the still frames show (`still`), times the frame's residual variance.
-Eigen::Matrix<double, 6, 1> local_bias2(
-    const std::vector<TrackedFrame>& frames, const std::vector<FrameFit>& fits,
-    const std::vector<size_t>& idx, size_t a,
-    const Eigen::Matrix<double, 6, 1>& still) {
-  // Over twice the smoothing window: fewer than ~10 residuals would add
-  // their noise as bias.
-  const double h = 2 * frames[idx[a]].smoothing.half_window_s;
+// Per coordinate, the kernel-weighted mean of the normalised squared
+// residuals around frame idx[a] and their effective number (Kish's,
+// (sum k)^2 / sum k^2; 0 where there are none).
+struct LocalRatio {
+  Eigen::Matrix<double, 6, 1> mean = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Matrix<double, 6, 1> count = Eigen::Matrix<double, 6, 1>::Zero();
+};
+
+LocalRatio local_ratio(const std::vector<TrackedFrame>& frames,
+                       const std::vector<FrameFit>& fits,
+                       const std::vector<size_t>& idx, size_t a) {
+  // Over four times the smoothing window (6-40 residuals' worth): the
+  // noise of the mean is what local_calibration discounts, and it shrinks
+  // each frame's reading toward its class's less than over twice the window
+  // (rendered sessions' vr_z z-score sd 0.84 instead of 0.81; a track half
+  // shared, half independent, pose_uncertainty_test, 0.79 instead of 0.74).
+  const double h = 4 * frames[idx[a]].smoothing.half_window_s;
   Eigen::Matrix<double, 6, 1> sum = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Matrix<double, 6, 1> weight = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Matrix<double, 6, 1> weight2 = Eigen::Matrix<double, 6, 1>::Zero();
   for (size_t b = 0; b < idx.size(); ++b) {
     const FrameFit& fit = fits[idx[b]];
     const double k = tricube((frames[idx[b]].t - frames[idx[a]].t) / h);
@@ -240,15 +248,42 @@ Eigen::Matrix<double, 6, 1> local_bias2(
       if (!std::isfinite(fit.z2[c])) continue;
       sum[c] += k * fit.z2[c];
       weight[c] += k;
+      weight2[c] += k * k;
     }
   }
-  Eigen::Matrix<double, 6, 1> out = Eigen::Matrix<double, 6, 1>::Zero();
+  LocalRatio out;
   for (int c = 0; c < 6; ++c) {
-    if (weight[c] > 0 && std::isfinite(still[c])) {
-      out[c] = std::max(0.0, sum[c] / weight[c] - still[c]) *
-               fits[idx[a]].residual_variance[c];
+    if (weight[c] > 0) {
+      out.mean[c] = sum[c] / weight[c];
+      out.count[c] = weight[c] * weight[c] / weight2[c];
     }
   }
+  return out;
+}
+
+// What one coordinate's local ratio m (of n residuals) says, against the
+// ratio `typical` of the track's frames like it (still or moving) and the
+// calibration's q (at least 1): the part of the errors the window's frames
+// share, and the fit's squared bias over the residual variance. Within its
+// own noise of `typical` (a mean of n chi-square(1) values has sd
+// q sqrt(2 / n)) m says nothing new; only what lies beyond counts. Reading
+// m's noise as sharing or bias would overstate every sd, since both raise it.
+struct LocalCalibration {
+  double shared = 0;
+  double bias_ratio = 0;
+};
+
+LocalCalibration local_calibration(double m, double n, double typical,
+                                   double q) {
+  double ratio = typical;
+  if (n > 0 && std::isfinite(m)) {
+    const double noise = q * std::sqrt(2 / n);
+    if (m > typical + noise) ratio = m - noise;
+    if (m < typical - noise) ratio = m + noise;
+  }
+  LocalCalibration out;
+  out.shared = std::clamp(1 - ratio / q, 0.0, 1.0);
+  out.bias_ratio = std::max(0.0, ratio - q);
   return out;
 }
 
@@ -265,8 +300,11 @@ void smooth_track(std::vector<TrackedFrame>& frames,
                   const SmoothingOptions& o) {
   std::vector<FrameFit> fits(frames.size());
   // Per coordinate: normalised squared residuals of the measurements about
-  // the fit, of every frame and of the still frames, for the calibration.
-  std::vector<double> z2[6], z2_still[6];
+  // the fit, of every frame, of the still and of the moving frames, for the
+  // calibration.
+  std::vector<double> z2[6], z2_still[6], z2_moving[6];
+  std::vector<Eigen::Matrix<bool, 6, 1>> still(
+      frames.size(), Eigen::Matrix<bool, 6, 1>::Constant(false));
   std::vector<std::vector<size_t>> segments;
   for (const auto& [begin, end] : track_segments(measured, o)) {
     std::vector<size_t>& idx = segments.emplace_back();
@@ -282,57 +320,81 @@ void smooth_track(std::vector<TrackedFrame>& frames,
     for (size_t a = 0; a < idx.size(); ++a) {
       const FrameFit& fit = fits[idx[a]];
       if (!fit.ok) continue;
-      const auto still = still_frame(frames, measured, fits, idx, a);
+      still[idx[a]] = still_frame(frames, measured, fits, idx, a);
       for (int c = 0; c < 6; ++c) {
         if (!std::isfinite(fit.z2[c])) continue;
         z2[c].push_back(fit.z2[c]);
-        if (still[c]) z2_still[c].push_back(fit.z2[c]);
+        (still[idx[a]][c] ? z2_still : z2_moving)[c].push_back(fit.z2[c]);
       }
     }
   }
   // The still frames' residuals against the sd: larger, the sd is
-  // optimistic (inflate by their ratio); smaller, the errors of neighbouring
-  // frames share a part (correlation 1 - ratio) that the fit does not average
-  // out. What the residuals around a moving frame add to theirs is the fit's
-  // bias there, added as variance.
+  // optimistic (inflate by their ratio). Each smoothed frame then reads the
+  // residuals around it against that: smaller, the errors of neighbouring
+  // frames share a part that the fit does not average out; larger, the fit
+  // is biased there (the object moves faster than it follows).
   Eigen::Matrix<double, 6, 1> inflation = Eigen::Matrix<double, 6, 1>::Ones();
-  Eigen::Matrix<double, 6, 1> shared = Eigen::Matrix<double, 6, 1>::Zero();
-  Eigen::Matrix<double, 6, 1> still =
+  Eigen::Matrix<bool, 6, 1> calibrated =
+      Eigen::Matrix<bool, 6, 1>::Constant(false);
+  // The typical ratio of still and of moving frames (either that of all
+  // frames when it has fewer than 20).
+  Eigen::Matrix<double, 6, 1> typical_still =
       Eigen::Matrix<double, 6, 1>::Constant(NAN);
+  Eigen::Matrix<double, 6, 1> typical_moving = typical_still;
   if (o.calibrate_sd) {
     for (int c = 0; c < 6; ++c) {
-      still[c] = residual_ratio(z2_still[c]);
-      if (!std::isfinite(still[c])) still[c] = residual_ratio(z2[c]);
-      if (!std::isfinite(still[c])) continue;
-      inflation[c] = std::sqrt(std::max(1.0, still[c]));
-      shared[c] = std::clamp(1 - still[c], 0.0, 1.0);
+      const double all = residual_ratio(z2[c]);
+      if (!std::isfinite(all)) continue;
+      typical_still[c] = residual_ratio(z2_still[c]);
+      if (!std::isfinite(typical_still[c])) typical_still[c] = all;
+      typical_moving[c] = residual_ratio(z2_moving[c]);
+      if (!std::isfinite(typical_moving[c])) typical_moving[c] = all;
+      inflation[c] = std::sqrt(std::max(1.0, typical_still[c]));
+      calibrated[c] = true;
     }
   }
-  std::vector<Eigen::Matrix<double, 6, 1>> bias2(
-      frames.size(), Eigen::Matrix<double, 6, 1>::Zero());
   for (const std::vector<size_t>& idx : segments) {
     for (size_t a = 0; a < idx.size(); ++a) {
-      if (fits[idx[a]].ok)
-        bias2[idx[a]] = local_bias2(frames, fits, idx, a, still);
-    }
-  }
-  for (size_t i = 0; i < frames.size(); ++i) {
-    if (!frames[i].detected) continue;
-    // An unsmoothed frame keeps its measurement's sd.
-    Eigen::Matrix<double, 6, 1> sd;
-    sd << measured[i].rotation_sd_rad, measured[i].position_sd_m;
-    sd = sd.cwiseProduct(inflation);
-    if (fits[i].ok) {
-      frames[i].smoothing.shared = shared;
+      const size_t i = idx[a];
+      if (!fits[i].ok) continue;
+      const LocalRatio local = local_ratio(frames, fits, idx, a);
+      Eigen::Matrix<double, 6, 1> shared = Eigen::Matrix<double, 6, 1>::Zero();
+      Eigen::Matrix<double, 6, 1> sd;
+      sd << measured[i].rotation_sd_rad, measured[i].position_sd_m;
+      sd = sd.cwiseProduct(inflation);
       for (int c = 0; c < 6; ++c) {
         if (!(fits[i].sd[c] > 0)) continue;
-        const double a = fits[i].spread[c], b = fits[i].sd[c];
-        const double variance = shared[c] * a * a + (1 - shared[c]) * b * b;
-        sd[c] = std::sqrt(inflation[c] * inflation[c] * variance + bias2[i][c]);
+        const double q = inflation[c] * inflation[c];
+        // Too few residuals to tell: the errors are taken as shared, so
+        // the smoothing does not lower the sd (the calibrated tracks of
+        // rendered sessions show ~1; treating them as independent
+        // understated a hand-held camera's sd by a fifth).
+        LocalCalibration k{1.0, 0.0};
+        if (calibrated[c]) {
+          k = local_calibration(
+              local.mean[c], local.count[c],
+              still[i][c] ? typical_still[c] : typical_moving[c], q);
+        } else if (!o.calibrate_sd) {
+          k.shared = 0;
+        }
+        shared[c] = k.shared;
+        const double a2 = fits[i].spread[c] * fits[i].spread[c];
+        const double b2 = fits[i].sd[c] * fits[i].sd[c];
+        sd[c] = std::sqrt(q * (k.shared * a2 + (1 - k.shared) * b2) +
+                          k.bias_ratio * fits[i].residual_variance[c]);
       }
+      frames[i].smoothing.shared = shared;
+      frames[i].rotation_sd_rad = sd.head<3>();
+      frames[i].position_sd_m = sd.tail<3>();
     }
-    frames[i].rotation_sd_rad = sd.head<3>();
-    frames[i].position_sd_m = sd.tail<3>();
+  }
+  // A frame not smoothed keeps its measurement's sd (inflated).
+  for (size_t i = 0; i < frames.size(); ++i) {
+    if (!frames[i].detected || fits[i].ok) continue;
+    frames[i].rotation_sd_rad =
+        measured[i].rotation_sd_rad.cwiseProduct(inflation.head<3>());
+    frames[i].position_sd_m =
+        measured[i].position_sd_m.cwiseProduct(inflation.tail<3>());
   }
 }
 

@@ -13,9 +13,10 @@ struct SmoothingKernel {
   double half_window_s = 0;
   double frame_interval_s = 0;  // the segment's median
   int degree = 0;
-  // Correlation of the measurement errors of frames within one window, per
-  // coordinate (rotation x y z, position x y z), from the scatter
-  // calibration: 0 for independent errors.
+  // Correlation of the measurement errors of frames within this frame's
+  // window, per coordinate (rotation x y z, position x y z), from the
+  // scatter calibration (docs/methods.md section 1): 0 for independent
+  // errors, 1 for wholly shared ones.
   Eigen::Matrix<double, 6, 1> shared = Eigen::Matrix<double, 6, 1>::Zero();
 };
 
