@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <random>
 
 #include "pushlab/features/push_features.h"
@@ -182,7 +183,8 @@ TEST(PoseUncertainty, StillTrackKeepsItsSdAtASegmentsEnd) {
 }
 
 // A still track of n frames at 30 fps with a constant sd: position x
-// measured with error shared[i] * common + (1 - shared[i]) * own draw.
+// measured with error sd (w common + sqrt(1 - w^2) own), w = shared[i],
+// common one draw for the track and own one per frame.
 std::vector<TrackedFrame> still_track(size_t n, double sd,
                                       const std::vector<double>& shared,
                                       std::mt19937_64& rng) {
@@ -233,7 +235,7 @@ TEST(PoseUncertainty, EachFrameReadsItsOwnResiduals) {
   std::vector<double> shared(n, 1.0);
   for (size_t i = n / 2; i < n; ++i) shared[i] = 0.0;
   test::ZScores z_shared, z_independent;
-  double sd_shared = 0, sd_independent = 0, count = 0;
+  double sd_shared = 0, sd_independent = 0, n_shared = 0, n_independent = 0;
   for (int draw = 0; draw < 40; ++draw) {
     std::vector<TrackedFrame> frames = still_track(n, 2e-5, shared, rng);
     smooth_track(frames);
@@ -245,12 +247,12 @@ TEST(PoseUncertainty, EachFrameReadsItsOwnResiduals) {
           .add(f.position_m.x(), f.position_sd_m.x());
       if (draw == 0) {
         (i < n / 2 ? sd_shared : sd_independent) += f.position_sd_m.x();
-        count += i < n / 2;
+        (i < n / 2 ? n_shared : n_independent) += 1;
       }
     }
   }
-  sd_shared /= count;
-  sd_independent /= count;
+  sd_shared /= n_shared;
+  sd_independent /= n_independent;
   std::printf(
       "shared half: sd %.3g, z sd %.2f; independent half: sd %.3g, "
       "z sd %.2f\n",
@@ -261,6 +263,49 @@ TEST(PoseUncertainty, EachFrameReadsItsOwnResiduals) {
   EXPECT_LT(sd_independent, 0.8 * sd_shared);
   EXPECT_GE(z_independent.sd(), 0.75);
   EXPECT_LE(z_independent.sd(), 1.25);
+}
+
+// The correlation of smoothed frames whose rho differ is a correlation:
+// over 40 frames of one segment with rho alternating 1 and 0 the matrix of
+// the frames' error covariances has no negative eigenvalue (the pair's mean
+// rho in the equal-rho formula gave -0.92 of the largest); with one rho for
+// all it is (rho o + (1 - rho) R_k) / (rho + (1 - rho) R_0).
+TEST(PoseUncertainty, FramesOfDifferentSharingHaveAValidCorrelation) {
+  const double fps = 30, half = 0.15;
+  const int n = 40;
+  const std::vector<double> r = local_fit_autocovariance(half * fps, 2, 20);
+  for (const bool alternate : {true, false}) {
+    std::vector<TrackedFrame> frames(n);
+    for (int i = 0; i < n; ++i) {
+      TrackedFrame& f = frames[i];
+      f.frame = i;
+      f.t = i / fps;
+      f.detected = true;
+      f.rotation_sd_rad = Eigen::Vector3d::Constant(1e-3);
+      f.smoothing = {0, half, 1 / fps, 2};
+      f.smoothing.shared.setConstant(alternate ? (i % 2 ? 1.0 : 0.0) : 0.6);
+    }
+    Eigen::MatrixXd c(n, n);
+    for (int i = 0; i < n; ++i) {
+      for (int k = 0; k < n; ++k) {
+        c(i, k) = rotation_error_covariance({{&frames[i]}, {1.0}},
+                                            {{&frames[k]}, {1.0}})[0] /
+                  1e-6;
+      }
+    }
+    if (alternate) {
+      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(c);
+      EXPECT_GE(eig.eigenvalues().minCoeff(), -1e-9);
+    } else {
+      for (int lag = 1; lag < 12; ++lag) {
+        const double o = std::max(0.0, 1 - lag / (2 * half * fps));
+        const double rk = lag < static_cast<int>(r.size()) ? r[lag] : 0.0;
+        EXPECT_NEAR(c(10, 10 + lag), (0.6 * o + 0.4 * rk) / (0.6 + 0.4 * r[0]),
+                    1e-12)
+            << "lag " << lag;
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -25,8 +25,17 @@ long segment_lag(const TrackedFrame& a, const TrackedFrame& b) {
 // kernel's autocovariance computed once per segment. A measurement error
 // part shared by frames whose windows overlap (correlation rho, SmoothingKernel
 // ::shared, per frame) is shared by two smoothed frames in proportion o to the
-// overlap of their windows: corr = (rho o + (1 - rho) R_k) / (rho + (1 - rho)
-// R_0).
+// overlap of their windows. A smoothed frame's error is then a shared part,
+// a fraction alpha = rho / (rho + (1 - rho) R_0) of its variance, and an
+// averaged one: corr = sqrt(alpha_a alpha_b) o + sqrt((1 - alpha_a)
+// (1 - alpha_b)) R_k / R_0, which is (rho o + (1 - rho) R_k) / (rho +
+// (1 - rho) R_0) for equal rho and, unlike that formula with the pair's mean
+// rho, a valid correlation (positive semi-definite over the frames) when the
+// frames' rho differ.
+double shared_fraction(double rho, double r0) {
+  return rho / (rho + (1 - rho) * r0);
+}
+
 class CorrelationCache {
  public:
   explicit CorrelationCache(int first) : first_(first) {}
@@ -46,11 +55,11 @@ class CorrelationCache {
     const double overlap = std::max(0.0, 1 - lag / (2 * half));
     Eigen::Vector3d out;
     for (int c = 0; c < 3; ++c) {
-      // Each smoothed frame has its own rho (temporal_smoothing.h): the
-      // pair's is their mean.
-      const double rho =
-          0.5 * (k.shared[first_ + c] + b.smoothing.shared[first_ + c]);
-      out[c] = (rho * overlap + (1 - rho) * r_lag) / (rho + (1 - rho) * r[0]);
+      const double alpha_a = shared_fraction(k.shared[first_ + c], r[0]);
+      const double alpha_b =
+          shared_fraction(b.smoothing.shared[first_ + c], r[0]);
+      out[c] = std::sqrt(alpha_a * alpha_b) * overlap +
+               std::sqrt((1 - alpha_a) * (1 - alpha_b)) * r_lag / r[0];
     }
     return out;
   }

@@ -44,10 +44,14 @@ constexpr size_t kMinPixels = 200;
 // (visp-rbt-a and rendered sessions alike) where the clustered covariance
 // grows by ~20 %: the part of the error fixed by the view does not average
 // down over more pixels (docs/methods.md section 9, "Its covariance").
+// Measured between ~980 and 2000 pixels, the ratio is held at the ends of
+// that range outside it.
 double model_error_scale(const PhotometricOptions& o, size_t n) {
   const double k2 = o.model_error_factor * o.model_error_factor;
-  if (!(o.model_error_pixels > 0) || n == 0) return k2;
-  return k2 * std::pow(static_cast<double>(n) / o.model_error_pixels, 0.25);
+  if (!(o.model_error_pixels > 0)) return k2;
+  const double ratio =
+      std::clamp(static_cast<double>(n) / o.model_error_pixels, 0.5, 1.0);
+  return k2 * std::pow(ratio, 0.25);
 }
 
 // How far beyond a start's neighbourhood the first round must end for the
@@ -173,7 +177,7 @@ class IrlsSolve {
   void finish();
 
   // Covariance of the pose perturbation (omega, dt): the model-based one
-  // (residual variance times H^-1, times the model-error factor squared)
+  // (residual variance times H^-1, times model_error_scale)
   // and how much larger the line-clustered sandwich is. None when the
   // information matrix is singular.
   struct PoseCovariance {
@@ -280,8 +284,8 @@ Eigen::MatrixXd IrlsSolve::clustered_score_covariance(
 
 // Covariance of all 13 parameters at the solution, the pose block: the
 // model-based s^2 H^-1 (H the weighted information, s the robust residual
-// sd) and the line-clustered sandwich H^-1 M H^-1, both times the
-// model-error factor squared.
+// sd) and the line-clustered sandwich H^-1 M H^-1, both times
+// model_error_scale (the model-error factor squared at this pixel count).
 std::optional<IrlsSolve::PoseCovariance> IrlsSolve::pose_covariance() const {
   const auto n_pixels = static_cast<Eigen::Index>(pixels_.size());
   const Eigen::Map<

@@ -29,8 +29,9 @@ struct PhotometricOptions {
   double model_error_factor = 2.0;
   // ... measured with this many pixels. Part of the error is fixed by the
   // view, and more pixels do not average it down: with n pixels the factor
-  // squared is model_error_factor^2 (n / model_error_pixels)^(1/4)
-  // (docs/methods.md section 9, "Its covariance"). 0: the same whatever n.
+  // squared is model_error_factor^2 (n / model_error_pixels)^(1/4), the
+  // ratio held within [0.5, 1], where it was measured (docs/methods.md
+  // section 9, "Its covariance"). 0: the same whatever n.
   double model_error_pixels = 2000;
   // A refinement given a StartNeighbourhood stops after its first (coarse)
   // round when that round already ends outside it (README "Speed of

@@ -19,8 +19,11 @@ struct SmoothingOptions {
   double max_rate_deg_s = 30.0;
   double max_jump_mm = 2.0;
   double max_speed_mm_s = 30.0;
-  // Inflate rotation_sd_rad per axis when the scatter of the measurements
-  // about the smoothed track says it is optimistic (never deflate).
+  // Read the scatter of the measurements about the smoothed track: inflate
+  // every sd of a coordinate whose still frames say it is optimistic (never
+  // deflate), and per smoothed frame how much of the errors its window
+  // shares and the fit's bias (docs/methods.md section 1, "Calibration").
+  // False: errors independent, no bias, no inflation.
   bool calibrate_sd = true;
 };
 
