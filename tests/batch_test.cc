@@ -665,6 +665,41 @@ TEST(Batch, SecondRunIntoTheReportIsRefusedAndAKilledRunResumes) {
   EXPECT_EQ(got.size(), expected.size());
 }
 
+// The batch process's paths for a session that succeeds beside one that
+// fails, on a session small enough for the sanitizer pass (the archive
+// above costs ~200 s there; its test is in the Release pass only).
+TEST(Batch, SmallArchiveReportsTheGoodSessionAndTheBrokenOne) {
+  const fs::path dir = test::fresh_dir("batch-small");
+  const fs::path from =
+      test::generated_session("batch-small-md",
+                              "multi-distance --pushes 6 --fps 10 --seed 31 "
+                              "--duration-scale 0.25 --resolution 320x240");
+  fs::create_directories(dir / "arch");
+  fs::copy(from, dir / "arch/good", fs::copy_options::recursive);
+  fs::copy(from, dir / "arch/bad", fs::copy_options::recursive);
+  test::write_text(dir / "arch/bad/session.yaml", "pushlab_session: [\n");
+  const test::RunResult r = test::run(batch_in(dir, "arch -o report"));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("batch: 2 sessions, 1 ok (0 unchanged), 1 failed"),
+            std::string::npos)
+      << r.output;
+  const Summary s = read_summary(dir / "report/summary.csv");
+  EXPECT_EQ(s.order, (std::vector<std::string>{"bad", "good"}));
+  EXPECT_EQ(s.rows.at("bad").at("status"), "failed");
+  EXPECT_EQ(s.rows.at("bad").at("error").rfind("arch/bad/session.yaml:", 0), 0u)
+      << s.rows.at("bad").at("error");
+  EXPECT_EQ(s.rows.at("bad").at("pushes"), "");
+  const auto& good = s.rows.at("good");
+  EXPECT_EQ(good.at("status"), "ok");
+  // The pushes the session commanded, all extracted.
+  const CsvTable commanded = read_csv((from / "pushes.csv").string());
+  const CsvTable got =
+      read_csv((dir / "report/good/extract/pushes.csv").string());
+  EXPECT_EQ(got.rows.size(), commanded.rows.size());
+  EXPECT_EQ(num(good, "pushes"), static_cast<double>(commanded.rows.size()));
+  EXPECT_TRUE(fs::exists(dir / "report/index.html"));
+}
+
 TEST(Batch, UsageErrorsExitTwoAndShardsSplitTheSortedSessions) {
   const fs::path dir = test::fresh_dir("batch-usage");
   test::RunResult r =
