@@ -190,6 +190,22 @@ Eigen::Matrix<bool, 6, 1> still_frame(const std::vector<TrackedFrame>& frames,
   return still;
 }
 
+// The positions [first, last) in idx (frames in time order) of the frames
+// closer than h to t: the only ones a tricube kernel of half width h
+// weighs (a hair wider, so that rounding leaves the kernel to decide).
+std::pair<size_t, size_t> within(const std::vector<TrackedFrame>& frames,
+                                 const std::vector<size_t>& idx, double t,
+                                 double h) {
+  const double reach = h * (1 + 1e-9);
+  const auto first =
+      std::partition_point(idx.begin(), idx.end(),
+                           [&](size_t i) { return frames[i].t < t - reach; });
+  const auto last = std::partition_point(
+      first, idx.end(), [&](size_t i) { return frames[i].t <= t + reach; });
+  return {static_cast<size_t>(first - idx.begin()),
+          static_cast<size_t>(last - idx.begin())};
+}
+
 // The smoothed frames of one segment, each with its FrameFit.
 void smooth_segment(const std::vector<TrackedFrame>& measured,
                     const std::vector<size_t>& idx,
@@ -200,7 +216,9 @@ void smooth_segment(const std::vector<TrackedFrame>& measured,
     const TrackedFrame& centre = measured[idx[a]];
     std::vector<size_t> near;
     std::vector<double> dt, kernel;
-    for (size_t b = 0; b < idx.size(); ++b) {
+    const auto [first, last] =
+        within(measured, idx, centre.t, kernel_used.half_window_s);
+    for (size_t b = first; b < last; ++b) {
       const double d = measured[idx[b]].t - centre.t;
       const double k = tricube(d / kernel_used.half_window_s);
       if (k <= 0) continue;
@@ -240,7 +258,8 @@ LocalRatio local_ratio(const std::vector<TrackedFrame>& frames,
   Eigen::Matrix<double, 6, 1> sum = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Matrix<double, 6, 1> weight = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Matrix<double, 6, 1> weight2 = Eigen::Matrix<double, 6, 1>::Zero();
-  for (size_t b = 0; b < idx.size(); ++b) {
+  const auto [first, last] = within(frames, idx, frames[idx[a]].t, h);
+  for (size_t b = first; b < last; ++b) {
     const FrameFit& fit = fits[idx[b]];
     const double k = tricube((frames[idx[b]].t - frames[idx[a]].t) / h);
     if (k <= 0 || !fit.ok) continue;
