@@ -205,27 +205,70 @@ std::vector<Eigen::Vector2d> PixelModel::ray_gradients(
   return out;
 }
 
+namespace {
+
+constexpr int kP = kPhotometricParameters;
+
+// One R x C block of J^T W J, rows a0.., columns c0..: each entry summed
+// over the pixels in their order, as a plain loop over pixels would (the
+// same bytes), with the block's sums held in registers across the pixels.
+template <int R, int C>
+inline void accumulate_block(const double* rows, const double* weights,
+                             size_t n, int a0, int c0,
+                             double (*h)[kPhotometricParameters]) {
+  double acc[R][C] = {};
+  const double* row = rows;
+  for (size_t i = 0; i < n; ++i, row += kP) {
+    const double w = weights[i];
+    for (int x = 0; x < R; ++x) {
+      const double wa = w * row[a0 + x];
+      for (int y = 0; y < C; ++y) acc[x][y] += wa * row[c0 + y];
+    }
+  }
+  for (int x = 0; x < R; ++x) {
+    for (int y = 0; y < C; ++y) h[a0 + x][c0 + y] = acc[x][y];
+  }
+}
+
+// The lower triangle of J^T W J (in 4 x 4 blocks: the diagonal ones whole),
+// J^T W r and r^T W r / 2. Eigen's products at this size went through its
+// GEMM kernels and cost more than the residuals; a pixel-by-pixel update of
+// the whole triangle kept it in memory, not registers.
+__attribute__((target_clones("avx2", "default"))) void accumulate_normal(
+    const double* rows, const double* residuals, const double* weights,
+    size_t n, double (*h)[kPhotometricParameters], double* b, double* cost) {
+  static_assert(kPhotometricParameters == 13, "blocks of 4 rows, then 1");
+  for (int a0 = 0; a0 < 12; a0 += 4) {
+    for (int c0 = 0; c0 <= a0; c0 += 4) {
+      accumulate_block<4, 4>(rows, weights, n, a0, c0, h);
+    }
+  }
+  for (int c0 = 0; c0 < 12; c0 += 4) {
+    accumulate_block<1, 4>(rows, weights, n, 12, c0, h);
+  }
+  accumulate_block<1, 1>(rows, weights, n, 12, 12, h);
+  const double* row = rows;
+  double bs[kP] = {};
+  double c = 0;
+  for (size_t i = 0; i < n; ++i, row += kP) {
+    const double w = weights[i];
+    const double r = residuals[i];
+    for (int a = 0; a < kP; ++a) bs[a] += w * row[a] * r;
+    c += 0.5 * w * r * r;
+  }
+  for (int a = 0; a < kP; ++a) b[a] = bs[a];
+  *cost = c;
+}
+
+}  // namespace
+
 PixelModel::NormalEquations PixelModel::normal_equations(
     const std::vector<double>& weights) const {
-  constexpr int kP = kPhotometricParameters;
-  // The lower triangle, one pixel at a time in plain loops: Eigen's
-  // products at this size (13 x 8 blocks) went through its GEMM kernels and
-  // cost more than the residuals.
   double h[kP][kP] = {};
   double b[kP] = {};
   double cost = 0;
-  const double* row = rows_.data();
-  for (size_t i = 0; i < pixels_.size(); ++i, row += kP) {
-    const double w = weights[i];
-    const double r = residuals_[i];
-    double wg[kP];
-    for (int k = 0; k < kP; ++k) wg[k] = w * row[k];
-    for (int a = 0; a < kP; ++a) {
-      for (int c = 0; c <= a; ++c) h[a][c] += wg[a] * row[c];
-      b[a] += wg[a] * r;
-    }
-    cost += 0.5 * w * r * r;
-  }
+  accumulate_normal(rows_.data(), residuals_.data(), weights.data(),
+                    pixels_.size(), h, b, &cost);
   NormalEquations ne;
   for (int a = 0; a < kP; ++a) {
     for (int c = 0; c <= a; ++c) {
