@@ -198,7 +198,7 @@ class IrlsSolve {
   size_t pixel_count() const { return pixels_.size(); }
 
  private:
-  void reweight();
+  void reweight(bool cost);
   Eigen::MatrixXd clustered_score_covariance(
       const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, kP,
                                            Eigen::RowMajor>>& jacobian) const;
@@ -216,14 +216,15 @@ class IrlsSolve {
   int iterations_ = 0;
 };
 
-// Cauchy weights and the robust cost from the model's residuals at x_.
-void IrlsSolve::reweight() {
+// Cauchy weights from the model's residuals at x_; with cost, also the
+// robust cost (only the solution's is reported: a log per pixel).
+void IrlsSolve::reweight(bool cost) {
   const std::vector<double>& r = model_->residuals();
   weights_.resize(r.size());
   robust_cost_ = 0;
   for (size_t i = 0; i < r.size(); ++i) {
     weights_[i] = 1 / (1 + r[i] * r[i] / s2_);
-    robust_cost_ += 0.5 * s2_ * std::log1p(r[i] * r[i] / s2_);
+    if (cost) robust_cost_ += 0.5 * s2_ * std::log1p(r[i] * r[i] / s2_);
   }
 }
 
@@ -232,13 +233,13 @@ bool IrlsSolve::round(std::vector<PixelData> pixels, int max_iterations) {
   pixels_ = std::move(pixels);
   model_.emplace(context_, pixels_);
   model_->evaluate(x_);
-  reweight();
+  reweight(false);
   return levenberg_marquardt(*model_, weights_, bounds_, max_iterations, x_,
                              &iterations_);
 }
 
 void IrlsSolve::finish() {
-  reweight();
+  reweight(true);
   std::vector<double> abs_residuals(model_->residuals());
   for (double& r : abs_residuals) r = std::abs(r);
   residual_sd_ = 1.4826 * median(abs_residuals);
