@@ -1,0 +1,167 @@
+// How much a refined pose depends on where its refinement starts, for
+// scripts/bench-start (issue 21): every frame of a generated session is
+// refined from its own detection's corner pose, as extract does, and from
+// the previous frame's refined pose, as a tracker that skipped libapriltag
+// on a continuous track would; the two are compared with each other, and
+// each with the session's truth. With --polish both are refined once more
+// from where they ended, which shows how much of the difference a second
+// refinement (twice the cost) removes.
+#include <fmt/format.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <optional>
+#include <vector>
+
+#include "pushlab/io/csv_reader.h"
+#include "pushlab/io/input_error.h"
+#include "pushlab/io/session.h"
+#include "pushlab/io/video_source.h"
+#include "pushlab/track/photometric_refinement.h"
+#include "pushlab/track/tag_detector.h"
+#include "pushlab/track/tag_family.h"
+#include "pushlab/track/tag_pose.h"
+
+namespace pushlab {
+namespace {
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<size_t>(q * static_cast<double>(v.size() - 1))];
+}
+
+void report(const char* name, const std::vector<double>& v, double unit,
+            const char* unit_name) {
+  fmt::print("  {:<34} n {:5}  p50 {:.4f}  p95 {:.4f}  max {:.4f} {}\n", name,
+             v.size(), quantile(v, 0.5) * unit, quantile(v, 0.95) * unit,
+             quantile(v, 1.0) * unit, unit_name);
+}
+
+Eigen::Matrix3d rotation_from_vector(const Eigen::Vector3d& v) {
+  return v.norm() > 0
+             ? Eigen::AngleAxisd(v.norm(), v / v.norm()).toRotationMatrix()
+             : Eigen::Matrix3d::Identity();
+}
+
+std::vector<Eigen::Matrix3d> truth_rotations(const std::string& dir) {
+  const CsvTable c = read_csv(dir + "/truth/poses.csv");
+  const int rx = c.require_column("rx"), ry = c.require_column("ry"),
+            rz = c.require_column("rz");
+  std::vector<Eigen::Matrix3d> truth;
+  for (size_t i = 0; i < c.rows.size(); ++i) {
+    truth.push_back(rotation_from_vector(
+        {c.number(i, rx), c.number(i, ry), c.number(i, rz)}));
+  }
+  return truth;
+}
+
+int run(const std::string& dir, int pixels, bool polish) {
+  SessionOpenOptions open;
+  open.scan_video = false;
+  const Session session = open_session(dir, open);
+  const SessionManifest& m = session.manifest;
+  TagDetector detector(m.tag.family);
+  PhotometricOptions options;
+  options.max_pixels = pixels;
+  const PhotometricRefiner refiner(
+      session.camera, make_tag_template(detector.family(), m.tag.id),
+      m.tag.size_m, options);
+  const std::vector<Eigen::Matrix3d> truth = truth_rotations(dir);
+  auto refine = [&](const cv::Mat1b& image, const TagPose& start) {
+    PhotometricResult r = refiner.refine(image, start);
+    if (polish && r.ok) r = refiner.refine(image, r.pose);
+    return r;
+  };
+
+  VideoSource source(dir, m);
+  Frame frame;
+  std::optional<TagPose> previous;
+  long previous_index = -10, warm_not_ok = 0;
+  std::vector<double> d_rotation, d_translation, own_error, warm_error, sd;
+  while (source.read(frame)) {
+    const cv::Mat1b image = frame.image;
+    std::optional<TagPose> own;
+    for (const TagDetection& d : detector.detect(image)) {
+      if (d.id != m.tag.id) continue;
+      const std::vector<TagPose> poses =
+          tag_pose_candidates(session.camera, d.corners, m.tag.size_m);
+      if (poses.empty()) break;
+      // The planar solution nearer the previous pose, as the tracker's
+      // continuity picks it.
+      TagPose start = poses[0];
+      if (poses.size() > 1 && previous &&
+          rotation_angle(poses[1].rotation, previous->rotation) <
+              rotation_angle(poses[0].rotation, previous->rotation)) {
+        start = poses[1];
+      }
+      const PhotometricResult r = refine(image, start);
+      if (r.ok) {
+        own = r.pose;
+        sd.push_back(std::sqrt(r.rotation_covariance().trace() / 3));
+      }
+      break;
+    }
+    if (own && previous && frame.index - previous_index == 1) {
+      const PhotometricResult warm = refine(image, *previous);
+      if (warm.ok) {
+        d_rotation.push_back(rotation_angle(warm.pose.rotation, own->rotation));
+        d_translation.push_back(
+            (warm.pose.translation - own->translation).norm());
+        const auto i = static_cast<size_t>(frame.index);
+        if (i < truth.size()) {
+          own_error.push_back(rotation_angle(own->rotation, truth[i]));
+          warm_error.push_back(rotation_angle(warm.pose.rotation, truth[i]));
+        }
+      } else {
+        ++warm_not_ok;
+      }
+    }
+    previous = own;
+    previous_index = frame.index;
+  }
+  fmt::print("{} ({} pixels{}): {} warm-started refinements not ok\n", dir,
+             pixels, polish ? ", each refined twice" : "", warm_not_ok);
+  constexpr double kDeg = 180 / M_PI;
+  report("warm vs own start, rotation", d_rotation, kDeg, "deg");
+  report("warm vs own start, translation", d_translation, 1e3, "mm");
+  report("own start's error vs truth", own_error, kDeg, "deg");
+  report("warm start's error vs truth", warm_error, kDeg, "deg");
+  report("own start's rotation sd (rms axis)", sd, kDeg, "deg");
+  return 0;
+}
+
+}  // namespace
+}  // namespace pushlab
+
+int main(int argc, char** argv) {
+  std::string dir;
+  int pixels = 978;  // extract's budget at 30 fps (refinement_pixels)
+  bool polish = false;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--polish") == 0) {
+      polish = true;
+    } else if (std::strcmp(argv[i], "--pixels") == 0 && i + 1 < argc) {
+      pixels = std::atoi(argv[++i]);
+    } else if (dir.empty()) {
+      dir = argv[i];
+    } else {
+      dir.clear();
+      break;
+    }
+  }
+  if (dir.empty() || pixels < 0) {
+    std::fprintf(stderr,
+                 "usage: start_dependence SESSION [--pixels N] [--polish]\n");
+    return 2;
+  }
+  try {
+    return pushlab::run(dir, pixels, polish);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "start_dependence: %s\n", e.what());
+    return 2;
+  }
+}
