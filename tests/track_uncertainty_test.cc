@@ -41,15 +41,12 @@ TEST(TrackUncertainty, SmoothedSdIsCalibratedAgainstTruthAt30Fps) {
       rotation.push_back(f.rotation);
       position.push_back(f.position_m);
     }
-    const CsvTable frames = read_csv((dir / "truth" / "frames.csv").string());
-    const int in_view = frames.require_column("tag_in_view");
-    const int occluded = frames.require_column("occluded_frac");
+    const std::vector<bool> clear = test::clear_frames(dir);
     TrackOptions options;
     options.jobs = 2;
     const Track track = track_video(session, options);
     test::add_frame_errors(c, track, rotation, position, [&](size_t i) {
-      return i < frames.rows.size() && frames.number(i, in_view) == 1 &&
-             frames.number(i, occluded) == 0;
+      return i < clear.size() && clear[i];
     });
   }
   test::print_calibration("smoothed track, 30 fps", c);

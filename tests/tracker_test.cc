@@ -20,6 +20,7 @@
 #include "pushlab/io/session.h"
 #include "pushlab/track/temporal_smoothing.h"
 #include "test_support.h"
+#include "truth_track.h"
 
 namespace pushlab {
 namespace {
@@ -60,17 +61,14 @@ struct Truth {
 Truth read_truth(const std::filesystem::path& dir) {
   Truth truth;
   const CsvTable poses = read_csv((dir / "truth" / "poses.csv").string());
-  const CsvTable frames = read_csv((dir / "truth" / "frames.csv").string());
-  const int in_view = frames.require_column("tag_in_view");
-  const int occluded = frames.require_column("occluded_frac");
+  truth.clear = test::clear_frames(dir);
+  truth.clear.resize(poses.rows.size(), false);
   for (size_t i = 0; i < poses.rows.size(); ++i) {
     truth.t.push_back(poses.number(i, 0));
     truth.rotation.push_back(exp_rotation(Eigen::Vector3d(
         poses.number(i, 1), poses.number(i, 2), poses.number(i, 3))));
     truth.position.emplace_back(poses.number(i, 4), poses.number(i, 5),
                                 poses.number(i, 6));
-    truth.clear.push_back(frames.number(i, in_view) == 1 &&
-                          frames.number(i, occluded) == 0);
   }
   const CsvTable log = read_csv((dir / "pushes.csv").string());
   const CsvTable tp = read_csv((dir / "truth" / "pushes.csv").string());

@@ -4,6 +4,7 @@
 // tracker's ideal output. Never used by the commands themselves.
 #include <Eigen/Geometry>
 #include <filesystem>
+#include <vector>
 
 #include "pushlab/io/csv_reader.h"
 #include "pushlab/track/track.h"
@@ -32,6 +33,20 @@ inline Track track_from_truth(const std::filesystem::path& session_dir) {
   }
   track.frames_read = static_cast<long>(track.frames.size());
   return track;
+}
+
+// Per frame of truth/frames.csv: whether the tag is in view and not
+// occluded, the frames accuracy and calibration are judged on.
+inline std::vector<bool> clear_frames(
+    const std::filesystem::path& session_dir) {
+  const CsvTable c = read_csv((session_dir / "truth" / "frames.csv").string());
+  const int in_view = c.require_column("tag_in_view");
+  const int occluded = c.require_column("occluded_frac");
+  std::vector<bool> clear;
+  for (size_t i = 0; i < c.rows.size(); ++i) {
+    clear.push_back(c.number(i, in_view) == 1 && c.number(i, occluded) == 0);
+  }
+  return clear;
 }
 
 }  // namespace pushlab::test

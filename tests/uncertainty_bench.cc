@@ -31,13 +31,7 @@ Truth read_truth(const std::filesystem::path& dir) {
     truth.rotation.push_back(f.rotation);
     truth.position.push_back(f.position_m);
   }
-  const CsvTable frames = read_csv((dir / "truth" / "frames.csv").string());
-  const int in_view = frames.require_column("tag_in_view");
-  const int occluded = frames.require_column("occluded_frac");
-  for (size_t i = 0; i < frames.rows.size(); ++i) {
-    truth.clear.push_back(frames.number(i, in_view) == 1 &&
-                          frames.number(i, occluded) == 0);
-  }
+  truth.clear = test::clear_frames(dir);
   const CsvTable t = read_csv((dir / "truth" / "pushes.csv").string());
   const int vr[3] = {t.require_column("vr_x"), t.require_column("vr_y"),
                      t.require_column("vr_z")};
