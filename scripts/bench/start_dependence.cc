@@ -5,7 +5,9 @@
 // on a continuous track would; the two are compared with each other, and
 // each with the session's truth. With --polish both are refined once more
 // from where they ended, which shows how much of the difference a second
-// refinement (twice the cost) removes.
+// refinement (twice the cost) removes. Last, both tracks are smoothed as
+// extract smooths its track (the smoothed poses are track.csv's), and
+// compared again.
 #include <fmt/format.h>
 
 #include <Eigen/Geometry>
@@ -24,6 +26,8 @@
 #include "pushlab/track/tag_detector.h"
 #include "pushlab/track/tag_family.h"
 #include "pushlab/track/tag_pose.h"
+#include "pushlab/track/temporal_smoothing.h"
+#include "pushlab/track/track.h"
 
 namespace pushlab {
 namespace {
@@ -77,6 +81,21 @@ int run(const std::string& dir, int pixels, bool polish) {
     return r;
   };
 
+  // Both tracks, frame by frame, for the smoothing; a frame without a
+  // warm-started refinement keeps the detection-started one in both.
+  std::vector<TrackedFrame> own_track, warm_track;
+  auto tracked = [](const Frame& f, const PhotometricResult& r) {
+    TrackedFrame t;
+    t.frame = f.index;
+    t.t = f.t;
+    t.detected = true;
+    t.rotation = r.pose.rotation;
+    t.position_m = r.pose.translation;
+    const Eigen::Matrix<double, 6, 1> variance = r.pose_covariance.diagonal();
+    t.rotation_sd_rad = variance.head<3>().cwiseMax(0).cwiseSqrt();
+    t.position_sd_m = variance.tail<3>().cwiseMax(0).cwiseSqrt();
+    return t;
+  };
   VideoSource source(dir, m);
   Frame frame;
   std::optional<TagPose> previous;
@@ -85,6 +104,7 @@ int run(const std::string& dir, int pixels, bool polish) {
   while (source.read(frame)) {
     const cv::Mat1b image = frame.image;
     std::optional<TagPose> own;
+    std::optional<PhotometricResult> own_result;
     for (const TagDetection& d : detector.detect(image)) {
       if (d.id != m.tag.id) continue;
       const std::vector<TagPose> poses =
@@ -101,13 +121,19 @@ int run(const std::string& dir, int pixels, bool polish) {
       const PhotometricResult r = refine(image, start);
       if (r.ok) {
         own = r.pose;
+        own_result = r;
         sd.push_back(std::sqrt(r.rotation_covariance().trace() / 3));
       }
       break;
     }
+    TrackedFrame own_frame, warm_frame;
+    own_frame.frame = warm_frame.frame = frame.index;
+    own_frame.t = warm_frame.t = frame.t;
+    if (own_result) own_frame = warm_frame = tracked(frame, *own_result);
     if (own && previous && frame.index - previous_index == 1) {
       const PhotometricResult warm = refine(image, *previous);
       if (warm.ok) {
+        warm_frame = tracked(frame, warm);
         d_rotation.push_back(rotation_angle(warm.pose.rotation, own->rotation));
         d_translation.push_back(
             (warm.pose.translation - own->translation).norm());
@@ -120,8 +146,19 @@ int run(const std::string& dir, int pixels, bool polish) {
         ++warm_not_ok;
       }
     }
+    own_track.push_back(own_frame);
+    warm_track.push_back(warm_frame);
     previous = own;
     previous_index = frame.index;
+  }
+  const SmoothingOptions smoothing;
+  smooth_track(own_track, smoothing);
+  smooth_track(warm_track, smoothing);
+  std::vector<double> smoothed_rotation;
+  for (size_t i = 0; i < own_track.size(); ++i) {
+    if (!own_track[i].detected || !warm_track[i].detected) continue;
+    smoothed_rotation.push_back(
+        rotation_angle(own_track[i].rotation, warm_track[i].rotation));
   }
   fmt::print("{} ({} pixels{}): {} warm-started refinements not ok\n", dir,
              pixels, polish ? ", each refined twice" : "", warm_not_ok);
@@ -131,6 +168,7 @@ int run(const std::string& dir, int pixels, bool polish) {
   report("own start's error vs truth", own_error, kDeg, "deg");
   report("warm start's error vs truth", warm_error, kDeg, "deg");
   report("own start's rotation sd (rms axis)", sd, kDeg, "deg");
+  report("smoothed: warm vs own, rotation", smoothed_rotation, kDeg, "deg");
   return 0;
 }
 
