@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "percentile.h"
 #include "pushlab/io/session.h"
 #include "pushlab/track/tag_pose.h"
 #include "pushlab/track/tracker.h"
@@ -56,15 +57,6 @@ inline Session image_session(const std::filesystem::path& frames,
   session.manifest.tag.size_m = size_m;
   session.camera = camera;
   return session;
-}
-
-inline double percentile(std::vector<double> values, double p) {
-  if (values.empty()) return NAN;
-  std::sort(values.begin(), values.end());
-  const double pos = p * (values.size() - 1);
-  const size_t lo = static_cast<size_t>(std::floor(pos));
-  const size_t hi = std::min(values.size() - 1, lo + 1);
-  return values[lo] + (pos - lo) * (values[hi] - values[lo]);
 }
 
 // Deviations of one pair's relative pose from its robust mean, and their

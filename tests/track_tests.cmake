@@ -30,3 +30,10 @@ add_executable(uncertainty_bench uncertainty_bench.cc)
 target_link_libraries(uncertainty_bench PRIVATE ${PUSHLAB_TEST_LIBS})
 target_include_directories(uncertainty_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 pushlab_target_options(uncertainty_bench GLUE)
+
+# Not a test: how much a refined pose depends on its start (issue 21,
+# scripts/bench-start; README "Speed of extract").
+add_executable(start_bench start_bench.cc)
+target_link_libraries(start_bench PRIVATE ${PUSHLAB_TEST_LIBS})
+target_include_directories(start_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+pushlab_target_options(start_bench GLUE)

@@ -1,7 +1,7 @@
-// How much a refined pose depends on where its refinement starts, for
-// scripts/bench-start (issue 21): every frame of a generated session is
-// refined from its own detection's corner pose, as extract does, and from
-// the previous frame's refined pose, as a tracker that skipped libapriltag
+// Not a test: how much a refined pose depends on where its refinement
+// starts, for scripts/bench-start (issue 21): every frame of a generated
+// session is refined from its own detection's corner pose, as extract does, and
+// from the previous frame's refined pose, as a tracker that skipped libapriltag
 // on a continuous track would; the two are compared with each other, and
 // each with the session's truth. With --polish both are refined once more
 // from where they ended, which shows how much of the difference a second
@@ -18,8 +18,7 @@
 #include <optional>
 #include <vector>
 
-#include "pushlab/io/csv_reader.h"
-#include "pushlab/io/input_error.h"
+#include "percentile.h"
 #include "pushlab/io/session.h"
 #include "pushlab/io/video_source.h"
 #include "pushlab/track/photometric_refinement.h"
@@ -28,53 +27,35 @@
 #include "pushlab/track/tag_pose.h"
 #include "pushlab/track/temporal_smoothing.h"
 #include "pushlab/track/track.h"
+#include "pushlab/track/tracker.h"
+#include "truth_track.h"
 
 namespace pushlab {
 namespace {
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<size_t>(q * static_cast<double>(v.size() - 1))];
-}
-
 void report(const char* name, const std::vector<double>& v, double unit,
             const char* unit_name) {
   fmt::print("  {:<34} n {:5}  p50 {:.4f}  p95 {:.4f}  max {:.4f} {}\n", name,
-             v.size(), quantile(v, 0.5) * unit, quantile(v, 0.95) * unit,
-             quantile(v, 1.0) * unit, unit_name);
+             v.size(), test::percentile(v, 0.5) * unit,
+             test::percentile(v, 0.95) * unit, test::percentile(v, 1.0) * unit,
+             unit_name);
 }
 
-Eigen::Matrix3d rotation_from_vector(const Eigen::Vector3d& v) {
-  return v.norm() > 0
-             ? Eigen::AngleAxisd(v.norm(), v / v.norm()).toRotationMatrix()
-             : Eigen::Matrix3d::Identity();
-}
-
-std::vector<Eigen::Matrix3d> truth_rotations(const std::string& dir) {
-  const CsvTable c = read_csv(dir + "/truth/poses.csv");
-  const int rx = c.require_column("rx"), ry = c.require_column("ry"),
-            rz = c.require_column("rz");
-  std::vector<Eigen::Matrix3d> truth;
-  for (size_t i = 0; i < c.rows.size(); ++i) {
-    truth.push_back(rotation_from_vector(
-        {c.number(i, rx), c.number(i, ry), c.number(i, rz)}));
-  }
-  return truth;
-}
-
+// pixels: the refinement's budget; 0 for extract's at the session's frame
+// rate (refinement_pixels).
 int run(const std::string& dir, int pixels, bool polish) {
   SessionOpenOptions open;
   open.scan_video = false;
   const Session session = open_session(dir, open);
   const SessionManifest& m = session.manifest;
+  if (pixels == 0) pixels = refinement_pixels(TrackOptions(), m.video.fps);
   TagDetector detector(m.tag.family);
   PhotometricOptions options;
   options.max_pixels = pixels;
   const PhotometricRefiner refiner(
       session.camera, make_tag_template(detector.family(), m.tag.id),
       m.tag.size_m, options);
-  const std::vector<Eigen::Matrix3d> truth = truth_rotations(dir);
+  const std::vector<TrackedFrame> truth = test::track_from_truth(dir).frames;
   auto refine = [&](const cv::Mat1b& image, const TagPose& start) {
     PhotometricResult r = refiner.refine(image, start);
     if (polish && r.ok) r = refiner.refine(image, r.pose);
@@ -103,8 +84,7 @@ int run(const std::string& dir, int pixels, bool polish) {
   std::vector<double> d_rotation, d_translation, own_error, warm_error, sd;
   while (source.read(frame)) {
     const cv::Mat1b image = frame.image;
-    std::optional<TagPose> own;
-    std::optional<PhotometricResult> own_result;
+    std::optional<PhotometricResult> own;
     for (const TagDetection& d : detector.detect(image)) {
       if (d.id != m.tag.id) continue;
       const std::vector<TagPose> poses =
@@ -120,8 +100,7 @@ int run(const std::string& dir, int pixels, bool polish) {
       }
       const PhotometricResult r = refine(image, start);
       if (r.ok) {
-        own = r.pose;
-        own_result = r;
+        own = r;
         sd.push_back(std::sqrt(r.rotation_covariance().trace() / 3));
       }
       break;
@@ -129,18 +108,21 @@ int run(const std::string& dir, int pixels, bool polish) {
     TrackedFrame own_frame, warm_frame;
     own_frame.frame = warm_frame.frame = frame.index;
     own_frame.t = warm_frame.t = frame.t;
-    if (own_result) own_frame = warm_frame = tracked(frame, *own_result);
+    if (own) own_frame = warm_frame = tracked(frame, *own);
     if (own && previous && frame.index - previous_index == 1) {
       const PhotometricResult warm = refine(image, *previous);
       if (warm.ok) {
         warm_frame = tracked(frame, warm);
-        d_rotation.push_back(rotation_angle(warm.pose.rotation, own->rotation));
+        d_rotation.push_back(
+            rotation_angle(warm.pose.rotation, own->pose.rotation));
         d_translation.push_back(
-            (warm.pose.translation - own->translation).norm());
+            (warm.pose.translation - own->pose.translation).norm());
         const auto i = static_cast<size_t>(frame.index);
         if (i < truth.size()) {
-          own_error.push_back(rotation_angle(own->rotation, truth[i]));
-          warm_error.push_back(rotation_angle(warm.pose.rotation, truth[i]));
+          own_error.push_back(
+              rotation_angle(own->pose.rotation, truth[i].rotation));
+          warm_error.push_back(
+              rotation_angle(warm.pose.rotation, truth[i].rotation));
         }
       } else {
         ++warm_not_ok;
@@ -148,7 +130,7 @@ int run(const std::string& dir, int pixels, bool polish) {
     }
     own_track.push_back(own_frame);
     warm_track.push_back(warm_frame);
-    previous = own;
+    previous = own ? std::optional(own->pose) : std::nullopt;
     previous_index = frame.index;
   }
   const SmoothingOptions smoothing;
@@ -177,7 +159,7 @@ int run(const std::string& dir, int pixels, bool polish) {
 
 int main(int argc, char** argv) {
   std::string dir;
-  int pixels = 978;  // extract's budget at 30 fps (refinement_pixels)
+  int pixels = 0;  // extract's budget at the session's frame rate
   bool polish = false;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--polish") == 0) {
@@ -193,13 +175,14 @@ int main(int argc, char** argv) {
   }
   if (dir.empty() || pixels < 0) {
     std::fprintf(stderr,
-                 "usage: start_dependence SESSION [--pixels N] [--polish]\n");
+                 "usage: start_bench SESSION [--pixels N (default: extract's "
+                 "budget)] [--polish]\n");
     return 2;
   }
   try {
     return pushlab::run(dir, pixels, polish);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "start_dependence: %s\n", e.what());
+    std::fprintf(stderr, "start_bench: %s\n", e.what());
     return 2;
   }
 }
