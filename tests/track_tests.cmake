@@ -37,3 +37,10 @@ add_executable(start_bench start_bench.cc)
 target_link_libraries(start_bench PRIVATE ${PUSHLAB_TEST_LIBS})
 target_include_directories(start_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 pushlab_target_options(start_bench GLUE)
+
+# Not a test: extract's tracking CPU with and without the refinement, the
+# floor below which no refinement could bring it (issue 21,
+# scripts/bench-extract; README "Speed of extract").
+add_executable(tracking_floor_bench tracking_floor_bench.cc)
+target_link_libraries(tracking_floor_bench PRIVATE ${PUSHLAB_TEST_LIBS})
+pushlab_target_options(tracking_floor_bench GLUE)
