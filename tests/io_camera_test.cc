@@ -152,6 +152,17 @@ TEST(IoCamera, RejectsBadCalibrationsNamingTheKey) {
       {"%YAML:1.0\n---\nimage_width: 640\n",
        "key 'image_height': required "
        "key is missing"},
+      // A damaged file on which OpenCV 4.6's own parser looped for ever.
+      {"%YAML:1.0\n---h:0\nima-\n",
+       "not a valid OpenCV FileStorage YAML: expected a mapping"},
+      {"%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\ncamera_matrix: "
+       "!!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: 3d\n"
+       "   data: [ 5., 0., 320., 0., 500., 240., 0., 0., 1. ]\n",
+       "key 'camera_matrix.dt': expected the type of one-channel numbers"},
+      {"%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\ncamera_matrix:\n"
+       "   rows: 3\n   cols: 3\n   dt: d\n"
+       "   data: [ 5., 0., 320., 0., 500., 240., 0., 0., 1. ]\n",
+       "key 'camera_matrix': expected an !!opencv-matrix"},
       {"%YAML:1.0\n---\nimage_width: [640\n",
        "not a valid OpenCV "
        "FileStorage YAML"},

@@ -1,6 +1,6 @@
 // camera.yaml in either of its two forms (docs/session-format.md):
 //  * OpenCV FileStorage YAML, recognised by its first line "%YAML:1.0" (or
-//    "%YAML 1.0"), read with cv::FileStorage;
+//    "%YAML 1.0"), read with yaml-cpp as cv::FileStorage would read it;
 //  * ROS camera_info YAML (camera_calibration), read with yaml-cpp.
 // Distortion: N in {0, 4, 5, 8, 12, 14} for OpenCV; for ROS plumb_bob needs
 // 5 and rational_polynomial 8 coefficients. Zero coefficients (an already
@@ -14,7 +14,6 @@
 #include <cmath>
 #include <fstream>
 #include <new>
-#include <opencv2/core/persistence.hpp>
 #include <sstream>
 #include <stdexcept>
 
@@ -86,111 +85,129 @@ void validate_camera_model(const std::string& file, const CameraModel& c) {
 
 namespace {
 
-// OpenCV allocates rows x cols before it reads the data: a damaged size
-// must be an error, not a 17 GB allocation (fuzzing found it).
-void check_matrix_size(const std::string& path, const char* key,
-                       const cv::FileNode& node, int max_elements) {
-  if (!node.isMap()) {
-    throw_at_key(path, key,
-                 "expected an !!opencv-matrix (rows, cols, dt, data)");
-  }
-  const cv::FileNode rows = node["rows"], cols = node["cols"];
-  if (!rows.isInt() || !cols.isInt()) {
-    throw_at_key(path, key, "expected whole numbers for rows and cols");
-  }
-  const long r = static_cast<int>(rows), c = static_cast<int>(cols);
-  if (r < 0 || c < 0 || r * c > max_elements) {
-    throw_at_key(path, key,
-                 fmt::format("expected at most {} elements, got rows {} and "
-                             "cols {}",
-                             max_elements, r, c));
-  }
-  const cv::FileNode data = node["data"];
-  const long n = data.isSeq() ? static_cast<long>(data.size()) : 0;
-  if (n != r * c) {
-    throw_at_key(path, key,
-                 fmt::format("expected rows x cols = {} numbers in data, got "
-                             "{}",
-                             r * c, n));
-  }
+// image_width and image_height, keyed alike in both forms.
+CameraModel image_size(const YamlReader& r, const YAML::Node& root) {
+  CameraModel c;
+  c.width =
+      r.integer(r.required(root, "image_width", "image_width"), "image_width");
+  c.height = r.integer(r.required(root, "image_height", "image_height"),
+                       "image_height");
+  return c;
 }
 
+// The OpenCV form, read with yaml-cpp rather than cv::FileStorage: OpenCV
+// 4.6's YAML parser loops for ever on some damaged files (fuzzing found a
+// 20-byte one), and pushlab must not hang whatever it is fed. The form is
+// YAML but for its first line, "%YAML:1.0", which yaml-cpp does not take
+// as a directive; it is blanked, keeping the line numbers.
+class OpenCvCameraParser : public YamlReader {
+ public:
+  OpenCvCameraParser(std::string file, YAML::Node root)
+      : YamlReader(std::move(file)), root_(root) {}
+
+  // An !!opencv-matrix {rows, cols, dt, data} of at most max_elements
+  // one-channel numbers, row-major, as cv::FileStorage would read them.
+  std::vector<double> matrix(const std::string& key, int max_elements,
+                             int* rows, int* cols) const {
+    const YAML::Node node = required(root_, key, key);
+    const std::string& tag = node.Tag();
+    if (!node.IsMap() || tag.size() < 13 ||
+        tag.compare(tag.size() - 13, 13, "opencv-matrix") != 0) {
+      fail(key, node, "expected an !!opencv-matrix (rows, cols, dt, data)");
+    }
+    *rows = integer(required(node, "rows", key + ".rows"), key + ".rows");
+    *cols = integer(required(node, "cols", key + ".cols"), key + ".cols");
+    if (*rows < 0 || *cols < 0 ||
+        static_cast<long>(*rows) * *cols > max_elements) {
+      fail(key, node,
+           fmt::format("expected at most {} elements, got rows {} and cols {}",
+                       max_elements, *rows, *cols));
+    }
+    const YAML::Node dt_node = required(node, "dt", key + ".dt");
+    std::string dt = dt_node.IsScalar() ? dt_node.Scalar() : "";
+    if (dt.size() == 2 && dt[0] == '1') dt.erase(0, 1);
+    if (dt.size() != 1 || std::string("ucwsifd").find(dt[0]) == npos) {
+      fail(key + ".dt", dt_node,
+           "expected the type of one-channel numbers: u, c, w, s, i, f or d");
+    }
+    const YAML::Node data = required(node, "data", key + ".data");
+    if (!data.IsSequence()) fail(key + ".data", data, "expected a list");
+    if (data.size() != static_cast<size_t>(*rows) * *cols) {
+      fail(key, node,
+           fmt::format("expected rows x cols = {} numbers in data, got {}",
+                       *rows * *cols, data.size()));
+    }
+    std::vector<double> values;
+    for (size_t i = 0; i < data.size(); ++i) {
+      const std::string at = fmt::format("{}.data[{}]", key, i);
+      double v = number(data[i], at);
+      if (dt[0] == 'f') {
+        v = static_cast<float>(v);  // stored as float, as OpenCV would
+      } else if (dt[0] != 'd' && v != std::floor(v)) {
+        fail(at, data[i],
+             fmt::format("expected a whole number (dt {}), got {}", dt, v));
+      }
+      values.push_back(v);
+    }
+    return values;
+  }
+
+  CameraModel parse() const {
+    if (!root_.IsMap()) {
+      throw_in_file(file(),
+                    "not a valid OpenCV FileStorage YAML: expected a mapping "
+                    "of image_width, image_height, camera_matrix and "
+                    "distortion_coefficients");
+    }
+    CameraModel c = image_size(*this, root_);
+    int rows = 0, cols = 0;
+    const std::vector<double> k = matrix("camera_matrix", 9, &rows, &cols);
+    if (rows != 3 || cols != 3) {
+      fail(
+          "camera_matrix", root_["camera_matrix"],
+          fmt::format("expected a 3x3 !!opencv-matrix, got {}x{}", rows, cols));
+    }
+    for (int i = 0; i < 9; ++i) c.camera_matrix.val[i] = k[i];
+    c.distortion = matrix("distortion_coefficients", 14, &rows, &cols);
+    if (!c.distortion.empty() && rows != 1 && cols != 1) {
+      fail(
+          "distortion_coefficients", root_["distortion_coefficients"],
+          fmt::format("expected a 1xN !!opencv-matrix, got {}x{}", rows, cols));
+    }
+    if (const YAML::Node delay = root_["line_delay_s"]) {
+      c.line_delay_s = number(delay, "line_delay_s");
+    }
+    return c;
+  }
+
+ private:
+  static constexpr size_t npos = std::string::npos;
+  YAML::Node root_;
+};
+
 CameraModel read_opencv_form(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  yaml.erase(0, std::min(yaml.find('\n'), yaml.size()));
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::ParserException& e) {
+    throw_at_line(
+        path, e.mark.line + 1,
+        "not a valid OpenCV FileStorage YAML: " + yaml_syntax_message(e));
+  } catch (const YAML::Exception& e) {
+    throw_in_file(
+        path, fmt::format("not a valid OpenCV FileStorage YAML: {}", e.msg));
+  }
   CameraModel c;
   try {
-    cv::FileStorage fs(path,
-                       cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML);
-    if (!fs.isOpened()) throw_in_file(path, "cannot open as OpenCV YAML");
-    const auto get_int = [&](const char* key) {
-      const cv::FileNode node = fs[key];
-      if (node.empty() || node.isNone()) {
-        throw_at_key(path, key, "required key is missing");
-      }
-      if (!node.isInt()) {
-        throw_at_key(path, key, "expected a positive integer");
-      }
-      return static_cast<int>(node);
-    };
-    c.width = get_int("image_width");
-    c.height = get_int("image_height");
-
-    const cv::FileNode k_node = fs["camera_matrix"];
-    if (k_node.empty() || k_node.isNone()) {
-      throw_at_key(path, "camera_matrix", "required key is missing");
-    }
-    check_matrix_size(path, "camera_matrix", k_node, 9);
-    cv::Mat k;
-    k_node >> k;
-    if (k.rows != 3 || k.cols != 3 || k.channels() != 1) {
-      throw_at_key(path, "camera_matrix",
-                   fmt::format("expected a 3x3 !!opencv-matrix, got {}x{}",
-                               k.rows, k.cols));
-    }
-    k.convertTo(k, CV_64F);
-    for (int r = 0; r < 3; ++r) {
-      for (int col = 0; col < 3; ++col) {
-        c.camera_matrix(r, col) = k.at<double>(r, col);
-      }
-    }
-
-    const cv::FileNode d_node = fs["distortion_coefficients"];
-    if (d_node.empty() || d_node.isNone()) {
-      throw_at_key(path, "distortion_coefficients", "required key is missing");
-    }
-    check_matrix_size(path, "distortion_coefficients", d_node, 14);
-    cv::Mat d;
-    d_node >> d;
-    if (!d.empty()) {
-      if ((d.rows != 1 && d.cols != 1) || d.channels() != 1) {
-        throw_at_key(path, "distortion_coefficients",
-                     fmt::format("expected a 1xN !!opencv-matrix, got {}x{}",
-                                 d.rows, d.cols));
-      }
-      d.convertTo(d, CV_64F);
-      d = d.reshape(1, 1);
-      c.distortion.assign(d.begin<double>(), d.end<double>());
-    }
-    const cv::FileNode delay = fs["line_delay_s"];
-    if (!delay.empty() && !delay.isNone()) {
-      if (!delay.isReal() && !delay.isInt()) {
-        throw_at_key(path, "line_delay_s",
-                     "expected a number of seconds between two rows' "
-                     "readings");
-      }
-      c.line_delay_s = static_cast<double>(delay);
-    }
-  } catch (const cv::Exception& e) {
+    c = OpenCvCameraParser(path, root).parse();
+  } catch (const YAML::Exception& e) {
     throw_in_file(
-        path, fmt::format("not a valid OpenCV FileStorage YAML: {}", e.err));
-  } catch (const std::length_error&) {
-    // OpenCV's parser sizes a string from damaged text (fuzzing found it).
-    throw_in_file(path,
-                  "not a valid OpenCV FileStorage YAML: its parser read a "
-                  "length beyond the file");
-  } catch (const std::bad_alloc&) {
-    throw_in_file(path,
-                  "not a valid OpenCV FileStorage YAML: its parser asked for "
-                  "more memory than the file can need");
+        path, fmt::format("not a valid OpenCV FileStorage YAML: {}", e.msg));
   }
   validate_camera_model(path, c);
   return c;
@@ -230,11 +247,7 @@ class RosCameraParser : public YamlReader {
     if (!root_.IsMap()) {
       throw_in_file(file(), "expected a YAML mapping (ROS camera_info form)");
     }
-    CameraModel c;
-    c.width =
-        integer(required(root_, "image_width", "image_width"), "image_width");
-    c.height = integer(required(root_, "image_height", "image_height"),
-                       "image_height");
+    CameraModel c = image_size(*this, root_);
     int rows = 0, cols = 0;
     const std::vector<double> k = matrix("camera_matrix", &rows, &cols);
     if (rows != 3 || cols != 3) {
