@@ -126,7 +126,8 @@ class OpenCvCameraParser : public YamlReader {
     const YAML::Node dt_node = required(node, "dt", key + ".dt");
     std::string dt = dt_node.IsScalar() ? dt_node.Scalar() : "";
     if (dt.size() == 2 && dt[0] == '1') dt.erase(0, 1);
-    if (dt.size() != 1 || std::string("ucwsifd").find(dt[0]) == npos) {
+    if (dt.size() != 1 ||
+        std::string("ucwsifd").find(dt[0]) == std::string::npos) {
       fail(key + ".dt", dt_node,
            "expected the type of one-channel numbers: u, c, w, s, i, f or d");
     }
@@ -181,37 +182,8 @@ class OpenCvCameraParser : public YamlReader {
   }
 
  private:
-  static constexpr size_t npos = std::string::npos;
   YAML::Node root_;
 };
-
-CameraModel read_opencv_form(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string yaml = text.str();
-  yaml.erase(0, std::min(yaml.find('\n'), yaml.size()));
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::ParserException& e) {
-    throw_at_line(
-        path, e.mark.line + 1,
-        "not a valid OpenCV FileStorage YAML: " + yaml_syntax_message(e));
-  } catch (const YAML::Exception& e) {
-    throw_in_file(
-        path, fmt::format("not a valid OpenCV FileStorage YAML: {}", e.msg));
-  }
-  CameraModel c;
-  try {
-    c = OpenCvCameraParser(path, root).parse();
-  } catch (const YAML::Exception& e) {
-    throw_in_file(
-        path, fmt::format("not a valid OpenCV FileStorage YAML: {}", e.msg));
-  }
-  validate_camera_model(path, c);
-  return c;
-}
 
 // The ROS form, keys as camera_calibration writes them.
 class RosCameraParser : public YamlReader {
@@ -281,20 +253,23 @@ class RosCameraParser : public YamlReader {
   YAML::Node root_;
 };
 
-CameraModel read_ros_form(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::ParserException& e) {
-    throw_at_line(path, e.mark.line + 1, yaml_syntax_message(e));
-  } catch (const YAML::Exception& e) {
-    throw_in_file(path, fmt::format("cannot read YAML: {}", e.msg));
-  }
+// Parses the text with yaml-cpp and reads it with Parser, each failure an
+// InputError naming the file; `what` heads the messages of the form's
+// syntax errors, `cannot` of yaml-cpp's other exceptions.
+template <typename Parser>
+CameraModel read_form(const std::string& path, const std::string& text,
+                      const std::string& what, const std::string& cannot) {
   CameraModel c;
   try {
-    c = RosCameraParser(path, root).parse();
+    YAML::Node root;
+    try {
+      root = YAML::Load(text);
+    } catch (const YAML::ParserException& e) {
+      throw_at_line(path, e.mark.line + 1, what + yaml_syntax_message(e));
+    }
+    c = Parser(path, root).parse();
   } catch (const YAML::Exception& e) {
-    throw_in_file(path, fmt::format("cannot read YAML: {}", e.msg));
+    throw_in_file(path, cannot + e.msg);
   }
   validate_camera_model(path, c);
   return c;
@@ -305,18 +280,23 @@ CameraModel read_ros_form(const std::string& path) {
 CameraModel read_camera_model(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw_in_file(path, "cannot open camera calibration file");
-  std::string first_line;
-  std::getline(in, first_line);
-  if (!in && first_line.empty()) {
+  std::stringstream read;
+  read << in.rdbuf();
+  std::string text = read.str();
+  const size_t first_end = std::min(text.find('\n'), text.size());
+  if (text.empty()) {
     throw_in_file(path,
                   "empty file: expected camera intrinsics "
                   "(OpenCV FileStorage or ROS camera_info YAML)");
   }
-  if (first_line.rfind("%YAML:1.", 0) == 0 ||
-      first_line.rfind("%YAML 1.0", 0) == 0) {
-    return read_opencv_form(path);
+  if (text.rfind("%YAML:1.", 0) == 0 || text.rfind("%YAML 1.0", 0) == 0) {
+    // yaml-cpp takes no "%YAML:1.0": the line is blanked, keeping the
+    // line numbers.
+    text.erase(0, first_end);
+    const std::string opencv = "not a valid OpenCV FileStorage YAML: ";
+    return read_form<OpenCvCameraParser>(path, text, opencv, opencv);
   }
-  return read_ros_form(path);
+  return read_form<RosCameraParser>(path, text, "", "cannot read YAML: ");
 }
 
 }  // namespace pushlab
